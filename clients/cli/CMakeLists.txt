@@ -5,5 +5,5 @@ altpilot_library(altpilot_sensor_files SRCS sensor_files.cc DEPS altpilot_sim al
 altpilot_executable(altpilot
   SRCS main.cc exit.cc map_commands.cc landmark_commands.cc serve_commands.cc town_command.cc demo_command.cc
        sim_commands.cc perception_commands.cc bench_commands.cc
-  DEPS altpilot_map_server altpilot_sim_server altpilot_perception_server altpilot_localization altpilot_sensor_files altpilot_map altpilot_town altpilot_logging
+  DEPS altpilot_map_server altpilot_sim_server altpilot_perception_server altpilot_localization altpilot_localization_server altpilot_sensor_files altpilot_map altpilot_town altpilot_logging
        CLI11::CLI11 nlohmann_json::nlohmann_json absl::strings)

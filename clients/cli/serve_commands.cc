@@ -6,6 +6,7 @@
 #include "common/config.h"
 #include "common/logging.h"
 #include "services/map/server/map_server.h"
+#include "services/localization/server/localization_server.h"
 #include "services/perception/server/perception_server.h"
 #include "services/sim/server/sim_server.h"
 
@@ -118,6 +119,22 @@ void RegisterServeCommands(CLI::App& app) {
     auto server = perception::server::PerceptionServer::Start(*pc);
     Exit(server.status());
     ServeUntilSignal("perception", **server, pc->server.metrics_address, &signals);
+  });
+
+  auto* localization_cmd = serve->add_subcommand(
+      "localization", "Localization: particle-filter sessions (Initialize, Update, Watch) over gRPC");
+  AddServeFlags(localization_cmd, *flags);
+  localization_cmd->callback([flags] {
+    auto config = LoadConfig(*flags);
+    Exit(config.status());
+    auto lc = localization::server::LocalizationServerConfigFrom(*config);
+    Exit(lc.status());
+    ApplyPorts(*flags, &lc->server);
+    sigset_t signals;
+    BlockTerminationSignals(&signals);
+    auto server = localization::server::LocalizationServer::Start(*lc);
+    Exit(server.status());
+    ServeUntilSignal("localization", **server, lc->server.metrics_address, &signals);
   });
 }
 

@@ -22,6 +22,14 @@ grpc::ServerUnaryReactor* FinishNow(grpc::CallbackServerContext* ctx, const absl
 grpc::ServerUnaryReactor* FinishOnExecutor(BoundedExecutor& executor, grpc::CallbackServerContext* ctx,
                                            std::function<absl::Status()> work, const std::string& busy_message);
 
+// A server-streaming call answered with `status` at once (e.g. NOT_FOUND for an unknown id).
+template <typename T>
+class FinishedWriteReactor : public grpc::ServerWriteReactor<T> {
+ public:
+  explicit FinishedWriteReactor(const grpc::Status& status) { this->Finish(status); }
+  void OnDone() override { delete this; }
+};
+
 }  // namespace altpilot::rpc
 
 #endif  // ALTPILOT_COMMON_RPC_REACTORS_H_

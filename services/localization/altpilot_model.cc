@@ -136,6 +136,29 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
   return absl::OkStatus();
 }
 
+std::optional<double> AltPilotModel::Agreement(const geo::Pose2& pose, const Observation& observation) const {
+  const Particle particle{pose.x(), pose.y(), pose.theta(), 1.0};
+  const ParticleFrame pf(particle);
+  const double range_sq = observation.camera.max_range_m * observation.camera.max_range_m;
+  int evidence = 0, explained = 0;
+  for (size_t d = 0; d < observation.detections.size(); ++d) {
+    const Detection& det = observation.detections[d];
+    if (!det.found || !(det.similarity >= options_.agreement_min_similarity)) continue;
+    const Eigen::Vector2d point = det.point.cast<double>();
+    if ((point - observation.camera.position).squaredNorm() > range_sq) continue;
+    ++evidence;
+    for (const LandmarkObservation& l : observation.landmarks) {
+      if (l.detection != static_cast<int>(d)) continue;
+      if ((pf.ToVehicle(l.map_position.x(), l.map_position.y()) - point).norm() <= options_.agreement_radius_m) {
+        ++explained;
+        break;
+      }
+    }
+  }
+  if (evidence == 0) return std::nullopt;
+  return static_cast<double>(explained) / evidence;
+}
+
 perception::LandmarkMatch BruteForceMatch(const Eigen::MatrixXf& landmark_features, int j,
                                           const Eigen::MatrixXf& point_features,
                                           const std::vector<Eigen::Vector3f>& point_positions) {

@@ -35,6 +35,12 @@ class AltPilotModel : public ObservationModel {
   bool uses_observations() const override { return true; }
   absl::Status LogWeights(const std::vector<Particle>& particles, const Observation& observation,
                           std::vector<double>* log_weights) const override;
+  // An innovation test on the frame's confident detections (c ≥ agreement_min_similarity, within
+  // the camera range): the fraction that the map explains from `pose`, i.e. that have a landmark of
+  // their query within agreement_radius_m. An object the map does not have there is evidence
+  // against the pose, which catches a wrong pose even where the map expects nothing in view.
+  std::optional<double> Agreement(const geo::Pose2& pose, const Observation& observation) const override;
+  bool judges_by_agreement() const override { return true; }
 
   const RoadPointCache& road_points() const { return cache_; }
 

@@ -26,6 +26,14 @@ struct LandmarkObservation {
   float similarity = 0.0f;                                 // c_j ∈ [0, 1]
   Eigen::Vector2f matched_point = Eigen::Vector2f::Zero(); // l̃_j, vehicle frame (x, y)
   bool matched = false;                                    // false: perception found no point
+  int detection = -1;  // index into Observation::detections of the query it came from (-1: none)
+};
+
+// One query's answer (landmarks sharing a feature share it): the frame's best-matching point.
+struct Detection {
+  float similarity = 0.0f;
+  Eigen::Vector2f point = Eigen::Vector2f::Zero();  // vehicle frame
+  bool found = false;
 };
 
 // Where the camera sees, for the visible set K̃ of a particle (vehicle frame).
@@ -39,6 +47,7 @@ struct CameraView {
 // Everything one update may use. Models take what they need; absent parts are empty.
 struct Observation {
   std::vector<LandmarkObservation> landmarks;
+  std::vector<Detection> detections;
   CameraView camera;
   // The BEV ESDF of this frame (vehicle frame, meters, positive on road); null when absent.
   const perception::Grid* esdf = nullptr;

@@ -20,10 +20,16 @@
 namespace altpilot::localization {
 
 struct MotionOptions {
-  double alpha1 = 0.05;  // α1, rotation noise from rotation (rad²/rad²)
-  double alpha2 = 0.001;  // α2, rotation noise from translation (rad²/m²)
-  double alpha3 = 0.01;  // α3, translation noise from translation (m²/m²): 10 % sd per meter
-  double alpha4 = 0.01;  // α4, translation noise from rotation (m²/rad²)
+  // Defaults sized for car odometry (wheel encoders + yaw rate) sampled every ~1-2 m, with margin
+  // over its true error (≈ 1 % of distance, ≈ 1 mrad/m of heading) so the set keeps covering the
+  // truth between landmarks; measured in localizer_test: 10× smaller α2/α3 leave the set tighter
+  // than its error (it drifts off and goes LOST), 10× larger α2 fans it out (dead reckoning's mean
+  // lags by hundreds of meters over a kilometer). The book's variances grow with the square of
+  // the increment, so they assume increments of about that size.
+  double alpha1 = 0.01;   // α1, rotation noise from rotation (rad²/rad²): 10 % sd of a turn
+  double alpha2 = 1e-4;    // α2, rotation noise from translation (rad²/m²): 10 mrad sd per meter
+  double alpha3 = 0.0025;  // α3, translation noise from translation (m²/m²): 5 % sd
+  double alpha4 = 0.001;  // α4, translation noise from rotation (m²/rad²)
   double translation_floor_m = 0.02;   // sd added to every translation (m)
   double rotation_floor_rad = 0.002;   // sd added to every rotation (rad)
 };

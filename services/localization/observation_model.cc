@@ -10,10 +10,13 @@
 #include "services/localization/internal/model_checks.h"
 #include "services/localization/maplite_model.h"
 
-// Defaults (observation_model.h): α = 0 and β = 1/m give d ∈ (0.5, 1), a 0.3 spread between a
-// perfect and a 3 m miss with ε = 0.5 m; λ = 0.02 weighs v = 32 ESDF samples (a few meters each)
-// about like one or two landmarks; temperature 0.1 (see altpilot_model.h). MapLite: σ = 1 m,
-// outlier floor 0.05.
+// Defaults (observation_model.h), measured on simulated drives (localizer_test): α = −0.5 makes
+// d = σ(β d̃) − 0.5 ∈ [0, 0.38], so a landmark the frame does not confirm adds nothing (with α = 0
+// every visible landmark adds ≥ 0.5, which favors particles that merely see many landmarks and
+// locked global starts onto landmark-dense wrong places); β = 2/m, ε = 0.5 m: d falls from 0.38 at
+// a perfect match to 0.16 at 1 m and 0.07 at 3 m. λ = 0.005 weighs v = 32 ESDF samples (≈ 3 m
+// each on a road) like one or two landmarks. Temperature 0.1 (see altpilot_model.h). MapLite:
+// σ = 1 m, outlier floor 0.05.
 namespace altpilot::localization {
 
 namespace {
@@ -46,6 +49,12 @@ absl::Status ValidateObservationOptions(const ObservationOptions& o) {
   if (!(o.lambda >= 0.0 && o.lambda <= 1e3)) return OutOfRange("lambda", o.lambda, "in [0, 1000]");
   if (!(o.road_points_v >= 1 && o.road_points_v <= 1024)) {
     return OutOfRange("road_points_v", o.road_points_v, "in [1, 1024]");
+  }
+  if (!(o.agreement_min_similarity >= 0.0 && o.agreement_min_similarity <= 1.0)) {
+    return OutOfRange("agreement_min_similarity", o.agreement_min_similarity, "in [0, 1]");
+  }
+  if (!(o.agreement_radius_m > 0.0 && o.agreement_radius_m <= 100.0)) {
+    return OutOfRange("agreement_radius_m", o.agreement_radius_m, "in (0, 100]");
   }
   if (!(o.temperature >= 1e-6 && o.temperature <= 1e6)) {
     return OutOfRange("temperature", o.temperature, "in [1e-6, 1e6]");

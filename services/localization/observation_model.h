@@ -2,6 +2,7 @@
 #define ALTPILOT_SERVICES_LOCALIZATION_OBSERVATION_MODEL_H_
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,14 +26,25 @@ class ObservationModel {
   // (non-finite values); an observation without the parts the model needs gives all zeros.
   virtual absl::Status LogWeights(const std::vector<Particle>& particles, const Observation& observation,
                                   std::vector<double>* log_weights) const = 0;
+  // The fraction in [0, 1] of this frame's confident evidence that agrees with `pose` (an innovation
+  // test for the health state), or nullopt when the frame holds no such evidence. The filter uses it,
+  // when given, to decide whether an update is "unlikely"; otherwise it compares the likelihood with
+  // its long-run average (Thrun et al. Table 8.3), which only works for models whose likelihood
+  // scale does not depend on how much the frame happens to contain.
+  virtual std::optional<double> Agreement(const geo::Pose2& /*pose*/, const Observation& /*observation*/) const {
+    return std::nullopt;
+  }
+  // True when Agreement is this model's health test even on frames where it returns nullopt (the
+  // likelihood test is then not used at all).
+  virtual bool judges_by_agreement() const { return false; }
 };
 
 // Options of the observation models (Algorithm 1 symbols; defaults documented in the .cc).
 struct ObservationOptions {
-  double alpha = 0.0;       // α, distance-factor offset
-  double beta = 1.0;        // β, distance-factor slope (1/m)
+  double alpha = -0.5;      // α, distance-factor offset
+  double beta = 2.0;        // β, distance-factor slope (1/m)
   double epsilon = 0.5;     // ε (m), keeps d̃ finite
-  double lambda = 0.02;     // λ, weight of the ESDF (yaw) term
+  double lambda = 0.005;    // λ, weight of the ESDF (yaw) term
   int road_points_v = 32;   // v, closest map road points per particle
   // Monotone transform: weight ∝ exp(w / temperature).
   double temperature = 0.1;
@@ -45,6 +57,11 @@ struct ObservationOptions {
   // points scored per class (evenly strided subsample).
   double maplite_grid_m = 0.5;
   int maplite_max_points = 200;
+  // Agreement (the health test): a detection counts as evidence when its similarity is at least
+  // this (related tags reach ≈ 0.5, the same tag ≈ 0.9), and agrees with a pose when a landmark of
+  // its query lies within this radius (m) of the detected point, seen from the pose.
+  double agreement_min_similarity = 0.7;
+  double agreement_radius_m = 3.0;
 };
 
 absl::Status ValidateObservationOptions(const ObservationOptions& options);

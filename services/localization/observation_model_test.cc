@@ -121,8 +121,10 @@ TEST_F(ObservationModelTest, LandmarkOutsideTheFovContributesNothing) {
   const std::vector<Particle> ps = {At(0, 0, 0)};
   EXPECT_EQ(Weights("altpilot-l", ps, behind)[0], Weights("altpilot-l", ps, none)[0]);
   EXPECT_EQ(Weights("altpilot-l", ps, none)[0], 0.0);
-  // A visible perfectly placed landmark adds c·σ(β/ε) / T.
-  EXPECT_NEAR(Weights("altpilot-l", ps, ahead)[0], 0.9 * (1.0 / (1.0 + std::exp(-2.0))) / 0.1, 1e-5);
+  // A visible perfectly placed landmark adds c·(α + σ(β/ε)) / T.
+  const ObservationOptions o;
+  EXPECT_NEAR(Weights("altpilot-l", ps, ahead)[0],
+              0.9 * (o.alpha + 1.0 / (1.0 + std::exp(-o.beta / o.epsilon))) / o.temperature, 1e-5);
 }
 
 TEST_F(ObservationModelTest, MapLiteIsSharpAcrossAndFlatAlongAStraightRoad) {

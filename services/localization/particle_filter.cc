@@ -39,6 +39,9 @@ double LogBlend(double log_avg, double log_value, double alpha) {
 
 absl::Status ValidateFilterOptions(const FilterOptions& o) {
   if (o.particles <= 0 || o.particles > kMaxParticles) return OutOfRange("particles", o.particles, "in [1, 1000000]");
+  if (o.global_particles < 0 || o.global_particles > kMaxParticles) {
+    return OutOfRange("global_particles", o.global_particles, "in [0, 1000000]");
+  }
   if (!(o.resample_ess_fraction >= 0 && o.resample_ess_fraction <= 1)) {
     return OutOfRange("resample_ess_fraction", o.resample_ess_fraction, "in [0, 1]");
   }
@@ -60,6 +63,9 @@ absl::Status ValidateFilterOptions(const FilterOptions& o) {
     return OutOfRange("localized_heading_sd_rad", o.localized_heading_sd_rad, "> 0");
   }
   if (o.lost_after_updates < 1) return OutOfRange("lost_after_updates", o.lost_after_updates, ">= 1");
+  if (!(o.lost_agreement_threshold >= 0 && o.lost_agreement_threshold <= 1)) {
+    return OutOfRange("lost_agreement_threshold", o.lost_agreement_threshold, "in [0, 1]");
+  }
   if (!(o.lost_likelihood_threshold > 0 && o.lost_likelihood_threshold <= 1)) {
     return OutOfRange("lost_likelihood_threshold", o.lost_likelihood_threshold, "in (0, 1]");
   }
@@ -104,17 +110,21 @@ void ParticleFilter::ResetAfterInit() {
   have_averages_ = false;
   unlikely_streak_ = 0;
   recovering_ = motion_only_ = false;
+  confirmed_ = true;  // InitializeAround: the caller's pose is the confirmation; Global clears it
   UpdateHealth();
 }
 
 absl::Status ParticleFilter::InitializeGlobal() {
   const std::vector<geo::Pose2> poses =
-      map_->SamplePoses(options_.particles, random::SplitMix64(options_.seed ^ 0x676c6f62616cULL), true);
+      map_->SamplePoses(options_.global_particles > 0 ? options_.global_particles : options_.particles,
+                        random::SplitMix64(options_.seed ^ 0x676c6f62616cULL), true);
   if (poses.empty()) return absl::FailedPreconditionError("particle filter: the map has no road surface to sample");
   particles_.clear();
   particles_.reserve(poses.size());
   for (const geo::Pose2& p : poses) particles_.push_back({p.x(), p.y(), p.theta(), 0.0});
   ResetAfterInit();
+  confirmed_ = false;  // nothing is known yet
+  UpdateHealth();
   return absl::OkStatus();
 }
 
@@ -157,6 +167,7 @@ absl::Status ParticleFilter::Predict(const geo::Pose2& odometry_delta) {
 absl::Status ParticleFilter::Update(const Observation* observation) {
   if (!initialized_) return absl::FailedPreconditionError("Update: the filter is not initialized");
   recovering_ = false;
+  agreement_ = std::nan("");
   motion_only_ = observation == nullptr || !model_->uses_observations();
   if (motion_only_) {
     ++updates_;
@@ -179,6 +190,7 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   // Table 8.3: w_avg is the weighted mean likelihood; compared against w_slow before it moves.
   const double log_avg = internal::ReweightLogSumExp(log_likelihood_, &particles_);
   bool unlikely = false;
+  bool have_evidence = true;
   if (!have_averages_) {
     if (std::isfinite(log_avg)) {
       log_w_slow_ = log_w_fast_ = log_avg;
@@ -191,7 +203,27 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
     log_w_slow_ = LogBlend(log_w_slow_, log_avg, options_.alpha_slow);
     log_w_fast_ = LogBlend(log_w_fast_, log_avg, options_.alpha_fast);
   }
-  unlikely_streak_ = unlikely ? unlikely_streak_ + 1 : 0;
+  // A model with an innovation test overrides the likelihood test: judged at the weighted mean, and
+  // only once the filter has claimed a pose (LOCALIZED, or LOST and recovering). While LOCALIZING the
+  // mean of a multi-modal set is no claim, so nothing is judged.
+  if (std::isfinite(log_avg)) {
+    const internal::Moments m = internal::ComputeMoments(particles_);
+    const std::optional<double> agreement = model_->Agreement(m.mean, *observation);
+    agreement_ = agreement.value_or(std::nan(""));
+    if (agreement.has_value() || model_->judges_by_agreement()) {
+      unlikely = false;
+      have_evidence = agreement.has_value() && health_ != Health::kLocalizing;
+      if (have_evidence) unlikely = *agreement < options_.lost_agreement_threshold;
+      // A tight set is not yet a claim: it must also have been confirmed by agreeing evidence
+      // since the last global start or LOST (a featureless road collapses a set anywhere).
+      if (agreement.has_value() && *agreement >= options_.lost_agreement_threshold) confirmed_ = true;
+    }
+  }
+  if (!have_evidence) {
+    // Neither evidence of being lost nor of being right: the streak stands.
+  } else {
+    unlikely_streak_ = unlikely ? unlikely_streak_ + 1 : 0;
+  }
   const bool lost = unlikely_streak_ >= options_.lost_after_updates;
 
   ess_ = internal::EffectiveSampleSize(particles_);
@@ -237,6 +269,11 @@ absl::Status ParticleFilter::Inject(double fraction) {
 void ParticleFilter::UpdateHealth() {
   if (unlikely_streak_ >= options_.lost_after_updates) {
     health_ = Health::kLost;
+    confirmed_ = false;
+    return;
+  }
+  if (model_->judges_by_agreement() && !confirmed_) {
+    health_ = Health::kLocalizing;
     return;
   }
   const internal::Moments m = internal::ComputeMoments(particles_);
@@ -256,6 +293,7 @@ Estimate ParticleFilter::estimate() const {
   e.health = health_;
   e.recovering = recovering_;
   e.motion_only = motion_only_;
+  e.agreement = agreement_;
   e.particle_count = static_cast<int>(particles_.size());
   e.subsample = internal::SystematicSubsample(particles_, options_.display_subsample);
   e.updates = updates_;

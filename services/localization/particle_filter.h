@@ -1,6 +1,7 @@
 #ifndef ALTPILOT_SERVICES_LOCALIZATION_PARTICLE_FILTER_H_
 #define ALTPILOT_SERVICES_LOCALIZATION_PARTICLE_FILTER_H_
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -23,6 +24,10 @@ namespace altpilot::localization {
 
 struct FilterOptions {
   int particles = 2000;                // N, particles after initialization; 1..1,000,000
+  // Particles of a global initialization (0: N). Uniform over a whole town needs far more than
+  // tracking does (a few within meters of the truth, in both directions of every road); the first
+  // resampling returns the set to N (or to KLD's count), keeping the best of them. 0..1,000,000.
+  int global_particles = 0;
   double resample_ess_fraction = 0.5;  // resample when ESS < fraction·(current count); [0, 1]
   bool kld_sampling = false;           // adapt the count at resampling time (Fox 2003)
   int kld_min = 500, kld_max = 20000;  // bounds of the adaptive count
@@ -36,6 +41,9 @@ struct FilterOptions {
   // An observation update counts as unlikely when its weighted mean likelihood w_avg (Table 8.3)
   // is below this fraction of the long-run average w_slow: w_avg / w_slow < threshold. In (0, 1].
   double lost_likelihood_threshold = 0.01;
+  // For models with an innovation test (ObservationModel::Agreement), an update is unlikely when
+  // the agreement at the weighted mean is below this instead. [0, 1].
+  double lost_agreement_threshold = 0.34;
   double alpha_slow = 0.001;  // α_slow of Table 8.3: w_slow += α_slow (w_avg − w_slow)
   double alpha_fast = 0.1;    // α_fast of Table 8.3 (0 < α_slow < α_fast ≤ 1)
   // While LOST, each update replaces max(recovery_fraction, 1 − w_fast/w_slow) of the set (at most
@@ -48,6 +56,9 @@ struct FilterOptions {
 // OK, or INVALID_ARGUMENT naming the first bad field and its allowed range.
 absl::Status ValidateFilterOptions(const FilterOptions& options);
 
+// LOCALIZED: the set is tight (position variance and heading spread below the options' limits)
+// and, for models with an innovation test, agreeing evidence has been seen since the last global
+// start or LOST. LOST: lost_after_updates unlikely updates in a row. LOCALIZING otherwise.
 enum class Health { kLocalizing, kLocalized, kLost };
 const char* HealthName(Health health);  // "LOCALIZING", "LOCALIZED", "LOST"
 
@@ -60,6 +71,9 @@ struct Estimate {
   Health health = Health::kLocalizing;
   bool recovering = false;   // particles from the global distribution were injected in this update
   bool motion_only = false;  // no observation was used in this update
+  // The model's agreement of this update's observation with the mean (ObservationModel::Agreement),
+  // NaN when the frame held no such evidence or the model has no such test.
+  double agreement = std::nan("");
   int particle_count = 0;
   std::vector<Particle> subsample;  // display_subsample particles by systematic sampling of the weights
   uint64_t updates = 0;             // Update calls since the last initialization
@@ -117,6 +131,8 @@ class ParticleFilter {
   int unlikely_streak_ = 0;
   Health health_ = Health::kLocalizing;
   bool recovering_ = false, motion_only_ = false;
+  double agreement_ = std::nan("");
+  bool confirmed_ = false;  // agreeing evidence since the last global start or LOST
 };
 
 }  // namespace altpilot::localization

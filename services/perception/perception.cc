@@ -79,4 +79,30 @@ absl::StatusOr<std::vector<LandmarkMatch>> Perception::Match(const PerceptionOut
   return MatchLandmarks(output.feature_points, output.features, landmark_features);
 }
 
+GroundSamples SampleGroundPoints(const std::vector<ScanPoint>& scan, const std::vector<PointLabel>& labels,
+                                 int max_per_class) {
+  GroundSamples out;
+  if (max_per_class <= 0 || labels.size() != scan.size()) return out;
+  size_t road = 0, offroad = 0;
+  for (PointLabel l : labels) {
+    road += l == PointLabel::kRoad;
+    offroad += l == PointLabel::kCurb || l == PointLabel::kOffRoad;
+  }
+  // Take the k-th point of a class when floor(k·max/count) advances: exactly min(max, count) points.
+  const auto take = [max_per_class](size_t k, size_t count) {
+    const size_t m = static_cast<size_t>(max_per_class);
+    return count <= m || (k * m) / count != ((k + 1) * m) / count;
+  };
+  size_t kr = 0, ko = 0;
+  for (size_t i = 0; i < scan.size(); ++i) {
+    const Eigen::Vector2f xy = scan[i].xyz.head<2>();
+    if (labels[i] == PointLabel::kRoad) {
+      if (take(kr++, road)) out.road.push_back(xy);
+    } else if (labels[i] == PointLabel::kCurb || labels[i] == PointLabel::kOffRoad) {
+      if (take(ko++, offroad)) out.offroad.push_back(xy);
+    }
+  }
+  return out;
+}
+
 }  // namespace altpilot::perception

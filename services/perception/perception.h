@@ -53,6 +53,15 @@ struct PerceptionOutput {
   StageTimes times;
 };
 
+// Ground-level LiDAR points by class, vehicle frame (x, y): road, and curb or off-road.
+struct GroundSamples {
+  std::vector<Eigen::Vector2f> road, offroad;
+};
+// Up to `max_per_class` points of each class, evenly strided over the scan (deterministic; the
+// scan order is the sensor's firing order, so the stride spreads them over the sweep).
+GroundSamples SampleGroundPoints(const std::vector<ScanPoint>& scan, const std::vector<PointLabel>& labels,
+                                 int max_per_class);
+
 // The perception pipeline: road segmentation → BEV road mask → ESDF, and the feature points L
 // with their vision-language features. Stateless between frames; thread-safe (const methods).
 class Perception {

@@ -49,6 +49,10 @@ absl::Status CheckOption(const char* field, double value) {
 
 absl::Status ValidateOdometryOptions(const OdometryOptions& options) {
   if (auto s = CheckOption("scale_error_sigma", options.scale_error_sigma); !s.ok()) return s;
+  if (!(std::abs(options.scale_error_bias) <= 0.5)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("odometry scale_error_bias ", options.scale_error_bias, " must be in [-0.5, 0.5]"));
+  }
   if (auto s = CheckOption("heading_bias_sigma_rad_per_m", options.heading_bias_sigma_rad_per_m); !s.ok()) return s;
   if (auto s = CheckOption("heading_walk_rad_per_sqrt_m", options.heading_walk_rad_per_sqrt_m); !s.ok()) return s;
   return CheckOption("translation_noise_m_per_sqrt_m", options.translation_noise_m_per_sqrt_m);
@@ -59,7 +63,7 @@ absl::Status ValidateOdometryOptions(const OdometryOptions& options) {
 OdometryModel::OdometryModel(const OdometryOptions& options, uint64_t seed)
     : options_(options), rng_(random::SplitMix64(seed ^ random::SplitMix64(kOdometryStream))) {
   const auto [z_scale, z_bias] = random::StandardNormalPair(rng_);
-  scale_error_ = options_.scale_error_sigma * z_scale;
+  scale_error_ = options_.scale_error_bias + options_.scale_error_sigma * z_scale;
   heading_bias_ = options_.heading_bias_sigma_rad_per_m * z_bias;
 }
 

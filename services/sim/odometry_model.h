@@ -14,6 +14,8 @@ namespace altpilot::sim {
 struct OdometryOptions {
   // Multiplicative error of traveled distance, fixed per run: drawn once ~ N(0, scale_error_sigma).
   double scale_error_sigma = 0.01;
+  // A known part of that error, added to the draw (experiments that need a given drift).
+  double scale_error_bias = 0.0;
   // Constant heading bias per meter traveled (rad/m), drawn once ~ N(0, heading_bias_sigma).
   double heading_bias_sigma_rad_per_m = 2e-4;
   // Heading random walk: per sqrt(meter) (rad/√m).

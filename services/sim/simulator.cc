@@ -10,6 +10,17 @@ namespace {
 
 constexpr double kMaxDtS = 1.0;
 
+// A vehicle may only be placed on (or within `tolerance_m` of) the road surface.
+absl::Status CheckOnRoad(const map::RoadMap& map, const geo::Pose2& pose, double tolerance_m) {
+  auto rp = map.index().Nearest(pose.translation());
+  const double off_road = rp ? rp->distance_m - map.graph().edges[rp->edge].width_m / 2 : 1e9;
+  if (off_road > tolerance_m) {
+    return absl::InvalidArgumentError(absl::StrCat("pose (", pose.x(), ", ", pose.y(), ") is ", off_road,
+                                                   " m off the road surface; place the vehicle on a road"));
+  }
+  return absl::OkStatus();
+}
+
 absl::Status ValidateScenario(const Scenario& s) {
   if (auto st = ValidateWorldOptions(s.world); !st.ok()) return st;
   if (s.lidar_enabled) {
@@ -49,12 +60,7 @@ absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Create(const Scenario& sce
     if (!xy.ok()) return xy.status();
     start = geo::Pose2(*xy, scenario.start_heading);
   }
-  auto rp = (*map)->index().Nearest(start.translation());
-  const double off_road = rp ? rp->distance_m - (*map)->graph().edges[rp->edge].width_m / 2 : 1e9;
-  if (off_road > scenario.max_start_off_road_m) {
-    return absl::InvalidArgumentError(absl::StrCat("start (", start.x(), ", ", start.y(), ") is ", off_road,
-                                                   " m off the road surface; start on a road"));
-  }
+  if (auto st = CheckOnRoad(**map, start, scenario.max_start_off_road_m); !st.ok()) return st;
   sim->state_.pose = start;
   sim->last_sensed_pose_ = start;
   sim->odometry_ = std::make_unique<OdometryModel>(scenario.odometry, scenario.seed * 7919 + 1);
@@ -87,6 +93,17 @@ absl::StatusOr<SensorFrame> Simulator::Step(const ControlCommand& command, doubl
   distance_m_ += (state_.pose.translation() - before.translation()).norm();
   time_s_ += dt;
   return Sense();
+}
+
+absl::Status Simulator::Teleport(const geo::Pose2& pose) {
+  if (!std::isfinite(pose.x()) || !std::isfinite(pose.y()) || !std::isfinite(pose.theta())) {
+    return absl::InvalidArgumentError("teleport pose has NaN/Inf");
+  }
+  if (auto st = CheckOnRoad(world_->map(), pose, scenario_.max_start_off_road_m); !st.ok()) return st;
+  state_.pose = pose;
+  state_.speed_m_s = 0.0;
+  last_sensed_pose_ = pose;
+  return absl::OkStatus();
 }
 
 SensorFrame Simulator::Sense() {

@@ -75,6 +75,10 @@ class Simulator {
   // Senses at the current state without moving (the first frame of a run).
   SensorFrame Sense();
 
+  // Moves the vehicle to `pose` (true map frame; on the road surface, as Create's start) and stops
+  // it, without the odometry noticing: the "kidnapped robot" of localization experiments.
+  absl::Status Teleport(const geo::Pose2& pose);
+
   Truth truth() const;
   const World& world() const { return *world_; }
   const CorruptionTransform& corruption() const { return transform_; }

@@ -134,6 +134,7 @@ grpc::ServerUnaryReactor* MapGrpcService::LoadMap(grpc::CallbackServerContext* c
     auto m = state_->Load(req->path(), req->import_landmarks());
     if (!m.ok()) return m.status();
     *resp = ToMapInfo(**m);
+    resp->set_landmark_revision(state_->catalog().revision());
     return absl::OkStatus();
   });
 }
@@ -141,7 +142,10 @@ grpc::ServerUnaryReactor* MapGrpcService::LoadMap(grpc::CallbackServerContext* c
 grpc::ServerUnaryReactor* MapGrpcService::GetMapInfo(grpc::CallbackServerContext* ctx, const v1::GetMapInfoRequest*,
                                                      v1::MapInfo* resp) {
   auto m = state_->Current();
-  if (m.ok()) *resp = ToMapInfo(**m);
+  if (m.ok()) {
+    *resp = ToMapInfo(**m);
+    resp->set_landmark_revision(state_->catalog().revision());
+  }
   return rpc::FinishNow(ctx, m.status());
 }
 

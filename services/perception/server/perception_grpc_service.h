@@ -23,8 +23,6 @@ class PerceptionGrpcService final : public v1::PerceptionService::CallbackServic
                                     v1::PerceptionResult*) override;
 
  private:
-  absl::Status Run(const v1::ProcessRequest& request, v1::PerceptionResult* result) const;
-
   std::shared_ptr<const Perception> perception_;
   std::shared_ptr<const text::TextEncoder> text_encoder_;
   std::unique_ptr<rpc::BoundedExecutor> executor_;

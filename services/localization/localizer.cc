@@ -1,0 +1,245 @@
+#include "services/localization/localizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "services/localization/internal/model_math.h"
+
+namespace altpilot::localization {
+namespace {
+
+bool Finite(const Eigen::Vector2f& v) { return std::isfinite(v.x()) && std::isfinite(v.y()); }
+
+absl::Status ValidateFrame(const FrameObservation& f) {
+  for (const FrameMatch& m : f.matches) {
+    if (!std::isfinite(m.similarity) || m.similarity < 0 || m.similarity > 1) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("match '", m.id, "': similarity ", m.similarity, " is not in [0, 1]"));
+    }
+    if (m.found && !Finite(m.position)) {
+      return absl::InvalidArgumentError(absl::StrCat("match '", m.id, "': position has NaN/Inf"));
+    }
+  }
+  if (f.esdf) {
+    const perception::Grid& g = *f.esdf;
+    if (!(g.resolution_m > 0) || !std::isfinite(g.x_min) || !std::isfinite(g.y_min) || g.rows < 0 || g.cols < 0 ||
+        g.data.size() != static_cast<size_t>(g.rows) * static_cast<size_t>(g.cols)) {
+      return absl::InvalidArgumentError(absl::StrCat("ESDF grid is inconsistent: ", g.rows, "×", g.cols, " cells, ",
+                                                     g.data.size(), " values, resolution ", g.resolution_m, " m"));
+    }
+    for (float v : g.data) {
+      if (!std::isfinite(v)) return absl::InvalidArgumentError("ESDF grid has NaN/Inf values");
+    }
+  }
+  for (const auto* set : {&f.road_samples, &f.offroad_samples}) {
+    for (const auto& p : *set) {
+      if (!Finite(p)) return absl::InvalidArgumentError("a ground sample has NaN/Inf coordinates");
+    }
+  }
+  return absl::OkStatus();
+}
+
+std::string QueryKey(const LandmarkEntry& e) { return e.feature.empty() ? "tag:" + e.tag : "id:" + e.id; }
+
+}  // namespace
+
+absl::Status ValidateLocalizerOptions(const LocalizerOptions& o) {
+  if (auto s = ValidateFilterOptions(o.filter); !s.ok()) return s;
+  if (auto s = ValidateObservationOptions(o.observation); !s.ok()) return s;
+  const CameraView& c = o.camera;
+  if (!c.position.allFinite() || !std::isfinite(c.yaw) || !(c.horizontal_fov_rad > 0) ||
+      !(c.horizontal_fov_rad <= 2 * M_PI) || !(c.max_range_m > 0) || !(c.max_range_m <= 500)) {
+    return absl::InvalidArgumentError(
+        "camera view: position and yaw must be finite, horizontal_fov_rad in (0, 2π], max_range_m in (0, 500]");
+  }
+  if (o.max_landmark_queries < 0 || o.max_landmark_queries > 1000) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_landmark_queries ", o.max_landmark_queries, " is not in [0, 1000]"));
+  }
+  if (o.query_particles < 1) return absl::InvalidArgumentError("query_particles must be >= 1");
+  if (o.feature_dimension < 1 || o.feature_dimension > 8192) {
+    return absl::InvalidArgumentError(absl::StrCat("feature_dimension ", o.feature_dimension, " is not in [1, 8192]"));
+  }
+  if (o.ground_samples < 0 || o.ground_samples > 5000) {
+    return absl::InvalidArgumentError(absl::StrCat("ground_samples ", o.ground_samples, " is not in [0, 5000]"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::unique_ptr<Localizer>> Localizer::Create(const LocalizerOptions& options,
+                                                             std::shared_ptr<const map::RoadMap> map) {
+  if (auto s = ValidateLocalizerOptions(options); !s.ok()) return s;
+  if (map == nullptr) return absl::InvalidArgumentError("Localizer needs a map");
+  auto model = MakeObservationModel(options.method, options.observation, map);
+  if (!model.ok()) return model.status();
+  auto filter = ParticleFilter::Create(options.filter, std::move(*model), map);
+  if (!filter.ok()) return filter.status();
+  return std::unique_ptr<Localizer>(new Localizer(options, std::move(*filter), std::move(map)));
+}
+
+absl::Status Localizer::ValidateEntry(const LandmarkEntry& e) const {
+  if (e.id.empty()) return absl::InvalidArgumentError("a landmark has an empty id");
+  if (!e.position.allFinite()) {
+    return absl::InvalidArgumentError(absl::StrCat("landmark '", e.id, "': position has NaN/Inf"));
+  }
+  if (!e.feature.empty()) {
+    if (static_cast<int>(e.feature.size()) != options_.feature_dimension) {
+      return absl::InvalidArgumentError(absl::StrCat("landmark '", e.id, "': feature dimension ", e.feature.size(),
+                                                     " does not match the text encoder's ",
+                                                     options_.feature_dimension));
+    }
+    for (float v : e.feature) {
+      if (!std::isfinite(v))
+        return absl::InvalidArgumentError(absl::StrCat("landmark '", e.id, "': feature has NaN/Inf"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Localizer::SetLandmarks(std::vector<LandmarkEntry> landmarks) {
+  for (const auto& e : landmarks) {
+    if (auto s = ValidateEntry(e); !s.ok()) return s;
+  }
+  landmarks_.clear();
+  for (auto& e : landmarks) {
+    std::string id = e.id;
+    landmarks_[id] = std::move(e);
+  }
+  RebuildGroups();
+  return absl::OkStatus();
+}
+
+void Localizer::RebuildGroups() {
+  groups_.clear();
+  for (const auto& [id, e] : landmarks_) groups_[QueryKey(e)].push_back(&e);
+}
+
+absl::Status Localizer::UpsertLandmark(LandmarkEntry landmark) {
+  if (auto s = ValidateEntry(landmark); !s.ok()) return s;
+  std::string id = landmark.id;
+  landmarks_[id] = std::move(landmark);
+  RebuildGroups();
+  return absl::OkStatus();
+}
+
+void Localizer::RemoveLandmark(const std::string& id) {
+  if (landmarks_.erase(id) > 0) RebuildGroups();
+}
+
+absl::Status Localizer::InitializeGlobal() {
+  unknown_matches_ = 0;
+  return filter_->InitializeGlobal();
+}
+
+absl::Status Localizer::InitializeAround(const geo::Pose2& pose, const Eigen::Matrix3d& covariance) {
+  unknown_matches_ = 0;
+  return filter_->InitializeAround(pose, covariance);
+}
+
+absl::Status Localizer::Update(const geo::Pose2& odometry_delta, const FrameObservation* frame) {
+  if (!filter_->initialized()) {
+    return absl::FailedPreconditionError("the session is not initialized: call Initialize first");
+  }
+  if (frame != nullptr) {
+    if (auto s = ValidateFrame(*frame); !s.ok()) return s;
+  }
+  Observation obs;
+  int unknown = 0;
+  if (frame != nullptr) {
+    obs.camera = options_.camera;
+    obs.landmarks.reserve(frame->matches.size());
+    for (const FrameMatch& m : frame->matches) {
+      auto it = groups_.find(m.id);
+      if (it == groups_.end()) {
+        ++unknown;
+        continue;
+      }
+      const int detection = static_cast<int>(obs.detections.size());
+      obs.detections.push_back({m.similarity, m.position, m.found});
+      for (const LandmarkEntry* e : it->second) {
+        LandmarkObservation lo;
+        lo.detection = detection;
+        lo.map_position = e->position;
+        lo.similarity = m.similarity;
+        lo.matched_point = m.position;
+        lo.matched = m.found;
+        obs.landmarks.push_back(lo);
+      }
+    }
+    if (frame->esdf) obs.esdf = &*frame->esdf;
+    obs.road_points = frame->road_samples;
+    obs.offroad_points = frame->offroad_samples;
+  }
+  if (auto s = filter_->Predict(odometry_delta); !s.ok()) return s;
+  if (auto s = filter_->Update(frame != nullptr ? &obs : nullptr); !s.ok()) return s;
+  unknown_matches_ = unknown;
+  return absl::OkStatus();
+}
+
+int Localizer::wanted_ground_samples() const { return options_.method == "maplite" ? options_.ground_samples : 0; }
+
+std::vector<LandmarkQueryItem> Localizer::LandmarkQueries() const {
+  std::vector<LandmarkQueryItem> out;
+  const std::string& m = options_.method;
+  if ((m != "altpilot" && m != "altpilot-l") || options_.max_landmark_queries == 0 || landmarks_.empty() ||
+      !filter_->initialized()) {
+    return out;
+  }
+  // Landmarks bucketed on a grid whose cell covers the camera's reach, so a particle reads 3×3
+  // cells; the weight of every examined particle that sees a landmark is added to its score.
+  const double reach = options_.camera.max_range_m + options_.camera.position.norm();
+  const auto CellKey = [reach](double x, double y) {
+    return (static_cast<int64_t>(std::floor(x / reach)) << 32) ^
+           static_cast<int64_t>(static_cast<uint32_t>(static_cast<int32_t>(std::floor(y / reach))));
+  };
+  std::vector<const LandmarkEntry*> entries;
+  std::vector<int> group_of;  // entry → index into `keys`
+  std::vector<const std::string*> keys;
+  std::unordered_map<int64_t, std::vector<int>> cells;
+  for (const auto& [key, members] : groups_) {
+    for (const LandmarkEntry* e : members) {
+      cells[CellKey(e->position.x(), e->position.y())].push_back(static_cast<int>(entries.size()));
+      entries.push_back(e);
+      group_of.push_back(static_cast<int>(keys.size()));
+    }
+    keys.push_back(&key);
+  }
+  std::vector<double> score(keys.size(), 0.0);
+  const internal::CameraFrame cam(options_.camera);
+  const auto& particles = filter_->particles();
+  const size_t stride = std::max<size_t>(1, particles.size() / static_cast<size_t>(options_.query_particles));
+  for (size_t i = 0; i < particles.size(); i += stride) {
+    const Particle& p = particles[i];
+    const internal::ParticleFrame pf(p);
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        auto it = cells.find(CellKey(p.x + dx * reach, p.y + dy * reach));
+        if (it == cells.end()) continue;
+        for (int j : it->second) {
+          if (cam.Sees(pf.ToVehicle(entries[j]->position.x(), entries[j]->position.y()))) {
+            score[group_of[j]] += p.weight > 0 ? p.weight : 1e-300;
+          }
+        }
+      }
+    }
+  }
+  // Every query, the visible ones first (highest score first; ties by key, deterministic). The
+  // others are asked too while there is room: their detections are what reveals a wrong pose
+  // where the map expects nothing in view (AltPilotModel::Agreement), and with one query per
+  // distinct tag a map rarely has more than max_landmark_queries of them.
+  std::vector<int> order;
+  for (size_t g = 0; g < keys.size(); ++g) order.push_back(static_cast<int>(g));
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return score[a] > score[b]; });
+  if (order.size() > static_cast<size_t>(options_.max_landmark_queries)) order.resize(options_.max_landmark_queries);
+  out.reserve(order.size());
+  for (int g : order) {
+    const LandmarkEntry* first = groups_.at(*keys[g]).front();
+    out.push_back({*keys[g], first->tag, first->feature});
+  }
+  return out;
+}
+
+}  // namespace altpilot::localization

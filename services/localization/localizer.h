@@ -1,0 +1,128 @@
+#ifndef ALTPILOT_SERVICES_LOCALIZATION_LOCALIZER_H_
+#define ALTPILOT_SERVICES_LOCALIZATION_LOCALIZER_H_
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "common/geo/se2.h"
+#include "services/localization/particle_filter.h"
+#include "services/map/road_map.h"
+#include "services/perception/perception_types.h"
+
+// One vehicle's localization session: the particle filter with its observation model, the map
+// landmarks it scores against, and the translation of a perception result (matches by landmark id,
+// the ESDF, ground samples) into the filter's Observation. It also chooses which landmarks
+// perception should look for in the next frame. The gRPC adapter and in-process callers
+// (evaluation, tests) both drive this class, so they produce the same estimates.
+namespace altpilot::localization {
+
+// A map landmark as localization needs it: map-frame position, tag, optional text feature.
+struct LandmarkEntry {
+  std::string id;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  std::string tag;
+  std::vector<float> feature;  // empty: perception encodes the tag itself
+};
+
+struct LocalizerOptions {
+  std::string method = "altpilot";  // an observation model name (MakeObservationModel)
+  // A session's filter: global initialization with 40k particles (see FilterOptions).
+  FilterOptions filter = [] {
+    FilterOptions f;
+    f.global_particles = 40000;
+    return f;
+  }();
+  ObservationOptions observation;
+  CameraView camera;
+  int max_landmark_queries = 64;  // landmarks asked of perception per frame; [0, 1000]
+  int query_particles = 1000;     // particles examined (evenly strided) when choosing them; ≥ 1
+  int feature_dimension = 512;    // a landmark feature, when given, must have this dimension
+  // MapLite input: ground samples scored per class (perception is asked for this many).
+  int ground_samples = 200;
+};
+
+absl::Status ValidateLocalizerOptions(const LocalizerOptions& options);
+
+// Perception's answer for one landmark query (vehicle frame).
+struct FrameMatch {
+  std::string id;
+  float similarity = 0;  // c ∈ [0, 1]
+  Eigen::Vector2f position = Eigen::Vector2f::Zero();
+  bool found = false;
+};
+
+// One frame's perception result as the filter uses it.
+struct FrameObservation {
+  std::vector<FrameMatch> matches;
+  std::optional<perception::Grid> esdf;  // vehicle frame, meters, positive on road
+  std::vector<Eigen::Vector2f> road_samples, offroad_samples;
+};
+
+// What perception should look for. Algorithm 1's best-matching point depends only on the
+// landmark's feature, so landmarks that share a feature share one query: one per distinct tag
+// ("tag:<tag>"), or per landmark given with its own feature ("id:<id>"). Every landmark of the
+// group is then scored against that query's match.
+struct LandmarkQueryItem {
+  std::string id, tag;
+  std::vector<float> feature;
+};
+
+class Localizer {
+ public:
+  // INVALID_ARGUMENT for invalid options or an unknown method; the map must not be null.
+  static absl::StatusOr<std::unique_ptr<Localizer>> Create(const LocalizerOptions& options,
+                                                           std::shared_ptr<const map::RoadMap> map);
+
+  // Landmarks: replace all, or apply one change. INVALID_ARGUMENT for an empty id, a non-finite
+  // position, or a feature of the wrong dimension / with NaN (nothing is changed then).
+  absl::Status SetLandmarks(std::vector<LandmarkEntry> landmarks);
+  absl::Status UpsertLandmark(LandmarkEntry landmark);
+  void RemoveLandmark(const std::string& id);
+  size_t landmark_count() const { return landmarks_.size(); }
+
+  absl::Status InitializeGlobal();
+  absl::Status InitializeAround(const geo::Pose2& pose, const Eigen::Matrix3d& covariance);
+
+  // One tick: motion update with `odometry_delta`, then the observation update with `frame` (null:
+  // motion only, and the estimate says so). The frame is validated before anything changes:
+  // INVALID_ARGUMENT for NaN/Inf or an inconsistent grid; FAILED_PRECONDITION before Initialize.
+  // Matches naming unknown queries are ignored and counted (landmarks deleted meanwhile).
+  absl::Status Update(const geo::Pose2& odometry_delta, const FrameObservation* frame);
+
+  Estimate estimate() const { return filter_->estimate(); }
+  const ParticleFilter& filter() const { return *filter_; }
+  int unknown_matches() const { return unknown_matches_; }
+  const LocalizerOptions& options() const { return options_; }
+  const map::RoadMap& map() const { return *map_; }
+  // The queries for the next frame, at most max_landmark_queries: those whose landmarks are
+  // visible (camera FOV and range) from the current particles first, ranked by the particle weight
+  // that sees them, then the rest; empty for methods that use no landmarks.
+  std::vector<LandmarkQueryItem> LandmarkQueries() const;
+  // The perception ground samples this session's method wants per class (0 = none).
+  int wanted_ground_samples() const;
+
+ private:
+  Localizer(LocalizerOptions options, std::unique_ptr<ParticleFilter> filter, std::shared_ptr<const map::RoadMap> map)
+      : options_(std::move(options)), filter_(std::move(filter)), map_(std::move(map)) {}
+  absl::Status ValidateEntry(const LandmarkEntry& entry) const;
+  void RebuildGroups();
+
+  const LocalizerOptions options_;
+  std::unique_ptr<ParticleFilter> filter_;
+  std::shared_ptr<const map::RoadMap> map_;
+  std::map<std::string, LandmarkEntry> landmarks_;
+  // Query key → the landmarks that share it (pointers into landmarks_, rebuilt on every change).
+  std::map<std::string, std::vector<const LandmarkEntry*>> groups_;
+  int unknown_matches_ = 0;
+};
+
+}  // namespace altpilot::localization
+
+#endif  // ALTPILOT_SERVICES_LOCALIZATION_LOCALIZER_H_

@@ -1,0 +1,306 @@
+// The localizer with the production observation models on simulated frames: the simulator drives
+// the true car (open loop), every frame goes through perception's request path, and the filter
+// must localize the way DESIGN.md §4 promises. Bounds are chosen so that a broken model fails.
+#include "services/localization/localizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "services/localization/server/serialization.h"
+#include "services/localization/testing/sim_drive.h"
+#include "services/map/testing/osm_fixtures.h"
+#include "services/map/town_generator.h"
+
+namespace altpilot::localization {
+namespace {
+
+using testing::SimDrive;
+
+const std::string& TownPath() {
+  static const std::string path = [] {
+    map::TownOptions t;
+    t.seed = 5;
+    t.size_m = 500;
+    const std::string p = map::testing::TempPath("localizer_town.osm");
+    EXPECT_TRUE(map::WriteTownOsm(t, p).ok());
+    return p;
+  }();
+  return path;
+}
+
+// A 1.6 km straight road with short cross streets at its ends: nothing but odometry and landmarks
+// tells where along it the car is.
+const std::string& StraightPath() {
+  static const std::string path = [] {
+    map::testing::OsmFixture f;
+    const auto main = f.Road(0, 0, 1600, 0, {{"highway", "secondary"}}, 100);
+    f.Way({f.Node(0, -60), main.front(), f.Node(0, 60)}, {{"highway", "residential"}});
+    f.Way({f.Node(1600, -60), main.back(), f.Node(1600, 60)}, {{"highway", "residential"}});
+    const std::string p = map::testing::TempPath("localizer_straight.osm");
+    EXPECT_TRUE(f.Write(p).ok());
+    return p;
+  }();
+  return path;
+}
+
+struct RunResult {
+  std::vector<double> error_m;     // ‖mean − truth‖ per tick
+  std::vector<double> along_m;     // signed along-track error (along the true heading)
+  std::vector<double> lateral_m;   // |cross-track error|
+  std::vector<double> distance_m;  // driven
+  std::vector<Health> health;
+  std::vector<bool> converged;  // median particle within 5 m and variance < 10 m²
+  bool ok = true;
+};
+
+double MedianParticleDistance(const ParticleFilter& f, const geo::Pose2& truth) {
+  std::vector<double> d;
+  for (const Particle& p : f.particles()) d.push_back(std::hypot(p.x - truth.x(), p.y - truth.y()));
+  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+  return d[d.size() / 2];
+}
+
+struct RunSpec {
+  std::string map_path;
+  std::string method = "altpilot";
+  bool global = false;
+  int ticks = 150;
+  int particles = 3000;
+  geo::Pose2 start;
+  sim::OdometryOptions odometry;
+  uint64_t seed = 1;
+  int kidnap_at = -1;  // tick at which the car is teleported
+  geo::Pose2 kidnap_to;
+};
+
+RunResult DriveRun(const RunSpec& spec) {
+  RunResult r;
+  sim::Scenario sc;
+  sc.map_path = spec.map_path;
+  sc.start = spec.start;
+  sc.seed = spec.seed;
+  sc.odometry = spec.odometry;
+  auto drive = SimDrive::Create(sc);
+  EXPECT_TRUE(drive.ok()) << drive.status();
+  if (!drive.ok()) return r.ok = false, r;
+  auto map = map::RoadMap::Load(spec.map_path);
+  EXPECT_TRUE(map.ok());
+  LocalizerOptions o;
+  o.method = spec.method;
+  o.filter.particles = spec.particles;
+  o.filter.seed = spec.seed;
+  auto loc = Localizer::Create(o, *map);
+  EXPECT_TRUE(loc.ok()) << loc.status();
+  if (!loc.ok()) return r.ok = false, r;
+  EXPECT_TRUE((*loc)->SetLandmarks((*drive)->GivenLandmarks()).ok());
+  if (spec.global) {
+    EXPECT_TRUE((*loc)->InitializeGlobal().ok());
+  } else {
+    EXPECT_TRUE((*loc)->InitializeAround(spec.start, Eigen::Vector3d(1.0, 1.0, 0.01).asDiagonal()).ok());
+  }
+  for (int t = 0; t < spec.ticks; ++t) {
+    if (t == spec.kidnap_at) {
+      EXPECT_TRUE((*drive)->simulator().Teleport(spec.kidnap_to).ok());
+    }
+    auto tick = (*drive)->Step((*loc)->LandmarkQueries(), (*loc)->wanted_ground_samples());
+    EXPECT_TRUE(tick.ok()) << tick.status();
+    if (!tick.ok()) return r.ok = false, r;
+    auto frame = server::FromProto(tick->perception);
+    EXPECT_TRUE(frame.ok()) << frame.status();
+    const absl::Status st = (*loc)->Update(tick->odometry, &*frame);
+    EXPECT_TRUE(st.ok()) << st;
+    if (!st.ok()) return r.ok = false, r;
+    const Estimate e = (*loc)->estimate();
+    const geo::Pose2& truth = tick->truth.pose;
+    const Eigen::Vector2d d = e.mean.translation() - truth.translation();
+    r.error_m.push_back(d.norm());
+    const Eigen::Vector2d u(std::cos(truth.theta()), std::sin(truth.theta()));
+    r.along_m.push_back(d.dot(u));
+    r.lateral_m.push_back(std::abs(u.x() * d.y() - u.y() * d.x()));
+    r.distance_m.push_back(tick->truth.distance_m);
+    r.health.push_back(e.health);
+    if (std::getenv("TRACE")) {
+      int found = 0;
+      for (const auto& m : frame->matches) found += m.found;
+      std::printf(
+          "t%3d d=%6.1f truth=(%7.1f,%7.1f,%5.2f) est=(%7.1f,%7.1f,%5.2f) err=%6.2f var=%8.1f ess=%7.1f agr=%.2f %s "
+          "q=%zu found=%d sim=%.2f road=%zu\n",
+          t, tick->truth.distance_m, truth.x(), truth.y(), truth.theta(), e.mean.x(), e.mean.y(), e.mean.theta(),
+          d.norm(), e.position_variance_m2, e.ess, e.agreement, HealthName(e.health), frame->matches.size(), found,
+          frame->matches.empty() ? 0.0 : frame->matches[0].similarity, frame->road_samples.size());
+    }
+    r.converged.push_back(MedianParticleDistance((*loc)->filter(), truth) < 5.0 && e.position_variance_m2 < 10.0);
+  }
+  return r;
+}
+
+// The true start: a road point of the map, heading along a legal direction.
+geo::Pose2 RoadStart(const std::string& path, const Eigen::Vector2d& near, double heading_hint = 0) {
+  auto map = map::RoadMap::Load(path);
+  EXPECT_TRUE(map.ok());
+  const auto rp = (*map)->index().Nearest(near);
+  double h = rp->heading;
+  if (std::cos(h - heading_hint) < 0) h += M_PI;
+  return geo::Pose2(rp->point, geo::WrapAngle(h));
+}
+
+int FirstConverged(const RunResult& r) {
+  for (size_t i = 0; i < r.converged.size(); ++i) {
+    if (r.converged[i]) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+TEST(Localizer, AltPilotConvergesFromAGlobalStartAndTracks) {
+  RunSpec s;
+  s.map_path = TownPath();
+  s.global = true;
+  s.particles = 2000;
+  s.ticks = 190;  // ≈ 300 m at 8 m/s, 0.2 s ticks
+  s.start = RoadStart(s.map_path, {-120, -40});
+  const RunResult r = DriveRun(s);
+  ASSERT_TRUE(r.ok);
+  const int c = FirstConverged(r);
+  std::printf("altpilot global: converged at tick %d (%.0f m); final error %.2f m over %.0f m\n", c,
+              c >= 0 ? r.distance_m[c] : -1.0, r.error_m.back(), r.distance_m.back());
+  ASSERT_GE(c, 0) << "never converged";
+  EXPECT_LT(r.distance_m[c], 200.0);
+  double worst = 0;
+  for (size_t i = c + 10; i < r.error_m.size(); ++i) worst = std::max(worst, r.error_m[i]);
+  std::printf("altpilot global: worst error after convergence %.2f m\n", worst);
+  EXPECT_LT(worst, 6.0);
+  EXPECT_LT(r.error_m.back(), 3.0);
+  EXPECT_EQ(r.health.back(), Health::kLocalized);
+}
+
+TEST(Localizer, DeadReckoningErrorGrowsWithDistance) {
+  RunSpec s;
+  s.map_path = TownPath();
+  s.method = "deadreck";
+  s.ticks = 190;
+  s.start = RoadStart(s.map_path, {-120, -40});
+  s.odometry.scale_error_sigma = 0.03;
+  s.odometry.heading_bias_sigma_rad_per_m = 1e-3;
+  s.seed = 3;
+  const RunResult r = DriveRun(s);
+  ASSERT_TRUE(r.ok);
+  const double early = r.error_m[30], late = r.error_m.back();
+  std::printf("deadreck: error %.2f m at %.0f m, %.2f m at %.0f m\n", early, r.distance_m[30], late,
+              r.distance_m.back());
+  EXPECT_GT(late, 4.0);
+  EXPECT_GT(late, 2.0 * early);
+  EXPECT_NE(r.health.back(), Health::kLocalized);  // its spread grows: it must not claim to be localized
+}
+
+TEST(Localizer, MapLiteHoldsTheLaneButDriftsAlongAStraightRoad) {
+  RunSpec s;
+  s.map_path = StraightPath();
+  s.method = "maplite";
+  s.start = RoadStart(s.map_path, {-700, 0});  // the map frame's origin is the road's middle
+  s.odometry.scale_error_bias = 0.02;          // 2 % too long: ≈ 12 m over the run
+  s.seed = 2;
+  s.ticks = 400;  // ≈ 620 m
+  const RunResult maplite = DriveRun(s);
+  ASSERT_TRUE(maplite.ok);
+  s.method = "deadreck";
+  const RunResult deadreck = DriveRun(s);
+  s.method = "altpilot";
+  const RunResult altpilot = DriveRun(s);
+  const auto max_of = [](const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); };
+  std::printf(
+      "straight %.0f m: lateral max maplite %.2f deadreck %.2f; along final maplite %.2f deadreck %.2f altpilot %.2f\n",
+      maplite.distance_m.back(), max_of(maplite.lateral_m), max_of(deadreck.lateral_m), maplite.along_m.back(),
+      deadreck.along_m.back(), altpilot.along_m.back());
+  EXPECT_LT(max_of(maplite.lateral_m), 1.5);  // it holds the road laterally
+  EXPECT_LT(max_of(maplite.lateral_m), max_of(deadreck.lateral_m));
+  EXPECT_GT(std::abs(maplite.along_m.back()), 8.0);                                      // but drifts along it
+  EXPECT_LT(std::abs(altpilot.along_m.back()), 0.3 * std::abs(maplite.along_m.back()));  // landmarks fix that
+}
+
+TEST(Localizer, KidnappedCarIsDetectedAsLostAndRecovers) {
+  RunSpec s;
+  s.map_path = TownPath();
+  s.ticks = 260;
+  s.particles = 4000;
+  s.start = RoadStart(s.map_path, {-120, -40});
+  s.kidnap_at = 40;
+  s.kidnap_to = RoadStart(s.map_path, {130, 120});
+  const RunResult r = DriveRun(s);
+  ASSERT_TRUE(r.ok);
+  ASSERT_EQ(r.health[s.kidnap_at - 1], Health::kLocalized) << "must be localized before the kidnap";
+  EXPECT_LT(r.error_m[s.kidnap_at - 1], 3.0);
+  int lost = -1, recovered = -1;
+  for (int i = s.kidnap_at; i < s.ticks; ++i) {
+    if (lost < 0 && r.health[i] == Health::kLost) lost = i;
+    if (lost >= 0 && recovered < 0 && r.health[i] == Health::kLocalized && r.error_m[i] < 5.0) recovered = i;
+  }
+  std::printf("kidnap at tick %d: LOST at %d, recovered at %d, final error %.2f m\n", s.kidnap_at, lost, recovered,
+              r.error_m.back());
+  ASSERT_GE(lost, 0) << "the kidnap was not detected";
+  EXPECT_LT(r.distance_m[lost] - r.distance_m[s.kidnap_at], 100.0) << "detected too late";
+  ASSERT_GE(recovered, 0) << "never recovered";
+  EXPECT_LT(r.error_m.back(), 5.0);
+}
+
+TEST(Localizer, MotionOnlyTickAndBadInput) {
+  auto map = map::RoadMap::Load(StraightPath());
+  ASSERT_TRUE(map.ok());
+  LocalizerOptions o;
+  o.filter.particles = 200;
+  auto loc = Localizer::Create(o, *map);
+  ASSERT_TRUE(loc.ok());
+  FrameObservation f;
+  EXPECT_EQ((*loc)->Update(geo::Pose2(1, 0, 0), &f).code(), absl::StatusCode::kFailedPrecondition);
+  ASSERT_TRUE((*loc)->InitializeAround(geo::Pose2(100, 0, 0), Eigen::Matrix3d::Identity()).ok());
+  ASSERT_TRUE((*loc)->Update(geo::Pose2(1, 0, 0), nullptr).ok());
+  EXPECT_TRUE((*loc)->estimate().motion_only);
+  EXPECT_EQ((*loc)->Update(geo::Pose2(NAN, 0, 0), nullptr).code(), absl::StatusCode::kInvalidArgument);
+  f.matches.push_back({"nope", 0.5f, {1, 1}, true});
+  ASSERT_TRUE((*loc)->Update(geo::Pose2(1, 0, 0), &f).ok());
+  EXPECT_EQ((*loc)->unknown_matches(), 1);
+  f.matches[0].similarity = NAN;
+  const uint64_t before = (*loc)->estimate().updates;
+  EXPECT_EQ((*loc)->Update(geo::Pose2(1, 0, 0), &f).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ((*loc)->estimate().updates, before) << "a refused update must not move the filter";
+  EXPECT_EQ((*loc)->SetLandmarks({{"a", {0, 0}, "bench", std::vector<float>(7, 0.1f)}}).code(),
+            absl::StatusCode::kInvalidArgument);
+  o.filter.particles = 0;
+  EXPECT_EQ(Localizer::Create(o, *map).status().code(), absl::StatusCode::kInvalidArgument);
+  o.filter.particles = 100000000;
+  EXPECT_EQ(Localizer::Create(o, *map).status().code(), absl::StatusCode::kInvalidArgument);
+  o.filter.particles = 100;
+  o.method = "magic";
+  EXPECT_EQ(Localizer::Create(o, *map).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(Localizer, QueriesAreTheLandmarksInViewOfTheParticles) {
+  auto map = map::RoadMap::Load(StraightPath());
+  ASSERT_TRUE(map.ok());
+  LocalizerOptions o;
+  o.filter.particles = 500;
+  o.max_landmark_queries = 2;
+  auto loc = Localizer::Create(o, *map);
+  ASSERT_TRUE(loc.ok());
+  ASSERT_TRUE((*loc)
+                  ->SetLandmarks({{"ahead", {120, 5}, "bench", {}},
+                                  {"near", {105, -3}, "stop sign", {}},
+                                  {"behind", {80, 5}, "tree", {}},
+                                  {"far", {400, 0}, "atm", {}},
+                                  {"edge", {135, 30}, "mailbox", {}}})
+                  .ok());
+  ASSERT_TRUE((*loc)->InitializeAround(geo::Pose2(100, 0, 0), Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal()).ok());
+  auto q = (*loc)->LandmarkQueries();
+  ASSERT_EQ(q.size(), 2u);
+  std::vector<std::string> ids = {q[0].id, q[1].id};
+  std::sort(ids.begin(), ids.end());
+  EXPECT_EQ(ids, (std::vector<std::string>{"tag:bench", "tag:stop sign"}));
+  EXPECT_EQ(q[0].tag.empty(), false);
+}
+
+}  // namespace
+}  // namespace altpilot::localization

@@ -1,0 +1,249 @@
+#include "services/localization/server/localization_grpc_service.h"
+
+#include <optional>
+
+#include "absl/strings/str_cat.h"
+#include "common/rpc/reactors.h"
+#include "common/rpc/status.h"
+#include "services/localization/server/serialization.h"
+
+namespace altpilot::localization::server {
+namespace {
+
+constexpr size_t kMaxSessionIdChars = 128;
+constexpr int kMaxGivenLandmarks = 100000;
+
+// Streams one session's estimates. A slow client only ever has the newest estimate pending
+// (conflation: a display wants the latest belief, not a backlog). Deletes itself in OnDone.
+class WatchReactor : public grpc::ServerWriteReactor<v1::PoseEstimate> {
+ public:
+  explicit WatchReactor(std::shared_ptr<Session> session) : session_(std::move(session)) {
+    // The session may call Offer/End (and a write may complete) before Subscribe returns; Finish is
+    // held back until the token is known, so OnDone always unsubscribes a registered listener.
+    const int token =
+        session_->Subscribe([this](const v1::PoseEstimate& e) { Offer(e); }, [this] { End(grpc::Status::OK); });
+    absl::MutexLock lock(&mu_);
+    token_ = token;
+    constructed_ = true;
+    if (deferred_finish_) FinishLocked(*deferred_finish_);
+  }
+
+  void OnWriteDone(bool ok) override {
+    absl::MutexLock lock(&mu_);
+    writing_ = false;
+    if (!ok) {
+      FinishLocked(grpc::Status(grpc::StatusCode::CANCELLED, "client went away"));
+      return;
+    }
+    WriteNextLocked();
+  }
+  void OnCancel() override { End(grpc::Status::CANCELLED); }
+  void OnDone() override {
+    int token;
+    {
+      absl::MutexLock lock(&mu_);
+      token = token_;
+    }
+    if (token != 0) session_->Unsubscribe(token);
+    delete this;
+  }
+
+ private:
+  void Offer(const v1::PoseEstimate& e) {
+    absl::MutexLock lock(&mu_);
+    if (finished_) return;
+    pending_ = e;
+    has_pending_ = true;
+    WriteNextLocked();
+  }
+  void End(const grpc::Status& status) {
+    absl::MutexLock lock(&mu_);
+    end_ = status;
+    ending_ = true;
+    if (!writing_) FinishLocked(status);
+  }
+  void WriteNextLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    if (writing_ || finished_) return;
+    if (!has_pending_) {
+      if (ending_) FinishLocked(end_);
+      return;
+    }
+    current_ = std::move(pending_);
+    has_pending_ = false;
+    writing_ = true;
+    StartWrite(&current_);
+  }
+  void FinishLocked(const grpc::Status& status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    if (finished_) return;
+    if (!constructed_) {
+      if (!deferred_finish_) deferred_finish_ = status;
+      return;
+    }
+    finished_ = true;
+    Finish(status);
+  }
+
+  std::shared_ptr<Session> session_;
+  absl::Mutex mu_;
+  int token_ ABSL_GUARDED_BY(mu_) = 0;
+  bool writing_ ABSL_GUARDED_BY(mu_) = false, finished_ ABSL_GUARDED_BY(mu_) = false;
+  bool has_pending_ ABSL_GUARDED_BY(mu_) = false, ending_ ABSL_GUARDED_BY(mu_) = false;
+  bool constructed_ ABSL_GUARDED_BY(mu_) = false;
+  std::optional<grpc::Status> deferred_finish_ ABSL_GUARDED_BY(mu_);
+  grpc::Status end_ ABSL_GUARDED_BY(mu_);
+  v1::PoseEstimate pending_ ABSL_GUARDED_BY(mu_), current_ ABSL_GUARDED_BY(mu_);
+};
+
+}  // namespace
+
+LocalizationGrpcService::LocalizationGrpcService(std::shared_ptr<MapSource> source, LocalizerOptions defaults,
+                                                 LocalizationServiceLimits limits)
+    : source_(std::move(source)),
+      defaults_(std::move(defaults)),
+      limits_(limits),
+      executor_(std::make_unique<rpc::BoundedExecutor>(limits.workers, limits.max_queued)) {}
+
+LocalizationGrpcService::~LocalizationGrpcService() {
+  executor_.reset();
+  absl::MutexLock lock(&mu_);
+  for (auto& [id, s] : sessions_) s->Close();
+}
+
+absl::StatusOr<std::shared_ptr<Session>> LocalizationGrpcService::Find(const std::string& id) {
+  absl::MutexLock lock(&mu_);
+  auto it = sessions_.find(id);
+  if (it == sessions_.end()) {
+    return absl::NotFoundError(absl::StrCat("unknown session '", id, "'; start one with Initialize"));
+  }
+  return it->second;
+}
+
+absl::Status LocalizationGrpcService::MakeRoom() {
+  if (sessions_.size() < static_cast<size_t>(limits_.max_sessions)) return absl::OkStatus();
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = sessions_.begin(); it != sessions_.end(); ++it) {
+    if (now - it->second->last_used() > limits_.idle_timeout) {
+      it->second->Close();
+      sessions_.erase(it);
+      return absl::OkStatus();
+    }
+  }
+  return absl::ResourceExhaustedError(
+      absl::StrCat(limits_.max_sessions, " sessions are open and none is idle; close one with CloseSession"));
+}
+
+absl::Status LocalizationGrpcService::DoInitialize(const v1::InitializeRequest& req, v1::PoseEstimate* resp) {
+  if (req.session_id().size() > kMaxSessionIdChars) {
+    return absl::InvalidArgumentError(absl::StrCat("session_id is longer than ", kMaxSessionIdChars, " characters"));
+  }
+  if (req.start_case() == v1::InitializeRequest::START_NOT_SET) {
+    return absl::InvalidArgumentError("give a start: global = true, or around = a pose with covariance");
+  }
+  auto options = FromProto(req.config(), defaults_);
+  if (!options.ok()) return options.status();
+  const auto& given = req.config().landmarks();
+  if (given.size() > kMaxGivenLandmarks) {
+    return absl::InvalidArgumentError(absl::StrCat(given.size(), " landmarks given; at most ", kMaxGivenLandmarks));
+  }
+  auto map = source_->Map();
+  if (!map.ok()) return map.status();
+  auto localizer = Localizer::Create(*options, map->first);
+  if (!localizer.ok()) return localizer.status();
+  uint64_t revision = 0;
+  if (req.config().use_given_landmarks()) {
+    std::vector<LandmarkEntry> entries;
+    for (const auto& l : given) {
+      auto e = FromProto(l);
+      if (!e.ok()) return e.status();
+      entries.push_back(std::move(*e));
+    }
+    if (auto s = (*localizer)->SetLandmarks(std::move(entries)); !s.ok()) return s;
+  } else {
+    auto snapshot = source_->Landmarks(map->second);
+    if (!snapshot.ok()) return snapshot.status();
+    if (auto s = (*localizer)->SetLandmarks(ToEntries(*snapshot, *map->first)); !s.ok()) return s;
+    revision = snapshot->revision;
+  }
+  absl::Status init;
+  if (req.has_around()) {
+    const auto& p = req.around().pose();
+    auto cov = CovarianceFromProto(req.around());
+    if (!cov.ok()) return cov.status();
+    init = (*localizer)->InitializeAround(geo::Pose2(p.x(), p.y(), p.theta()), *cov);
+  } else if (req.global()) {
+    init = (*localizer)->InitializeGlobal();
+  } else {
+    return absl::InvalidArgumentError("start.global is false: give global = true or around");
+  }
+  if (!init.ok()) return init;
+
+  auto session_source = req.config().use_given_landmarks() ? nullptr : source_;
+  absl::MutexLock lock(&mu_);
+  std::string id = req.session_id();
+  if (id.empty()) {
+    do {
+      id = absl::StrCat("loc-", next_id_++);
+    } while (sessions_.count(id) > 0);
+  }
+  if (auto it = sessions_.find(id); it != sessions_.end()) {
+    it->second->Close();  // a restart: watchers of the old filter end
+    sessions_.erase(it);
+  } else if (auto s = MakeRoom(); !s.ok()) {
+    return s;
+  }
+  auto session = std::make_shared<Session>(id, std::move(*localizer), session_source, revision, 0.0);
+  sessions_[id] = session;
+  *resp = session->Current();
+  return absl::OkStatus();
+}
+
+grpc::ServerUnaryReactor* LocalizationGrpcService::Initialize(grpc::CallbackServerContext* ctx,
+                                                              const v1::InitializeRequest* req,
+                                                              v1::PoseEstimate* resp) {
+  return rpc::FinishOnExecutor(
+      *executor_, ctx, [this, req, resp] { return DoInitialize(*req, resp); },
+      "localization is busy (queue full); retry");
+}
+
+grpc::ServerUnaryReactor* LocalizationGrpcService::Update(grpc::CallbackServerContext* ctx,
+                                                          const v1::UpdateRequest* req, v1::PoseEstimate* resp) {
+  return rpc::FinishOnExecutor(
+      *executor_, ctx,
+      [this, req, resp]() -> absl::Status {
+        auto session = Find(req->session_id());
+        if (!session.ok()) return session.status();
+        auto e = (*session)->Update(*req);
+        if (!e.ok()) return e.status();
+        *resp = std::move(*e);
+        return absl::OkStatus();
+      },
+      "localization is busy (queue full); skip this frame's update or retry");
+}
+
+grpc::ServerWriteReactor<v1::PoseEstimate>* LocalizationGrpcService::Watch(grpc::CallbackServerContext*,
+                                                                           const v1::WatchRequest* req) {
+  auto session = Find(req->session_id());
+  if (!session.ok()) {
+    return new rpc::FinishedWriteReactor<v1::PoseEstimate>(rpc::ToGrpcStatus(session.status()));
+  }
+  return new WatchReactor(*session);
+}
+
+grpc::ServerUnaryReactor* LocalizationGrpcService::CloseSession(grpc::CallbackServerContext* ctx,
+                                                                const v1::CloseSessionRequest* req,
+                                                                v1::CloseSessionResponse*) {
+  std::shared_ptr<Session> session;
+  {
+    absl::MutexLock lock(&mu_);
+    auto it = sessions_.find(req->session_id());
+    if (it == sessions_.end()) {
+      return rpc::FinishNow(ctx, absl::NotFoundError(absl::StrCat("unknown session '", req->session_id(), "'")));
+    }
+    session = it->second;
+    sessions_.erase(it);
+  }
+  session->Close();
+  return rpc::FinishNow(ctx, absl::OkStatus());
+}
+
+}  // namespace altpilot::localization::server

@@ -1,0 +1,73 @@
+#include "services/localization/server/localization_server.h"
+
+#include "absl/strings/str_cat.h"
+#include "common/status_macros.h"
+
+namespace altpilot::localization::server {
+namespace {
+
+absl::Status InRange(const char* key, int64_t v, int64_t lo, int64_t hi) {
+  if (v < lo || v > hi)
+    return absl::InvalidArgumentError(absl::StrCat(key, " = ", v, " must be in [", lo, ", ", hi, "]"));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Config& c) {
+  LocalizationServerConfig p;
+  ALTPILOT_ASSIGN_OR_RETURN(p.server.address,
+                            c.GetString("server.address", absl::StrCat("127.0.0.1:", kDefaultLocalizationPort)));
+  ALTPILOT_ASSIGN_OR_RETURN(
+      p.server.metrics_address,
+      c.GetString("server.metrics_address", absl::StrCat("127.0.0.1:", kDefaultLocalizationMetricsPort)));
+  int64_t v = 0;
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("server.max_message_bytes", p.server.max_message_bytes));
+  if (auto s = InRange("server.max_message_bytes", v, 1024, 1LL << 30); !s.ok()) return s;
+  p.server.max_message_bytes = static_cast<int>(v);
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("server.workers", p.limits.workers));
+  if (auto s = InRange("server.workers", v, 1, 64); !s.ok()) return s;
+  p.limits.workers = static_cast<int>(v);
+  ALTPILOT_ASSIGN_OR_RETURN(p.source.map_service, c.GetString("map_service", p.source.map_service));
+  ALTPILOT_ASSIGN_OR_RETURN(p.source.map_path, c.GetString("map_path", p.source.map_path));
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("max_sessions", p.limits.max_sessions));
+  if (auto s = InRange("max_sessions", v, 1, 100000); !s.ok()) return s;
+  p.limits.max_sessions = static_cast<int>(v);
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("idle_timeout_s", p.limits.idle_timeout.count()));
+  if (auto s = InRange("idle_timeout_s", v, 1, 86400 * 30); !s.ok()) return s;
+  p.limits.idle_timeout = std::chrono::seconds(v);
+  ALTPILOT_ASSIGN_OR_RETURN(p.defaults.method, c.GetString("method", p.defaults.method));
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("particles", p.defaults.filter.particles));
+  if (auto s = InRange("particles", v, 1, 1000000); !s.ok()) return s;
+  p.defaults.filter.particles = static_cast<int>(v);
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("max_landmark_queries", p.defaults.max_landmark_queries));
+  if (auto s = InRange("max_landmark_queries", v, 0, 1000); !s.ok()) return s;
+  p.defaults.max_landmark_queries = static_cast<int>(v);
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("text_encoder.dimension", p.defaults.feature_dimension));
+  if (auto s = InRange("text_encoder.dimension", v, 16, 8192); !s.ok()) return s;
+  p.defaults.feature_dimension = static_cast<int>(v);
+  if (auto s = ValidateLocalizerOptions(p.defaults); !s.ok()) return s;
+  return p;
+}
+
+absl::StatusOr<std::unique_ptr<LocalizationServer>> LocalizationServer::Start(const LocalizationServerConfig& config) {
+  std::unique_ptr<LocalizationServer> s(new LocalizationServer());
+  s->source_ = std::make_shared<MapSource>(config.source);
+  s->service_ = std::make_unique<LocalizationGrpcService>(s->source_, config.defaults, config.limits);
+  rpc::ServerOptions named = config.server;
+  named.name = "localization service";
+  auto runner = rpc::ServerRunner::Start(named, {s->service_.get()});
+  if (!runner.ok()) return runner.status();
+  s->runner_ = std::move(*runner);
+  return s;
+}
+
+LocalizationServer::~LocalizationServer() {
+  if (runner_) {
+    runner_->Shutdown();
+    runner_->Wait();
+  }
+  service_.reset();
+}
+
+}  // namespace altpilot::localization::server

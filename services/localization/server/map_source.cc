@@ -1,0 +1,145 @@
+#include "services/localization/server/map_source.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "absl/strings/str_cat.h"
+#include "common/logging.h"
+#include "common/rpc/client.h"
+#include "common/rpc/status.h"
+
+namespace altpilot::localization::server {
+namespace {
+
+// A watch stream lives this long, then reconnects from the last revision (every call has a deadline).
+constexpr auto kWatchLifetime = std::chrono::minutes(10);
+
+map::Landmark FromProto(const v1::Landmark& l) {
+  map::Landmark out;
+  out.id = l.id();
+  out.position = {l.position().lat(), l.position().lon()};
+  out.tag = l.tag();
+  out.osm_ref = l.osm_ref();
+  out.revision = l.revision();
+  return out;
+}
+
+}  // namespace
+
+MapSource::MapSource(MapSourceOptions options) : options_(std::move(options)) {
+  channel_ = rpc::MakeChannel(options_.map_service);
+  map_rpc_ = v1::MapService::NewStub(channel_);
+  {
+    absl::MutexLock lock(&mu_);
+    snapshot_.landmarks = std::make_shared<const std::map<std::string, map::Landmark>>();
+  }
+  feed_ = std::thread([this] { Feed(); });
+}
+
+MapSource::~MapSource() {
+  {
+    absl::MutexLock lock(&mu_);
+    stopping_ = true;
+    if (watch_ctx_ != nullptr) watch_ctx_->TryCancel();
+  }
+  feed_.join();
+}
+
+absl::StatusOr<std::pair<std::shared_ptr<const map::RoadMap>, uint64_t>> MapSource::Map() {
+  v1::MapInfo info;
+  auto ctx = rpc::MakeClientContext(options_.deadline);
+  const grpc::Status st = map_rpc_->GetMapInfo(ctx.get(), v1::GetMapInfoRequest(), &info);
+  std::string path = options_.map_path;
+  uint64_t revision = 0;
+  if (st.ok()) {
+    revision = info.landmark_revision();
+    if (path.empty()) path = info.path();
+  } else if (path.empty() || st.error_code() != grpc::StatusCode::UNAVAILABLE) {
+    return rpc::FromGrpcStatus(st, absl::StrCat("map service at ", options_.map_service));
+  }
+  // Cached by path and modification time: a map service that loads another map (or a file
+  // rewritten in place) gives a new map to sessions started afterwards.
+  std::error_code ec;
+  const auto mtime = std::filesystem::last_write_time(path, ec);
+  if (ec) {
+    return absl::NotFoundError(
+        absl::StrCat("map file '", path, "' (", options_.map_path.empty() ? "reported by the map service" : "map_path",
+                     ") is not readable here: ", ec.message(), "; give localization a local copy with map_path"));
+  }
+  const std::string key = absl::StrCat(path, "@", mtime.time_since_epoch().count());
+  absl::MutexLock lock(&map_mu_);
+  if (map_ == nullptr || key != map_key_) {
+    auto loaded = map::RoadMap::Load(path);
+    if (!loaded.ok()) return loaded.status();
+    map_ = *loaded;
+    map_key_ = key;
+    ALTPILOT_LOG(INFO) << "localization: map " << path << " loaded (" << map_->stats().edges << " edges)";
+  }
+  return std::make_pair(map_, revision);
+}
+
+absl::StatusOr<LandmarkSnapshot> MapSource::Landmarks(uint64_t revision) {
+  absl::MutexLock lock(&mu_);
+  const auto caught_up = [this, revision]() ABSL_SHARED_LOCKS_REQUIRED(mu_) { return snapshot_.revision >= revision; };
+  if (!mu_.AwaitWithTimeout(absl::Condition(&caught_up), absl::FromChrono(options_.catch_up))) {
+    return absl::UnavailableError(absl::StrCat("the landmark mirror is at revision ", snapshot_.revision,
+                                               " but the map service is at ", revision, " (", options_.map_service,
+                                               " is slow or unreachable); retry, or give the session its landmarks"));
+  }
+  return snapshot_;
+}
+
+LandmarkSnapshot MapSource::Latest() const {
+  absl::MutexLock lock(&mu_);
+  return snapshot_;
+}
+
+void MapSource::Apply(const v1::LandmarkChange& change) {
+  auto next = std::make_shared<std::map<std::string, map::Landmark>>(*snapshot_.landmarks);
+  if (change.kind() == v1::LandmarkChange::DELETED) {
+    next->erase(change.landmark_id());
+  } else {
+    (*next)[change.landmark_id()] = FromProto(change.landmark());
+  }
+  snapshot_.landmarks = std::move(next);
+  snapshot_.revision = std::max(snapshot_.revision, change.revision());
+}
+
+void MapSource::Feed() {
+  auto backoff = std::chrono::milliseconds(100);
+  while (true) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + kWatchLifetime);
+    v1::WatchLandmarksRequest req;
+    {
+      absl::MutexLock lock(&mu_);
+      if (stopping_) return;
+      req.set_after_revision(snapshot_.revision);
+      watch_ctx_ = &ctx;
+    }
+    auto reader = map_rpc_->WatchLandmarks(&ctx, req);
+    v1::LandmarkChange change;
+    bool any = false;
+    while (reader->Read(&change)) {
+      absl::MutexLock lock(&mu_);
+      Apply(change);
+      any = true;
+    }
+    const grpc::Status st = reader->Finish();
+    absl::MutexLock lock(&mu_);
+    watch_ctx_ = nullptr;
+    if (stopping_) return;
+    if (any) backoff = std::chrono::milliseconds(100);
+    if (st.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED) {
+      ALTPILOT_LOG(WARNING) << "localization: landmark stream from " << options_.map_service
+                            << " ended: " << st.error_message() << "; reconnecting in " << backoff.count() << " ms";
+    }
+    // Sleep interruptibly: the destructor sets stopping_.
+    const auto stop = [this]() ABSL_SHARED_LOCKS_REQUIRED(mu_) { return stopping_; };
+    mu_.AwaitWithTimeout(absl::Condition(&stop), absl::FromChrono(backoff));
+    if (stopping_) return;
+    backoff = std::min(backoff * 2, std::chrono::milliseconds(2000));
+  }
+}
+
+}  // namespace altpilot::localization::server

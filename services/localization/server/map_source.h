@@ -1,0 +1,78 @@
+#ifndef ALTPILOT_SERVICES_LOCALIZATION_SERVER_MAP_SOURCE_H_
+#define ALTPILOT_SERVICES_LOCALIZATION_SERVER_MAP_SOURCE_H_
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <grpcpp/grpcpp.h>
+
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "altpilot/v1/map.grpc.pb.h"
+#include "services/map/landmark.h"
+#include "services/map/road_map.h"
+
+// Where localization gets its map and landmarks: the map service. The road map is loaded from the
+// file the map service reports (or a configured local path) and cached; the landmarks are mirrored
+// by a background WatchLandmarks stream (replayed from revision 0, then live), which reconnects
+// with backoff when the map service goes away, so sessions keep their last landmarks meanwhile.
+namespace altpilot::localization::server {
+
+struct MapSourceOptions {
+  std::string map_service = "127.0.0.1:50051";
+  // A local OSM file to localize on instead of the map service's current map (landmarks still come
+  // from the map service unless the session gives its own).
+  std::string map_path;
+  std::chrono::milliseconds deadline{5000};
+  // How long Initialize waits for the landmark mirror to catch up with the map service.
+  std::chrono::milliseconds catch_up{5000};
+};
+
+// The mirrored landmarks at one revision (immutable; replaced on every change).
+struct LandmarkSnapshot {
+  uint64_t revision = 0;
+  std::shared_ptr<const std::map<std::string, map::Landmark>> landmarks;
+};
+
+class MapSource {
+ public:
+  explicit MapSource(MapSourceOptions options);
+  ~MapSource();
+  MapSource(const MapSource&) = delete;
+  MapSource& operator=(const MapSource&) = delete;
+
+  // The map to localize on and the map service's landmark revision at the time of asking (0 when
+  // only a local map is configured and the map service does not answer). UNAVAILABLE naming the
+  // address when the map service does not answer and no local map is configured.
+  absl::StatusOr<std::pair<std::shared_ptr<const map::RoadMap>, uint64_t>> Map();
+
+  // The landmarks once the mirror has seen `revision` (waits up to catch_up; UNAVAILABLE after).
+  absl::StatusOr<LandmarkSnapshot> Landmarks(uint64_t revision);
+  // The latest snapshot without waiting.
+  LandmarkSnapshot Latest() const;
+
+ private:
+  void Feed();
+  void Apply(const v1::LandmarkChange& change) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  const MapSourceOptions options_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::MapService::Stub> map_rpc_;
+
+  absl::Mutex map_mu_;
+  std::string map_key_ ABSL_GUARDED_BY(map_mu_);
+  std::shared_ptr<const map::RoadMap> map_ ABSL_GUARDED_BY(map_mu_);
+
+  mutable absl::Mutex mu_;
+  LandmarkSnapshot snapshot_ ABSL_GUARDED_BY(mu_);
+  bool stopping_ ABSL_GUARDED_BY(mu_) = false;
+  grpc::ClientContext* watch_ctx_ ABSL_GUARDED_BY(mu_) = nullptr;
+  std::thread feed_;
+};
+
+}  // namespace altpilot::localization::server
+
+#endif  // ALTPILOT_SERVICES_LOCALIZATION_SERVER_MAP_SOURCE_H_

@@ -1,0 +1,221 @@
+#include "services/localization/server/serialization.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace altpilot::localization::server {
+namespace {
+
+absl::Status SamplesFromProto(const google::protobuf::RepeatedField<float>& xy, const char* field,
+                              std::vector<Eigen::Vector2f>* out) {
+  if (xy.size() % 2 != 0) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " has ", xy.size(), " values; it holds x, y pairs"));
+  }
+  out->reserve(xy.size() / 2);
+  for (int i = 0; i + 1 < xy.size(); i += 2) out->emplace_back(xy[i], xy[i + 1]);
+  return absl::OkStatus();
+}
+
+// Reads an optional field into `*target`, checked by `ok` (message names the field).
+template <typename T, typename U, typename Ok>
+absl::Status Set(bool has, T value, const char* field, const char* range, Ok ok, U* target) {
+  if (!has) return absl::OkStatus();
+  if (!ok(value)) return absl::InvalidArgumentError(absl::StrCat(field, " = ", value, " is out of range: ", range));
+  *target = static_cast<U>(value);
+  return absl::OkStatus();
+}
+
+constexpr auto kAny = [](double) { return true; };
+constexpr auto kNonNegative = [](double v) { return std::isfinite(v) && v >= 0; };
+constexpr auto kPositive = [](double v) { return std::isfinite(v) && v > 0; };
+constexpr auto kFraction = [](double v) { return std::isfinite(v) && v >= 0 && v <= 1; };
+
+}  // namespace
+
+absl::StatusOr<FrameObservation> FromProto(const v1::PerceptionResult& r) {
+  FrameObservation f;
+  f.matches.reserve(r.matches_size());
+  for (const auto& m : r.matches()) {
+    FrameMatch fm;
+    fm.id = m.id();
+    fm.similarity = m.similarity();
+    fm.position = Eigen::Vector2f(static_cast<float>(m.position().x()), static_cast<float>(m.position().y()));
+    fm.found = m.found();
+    f.matches.push_back(std::move(fm));
+  }
+  if (r.has_esdf()) {
+    const v1::Grid2& g = r.esdf();
+    if (g.origin().theta() != 0.0) {
+      return absl::InvalidArgumentError("perception.esdf: a rotated grid origin is not supported (theta must be 0)");
+    }
+    const uint64_t cells = static_cast<uint64_t>(g.rows()) * g.cols();
+    if (cells != static_cast<uint64_t>(g.data_size()) || cells > (1u << 24)) {
+      return absl::InvalidArgumentError(absl::StrCat("perception.esdf: ", g.rows(), "×", g.cols(), " cells but ",
+                                                     g.data_size(), " values (at most 16M cells)"));
+    }
+    perception::Grid grid;
+    grid.x_min = g.origin().x();
+    grid.y_min = g.origin().y();
+    grid.resolution_m = g.resolution_m();
+    // Grid2 rows run along y and columns along x; Grid's rows run along x: transpose.
+    grid.rows = static_cast<int>(g.cols());
+    grid.cols = static_cast<int>(g.rows());
+    grid.data.resize(cells);
+    for (int r2 = 0; r2 < static_cast<int>(g.rows()); ++r2) {
+      for (int c2 = 0; c2 < static_cast<int>(g.cols()); ++c2) {
+        grid.at(c2, r2) = g.data(r2 * static_cast<int>(g.cols()) + c2);
+      }
+    }
+    f.esdf = std::move(grid);
+  }
+  if (auto s = SamplesFromProto(r.road_samples_xy(), "perception.road_samples_xy", &f.road_samples); !s.ok()) return s;
+  if (auto s = SamplesFromProto(r.offroad_samples_xy(), "perception.offroad_samples_xy", &f.offroad_samples); !s.ok()) {
+    return s;
+  }
+  return f;
+}
+
+absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& c, const LocalizerOptions& defaults) {
+  LocalizerOptions o = defaults;
+  if (!c.method().empty()) o.method = c.method();
+  const v1::FilterSettings& f = c.filter();
+  FilterOptions& fo = o.filter;
+  const auto count = [](double v) { return v >= 1 && v <= 1e6; };
+  absl::Status s;
+  const auto chain = [&s](absl::Status next) {
+    if (s.ok()) s = std::move(next);
+  };
+  chain(Set(f.has_particles(), f.particles(), "filter.particles", "[1, 1000000]", count, &fo.particles));
+  chain(Set(f.has_resample_ess_fraction(), f.resample_ess_fraction(), "filter.resample_ess_fraction", "[0, 1]",
+            kFraction, &fo.resample_ess_fraction));
+  if (f.has_kld_sampling()) fo.kld_sampling = f.kld_sampling();
+  chain(Set(f.has_kld_min(), f.kld_min(), "filter.kld_min", "[1, 1000000]", count, &fo.kld_min));
+  chain(Set(f.has_kld_max(), f.kld_max(), "filter.kld_max", "[1, 1000000]", count, &fo.kld_max));
+  chain(Set(f.has_localized_variance_m2(), f.localized_variance_m2(), "filter.localized_variance_m2", "> 0", kPositive,
+            &fo.localized_variance_m2));
+  chain(Set(f.has_localized_heading_sd_rad(), f.localized_heading_sd_rad(), "filter.localized_heading_sd_rad", "> 0",
+            kPositive, &fo.localized_heading_sd_rad));
+  chain(Set(f.has_lost_after_updates(), f.lost_after_updates(), "filter.lost_after_updates", "[1, 1000000]", count,
+            &fo.lost_after_updates));
+  chain(Set(f.has_lost_likelihood_threshold(), f.lost_likelihood_threshold(), "filter.lost_likelihood_threshold",
+            "(0, 1]", kFraction, &fo.lost_likelihood_threshold));
+  chain(Set(f.has_recovery_fraction(), f.recovery_fraction(), "filter.recovery_fraction", "[0, 1]", kFraction,
+            &fo.recovery_fraction));
+  chain(Set(
+      f.has_display_subsample(), f.display_subsample(), "filter.display_subsample", "[0, 100000]",
+      [](double v) { return v <= 1e5; }, &fo.display_subsample));
+  if (f.has_seed()) fo.seed = f.seed();
+  MotionOptions& m = fo.motion;
+  chain(Set(f.has_motion_alpha1(), f.motion_alpha1(), "filter.motion_alpha1", ">= 0", kNonNegative, &m.alpha1));
+  chain(Set(f.has_motion_alpha2(), f.motion_alpha2(), "filter.motion_alpha2", ">= 0", kNonNegative, &m.alpha2));
+  chain(Set(f.has_motion_alpha3(), f.motion_alpha3(), "filter.motion_alpha3", ">= 0", kNonNegative, &m.alpha3));
+  chain(Set(f.has_motion_alpha4(), f.motion_alpha4(), "filter.motion_alpha4", ">= 0", kNonNegative, &m.alpha4));
+  chain(Set(f.has_motion_translation_floor_m(), f.motion_translation_floor_m(), "filter.motion_translation_floor_m",
+            ">= 0", kNonNegative, &m.translation_floor_m));
+  chain(Set(f.has_motion_rotation_floor_rad(), f.motion_rotation_floor_rad(), "filter.motion_rotation_floor_rad",
+            ">= 0", kNonNegative, &m.rotation_floor_rad));
+
+  const v1::ObservationSettings& b = c.observation();
+  ObservationOptions& oo = o.observation;
+  chain(Set(b.has_alpha(), b.alpha(), "observation.alpha", "finite", kAny, &oo.alpha));
+  chain(Set(b.has_beta(), b.beta(), "observation.beta", "finite", kAny, &oo.beta));
+  chain(Set(b.has_epsilon(), b.epsilon(), "observation.epsilon", "finite", kAny, &oo.epsilon));
+  chain(Set(b.has_lambda(), b.lambda(), "observation.lambda", "finite", kAny, &oo.lambda));
+  chain(Set(
+      b.has_road_points_v(), b.road_points_v(), "observation.road_points_v", "[1, 1024]",
+      [](double v) { return v >= 1 && v <= 1024; }, &oo.road_points_v));
+  chain(Set(b.has_temperature(), b.temperature(), "observation.temperature", "finite", kAny, &oo.temperature));
+  chain(Set(b.has_maplite_sigma_m(), b.maplite_sigma_m(), "observation.maplite_sigma_m", "finite", kAny,
+            &oo.maplite_sigma_m));
+  chain(Set(b.has_maplite_outlier(), b.maplite_outlier(), "observation.maplite_outlier", "finite", kAny,
+            &oo.maplite_outlier));
+
+  const v1::CameraViewSettings& v = c.camera();
+  CameraView& cv = o.camera;
+  if (v.has_x_m()) cv.position.x() = v.x_m();
+  if (v.has_y_m()) cv.position.y() = v.y_m();
+  if (v.has_yaw_rad()) cv.yaw = v.yaw_rad();
+  if (v.has_horizontal_fov_rad()) cv.horizontal_fov_rad = v.horizontal_fov_rad();
+  if (v.has_max_range_m()) cv.max_range_m = v.max_range_m();
+  chain(Set(
+      c.has_max_landmark_queries(), c.max_landmark_queries(), "max_landmark_queries", "[0, 1000]",
+      [](double q) { return q <= 1000; }, &o.max_landmark_queries));
+  if (!s.ok()) return s;
+  if (auto st = ValidateLocalizerOptions(o); !st.ok()) return st;
+  return o;
+}
+
+absl::StatusOr<Eigen::Matrix3d> CovarianceFromProto(const v1::PoseWithCovariance& pose) {
+  if (pose.covariance_size() != 9) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("around.covariance has ", pose.covariance_size(), " values; give 9 (row-major 3×3)"));
+  }
+  Eigen::Matrix3d c;
+  for (int i = 0; i < 9; ++i) c(i / 3, i % 3) = pose.covariance(i);
+  return c;
+}
+
+absl::StatusOr<LandmarkEntry> FromProto(const v1::SessionLandmark& l) {
+  LandmarkEntry e;
+  e.id = l.id();
+  e.position = {l.position_map().x(), l.position_map().y()};
+  e.tag = l.tag();
+  e.feature.assign(l.feature().begin(), l.feature().end());
+  if (e.tag.empty() && e.feature.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("landmark '", e.id, "' has neither a tag nor a feature"));
+  }
+  return e;
+}
+
+v1::LocalizationHealth ToProto(Health h) {
+  switch (h) {
+    case Health::kLocalizing:
+      return v1::LOCALIZING;
+    case Health::kLocalized:
+      return v1::LOCALIZED;
+    case Health::kLost:
+      return v1::LOST;
+  }
+  return v1::LOCALIZATION_HEALTH_UNSPECIFIED;
+}
+
+v1::PoseEstimate ToProto(const Localizer& loc, const std::string& session_id, double time_s) {
+  const Estimate e = loc.estimate();
+  v1::PoseEstimate out;
+  out.set_session_id(session_id);
+  out.set_time_s(time_s);
+  out.set_updates(e.updates);
+  out.set_method(loc.options().method);
+  auto* pose = out.mutable_pose();
+  pose->mutable_pose()->set_x(e.mean.x());
+  pose->mutable_pose()->set_y(e.mean.y());
+  pose->mutable_pose()->set_theta(e.mean.theta());
+  for (int i = 0; i < 9; ++i) pose->add_covariance(e.covariance(i / 3, i % 3));
+  out.set_position_variance_m2(e.position_variance_m2);
+  out.set_heading_sd_rad(e.heading_sd_rad);
+  out.set_ess(e.ess);
+  out.set_particle_count(static_cast<uint32_t>(e.particle_count));
+  out.set_health(ToProto(e.health));
+  out.set_recovering(e.recovering);
+  out.set_motion_only(e.motion_only);
+  for (const Particle& p : e.subsample) {
+    auto* w = out.add_particles();
+    w->set_x(p.x);
+    w->set_y(p.y);
+    w->set_theta(p.theta);
+    w->set_weight(p.weight);
+  }
+  for (const LandmarkQueryItem& q : loc.LandmarkQueries()) {
+    auto* lq = out.add_landmark_queries();
+    lq->set_id(q.id);
+    lq->set_tag(q.tag);
+    for (float v : q.feature) lq->add_feature(v);
+  }
+  out.set_ground_samples(static_cast<uint32_t>(loc.wanted_ground_samples()));
+  out.set_unknown_matches(static_cast<uint32_t>(loc.unknown_matches()));
+  out.set_landmarks(static_cast<uint32_t>(loc.landmark_count()));
+  return out;
+}
+
+}  // namespace altpilot::localization::server

@@ -1,0 +1,109 @@
+#include "services/localization/server/session.h"
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "services/localization/server/serialization.h"
+
+namespace altpilot::localization::server {
+
+std::vector<LandmarkEntry> ToEntries(const LandmarkSnapshot& snapshot, const map::RoadMap& map) {
+  std::vector<LandmarkEntry> out;
+  if (snapshot.landmarks == nullptr) return out;
+  out.reserve(snapshot.landmarks->size());
+  for (const auto& [id, l] : *snapshot.landmarks) {
+    out.push_back({id, map.projection().ToMap(l.position), l.tag, {}});
+  }
+  return out;
+}
+
+Session::Session(std::string id, std::unique_ptr<Localizer> localizer, std::shared_ptr<MapSource> source,
+                 uint64_t landmark_revision, double time_s)
+    : id_(std::move(id)),
+      localizer_(std::move(localizer)),
+      source_(std::move(source)),
+      landmark_revision_(landmark_revision),
+      last_used_(std::chrono::steady_clock::now()) {
+  absl::MutexLock lock(&mu_);
+  current_ = MakeEstimate(time_s, 0.0);
+}
+
+v1::PoseEstimate Session::Current() {
+  absl::MutexLock lock(&mu_);
+  return current_;
+}
+
+v1::PoseEstimate Session::MakeEstimate(double time_s, double update_ms) {
+  v1::PoseEstimate e = ToProto(*localizer_, id_, time_s);
+  e.set_landmark_revision(landmark_revision_);
+  e.set_update_ms(update_ms);
+  return e;
+}
+
+absl::StatusOr<v1::PoseEstimate> Session::Update(const v1::UpdateRequest& req) {
+  const auto& o = req.odometry_delta();
+  const geo::Pose2 odometry(o.x(), o.y(), o.theta());
+  std::optional<FrameObservation> frame;
+  if (req.has_perception()) {
+    auto f = FromProto(req.perception());
+    if (!f.ok()) return f.status();
+    frame = std::move(*f);
+  }
+  absl::MutexLock lock(&mu_);
+  if (closed_) return absl::NotFoundError(absl::StrCat("session '", id_, "' was closed"));
+  last_used_ = std::chrono::steady_clock::now();
+  if (source_ != nullptr) {
+    const LandmarkSnapshot latest = source_->Latest();
+    if (latest.revision != landmark_revision_) {
+      if (auto s = localizer_->SetLandmarks(ToEntries(latest, localizer_->map())); !s.ok()) return s;
+      landmark_revision_ = latest.revision;
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  if (auto s = localizer_->Update(odometry, frame ? &*frame : nullptr); !s.ok()) return s;
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  current_ = MakeEstimate(req.time_s(), ms);
+  Publish(current_);
+  return current_;
+}
+
+void Session::Publish(const v1::PoseEstimate& e) {
+  for (auto& [token, l] : listeners_) l.first(e);
+}
+
+int Session::Subscribe(Listener listener, std::function<void()> on_close) {
+  absl::MutexLock lock(&mu_);
+  if (closed_) {
+    on_close();
+    return 0;
+  }
+  listener(current_);
+  const int token = next_token_++;
+  listeners_[token] = {std::move(listener), std::move(on_close)};
+  return token;
+}
+
+void Session::Unsubscribe(int token) {
+  absl::MutexLock lock(&mu_);
+  listeners_.erase(token);
+}
+
+void Session::Close() {
+  absl::MutexLock lock(&mu_);
+  if (closed_) return;
+  closed_ = true;
+  for (auto& [token, l] : listeners_) l.second();
+  listeners_.clear();
+}
+
+bool Session::closed() {
+  absl::MutexLock lock(&mu_);
+  return closed_;
+}
+
+std::chrono::steady_clock::time_point Session::last_used() {
+  absl::MutexLock lock(&mu_);
+  return last_used_;
+}
+
+}  // namespace altpilot::localization::server

@@ -1,0 +1,64 @@
+#ifndef ALTPILOT_SERVICES_LOCALIZATION_SERVER_SESSION_H_
+#define ALTPILOT_SERVICES_LOCALIZATION_SERVER_SESSION_H_
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "altpilot/v1/localization.pb.h"
+#include "services/localization/localizer.h"
+#include "services/localization/server/map_source.h"
+
+namespace altpilot::localization::server {
+
+// The map service's landmarks put in the map frame of `map` (ids kept).
+std::vector<LandmarkEntry> ToEntries(const LandmarkSnapshot& snapshot, const map::RoadMap& map);
+
+// One vehicle's session in the service: its Localizer, where its landmarks come from, the latest
+// estimate, and the Watch streams that follow it. Thread-safe; calls are serialized.
+class Session {
+ public:
+  using Listener = std::function<void(const v1::PoseEstimate&)>;
+
+  // `source` null: the session's landmarks were given by the caller and never refreshed.
+  Session(std::string id, std::unique_ptr<Localizer> localizer, std::shared_ptr<MapSource> source,
+          uint64_t landmark_revision, double time_s);
+
+  const std::string& id() const { return id_; }
+  // The estimate of Initialize (already published).
+  v1::PoseEstimate Current();
+  // One tick (see LocalizationService.Update). Landmarks are brought up to the mirror's latest
+  // revision first. The session is unchanged when the request is refused.
+  absl::StatusOr<v1::PoseEstimate> Update(const v1::UpdateRequest& request);
+
+  // Listeners get the current estimate at once, then every new one; `on_close` when the session ends.
+  int Subscribe(Listener listener, std::function<void()> on_close);
+  void Unsubscribe(int token);
+  void Close();
+  bool closed();
+
+  std::chrono::steady_clock::time_point last_used();
+
+ private:
+  v1::PoseEstimate MakeEstimate(double time_s, double update_ms) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void Publish(const v1::PoseEstimate& estimate) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+
+  const std::string id_;
+  absl::Mutex mu_;
+  std::unique_ptr<Localizer> localizer_ ABSL_GUARDED_BY(mu_);
+  std::shared_ptr<MapSource> source_;
+  uint64_t landmark_revision_ ABSL_GUARDED_BY(mu_);
+  v1::PoseEstimate current_ ABSL_GUARDED_BY(mu_);
+  std::map<int, std::pair<Listener, std::function<void()>>> listeners_ ABSL_GUARDED_BY(mu_);
+  int next_token_ ABSL_GUARDED_BY(mu_) = 1;
+  bool closed_ ABSL_GUARDED_BY(mu_) = false;
+  std::chrono::steady_clock::time_point last_used_ ABSL_GUARDED_BY(mu_);
+};
+
+}  // namespace altpilot::localization::server
+
+#endif  // ALTPILOT_SERVICES_LOCALIZATION_SERVER_SESSION_H_
