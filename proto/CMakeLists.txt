@@ -4,3 +4,4 @@ altpilot_proto_library(altpilot_vehicle_proto PROTO altpilot/v1/vehicle.proto DE
 altpilot_proto_library(altpilot_sim_proto PROTO altpilot/v1/sim.proto DEPS altpilot_vehicle_proto)
 altpilot_proto_library(altpilot_perception_proto PROTO altpilot/v1/perception.proto DEPS altpilot_vehicle_proto)
 altpilot_proto_library(altpilot_localization_proto PROTO altpilot/v1/localization.proto DEPS altpilot_perception_proto)
+altpilot_proto_library(altpilot_planner_proto PROTO altpilot/v1/planner.proto DEPS altpilot_vehicle_proto)

@@ -24,3 +24,7 @@ altpilot_library(altpilot_town SRCS town_generator.cc ${TOWN_INTERNAL_SRCS}
 altpilot_test(town_generator_test SRCS town_generator_test.cc DEPS altpilot_town altpilot_osmium)
 
 add_subdirectory(server)
+
+# The car side of the map service: its map and landmarks mirrored for the services that need them.
+altpilot_library(altpilot_map_client SRCS client/map_source.cc
+  DEPS altpilot_map altpilot_map_proto altpilot_rpc absl::synchronization PRIVATE_DEPS absl::strings altpilot_logging)

@@ -96,7 +96,7 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::PoseEstimate> {
 
 }  // namespace
 
-LocalizationGrpcService::LocalizationGrpcService(std::shared_ptr<MapSource> source, LocalizerOptions defaults,
+LocalizationGrpcService::LocalizationGrpcService(std::shared_ptr<map::client::MapSource> source, LocalizerOptions defaults,
                                                  LocalizationServiceLimits limits)
     : source_(std::move(source)),
       defaults_(std::move(defaults)),

@@ -9,7 +9,7 @@
 #include "absl/synchronization/mutex.h"
 #include "altpilot/v1/localization.grpc.pb.h"
 #include "common/rpc/bounded_executor.h"
-#include "services/localization/server/map_source.h"
+#include "services/map/client/map_source.h"
 #include "services/localization/server/session.h"
 
 namespace altpilot::localization::server {
@@ -26,7 +26,7 @@ struct LocalizationServiceLimits {
 // worker pool (a full queue answers RESOURCE_EXHAUSTED); one session's calls are serialized.
 class LocalizationGrpcService final : public v1::LocalizationService::CallbackService {
  public:
-  LocalizationGrpcService(std::shared_ptr<MapSource> source, LocalizerOptions defaults,
+  LocalizationGrpcService(std::shared_ptr<map::client::MapSource> source, LocalizerOptions defaults,
                           LocalizationServiceLimits limits);
   ~LocalizationGrpcService() override;
 
@@ -42,7 +42,7 @@ class LocalizationGrpcService final : public v1::LocalizationService::CallbackSe
   absl::StatusOr<std::shared_ptr<Session>> Find(const std::string& id);
   absl::Status MakeRoom() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
-  std::shared_ptr<MapSource> source_;
+  std::shared_ptr<map::client::MapSource> source_;
   const LocalizerOptions defaults_;
   const LocalizationServiceLimits limits_;
   absl::Mutex mu_;

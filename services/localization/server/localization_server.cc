@@ -52,7 +52,7 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
 
 absl::StatusOr<std::unique_ptr<LocalizationServer>> LocalizationServer::Start(const LocalizationServerConfig& config) {
   std::unique_ptr<LocalizationServer> s(new LocalizationServer());
-  s->source_ = std::make_shared<MapSource>(config.source);
+  s->source_ = std::make_shared<map::client::MapSource>(config.source);
   s->service_ = std::make_unique<LocalizationGrpcService>(s->source_, config.defaults, config.limits);
   rpc::ServerOptions named = config.server;
   named.name = "localization service";

@@ -20,7 +20,7 @@ inline constexpr int kDefaultLocalizationMetricsPort = 9153;
 // session defaults: method, particles, max_landmark_queries, text_encoder.dimension.
 struct LocalizationServerConfig {
   rpc::ServerOptions server;
-  MapSourceOptions source;
+  map::client::MapSourceOptions source;
   LocalizationServiceLimits limits;
   LocalizerOptions defaults;
 };
@@ -39,7 +39,7 @@ class LocalizationServer {
 
  private:
   LocalizationServer() = default;
-  std::shared_ptr<MapSource> source_;
+  std::shared_ptr<map::client::MapSource> source_;
   std::unique_ptr<LocalizationGrpcService> service_;
   std::unique_ptr<rpc::ServerRunner> runner_;
 };

@@ -7,7 +7,7 @@
 
 namespace altpilot::localization::server {
 
-std::vector<LandmarkEntry> ToEntries(const LandmarkSnapshot& snapshot, const map::RoadMap& map) {
+std::vector<LandmarkEntry> ToEntries(const map::client::LandmarkSnapshot& snapshot, const map::RoadMap& map) {
   std::vector<LandmarkEntry> out;
   if (snapshot.landmarks == nullptr) return out;
   out.reserve(snapshot.landmarks->size());
@@ -17,7 +17,7 @@ std::vector<LandmarkEntry> ToEntries(const LandmarkSnapshot& snapshot, const map
   return out;
 }
 
-Session::Session(std::string id, std::unique_ptr<Localizer> localizer, std::shared_ptr<MapSource> source,
+Session::Session(std::string id, std::unique_ptr<Localizer> localizer, std::shared_ptr<map::client::MapSource> source,
                  uint64_t landmark_revision, double time_s)
     : id_(std::move(id)),
       localizer_(std::move(localizer)),
@@ -53,7 +53,7 @@ absl::StatusOr<v1::PoseEstimate> Session::Update(const v1::UpdateRequest& req) {
   if (closed_) return absl::NotFoundError(absl::StrCat("session '", id_, "' was closed"));
   last_used_ = std::chrono::steady_clock::now();
   if (source_ != nullptr) {
-    const LandmarkSnapshot latest = source_->Latest();
+    const map::client::LandmarkSnapshot latest = source_->Latest();
     if (latest.revision != landmark_revision_) {
       if (auto s = localizer_->SetLandmarks(ToEntries(latest, localizer_->map())); !s.ok()) return s;
       landmark_revision_ = latest.revision;

@@ -11,12 +11,12 @@
 #include "absl/synchronization/mutex.h"
 #include "altpilot/v1/localization.pb.h"
 #include "services/localization/localizer.h"
-#include "services/localization/server/map_source.h"
+#include "services/map/client/map_source.h"
 
 namespace altpilot::localization::server {
 
 // The map service's landmarks put in the map frame of `map` (ids kept).
-std::vector<LandmarkEntry> ToEntries(const LandmarkSnapshot& snapshot, const map::RoadMap& map);
+std::vector<LandmarkEntry> ToEntries(const map::client::LandmarkSnapshot& snapshot, const map::RoadMap& map);
 
 // One vehicle's session in the service: its Localizer, where its landmarks come from, the latest
 // estimate, and the Watch streams that follow it. Thread-safe; calls are serialized.
@@ -25,7 +25,7 @@ class Session {
   using Listener = std::function<void(const v1::PoseEstimate&)>;
 
   // `source` null: the session's landmarks were given by the caller and never refreshed.
-  Session(std::string id, std::unique_ptr<Localizer> localizer, std::shared_ptr<MapSource> source,
+  Session(std::string id, std::unique_ptr<Localizer> localizer, std::shared_ptr<map::client::MapSource> source,
           uint64_t landmark_revision, double time_s);
 
   const std::string& id() const { return id_; }
@@ -50,7 +50,7 @@ class Session {
   const std::string id_;
   absl::Mutex mu_;
   std::unique_ptr<Localizer> localizer_ ABSL_GUARDED_BY(mu_);
-  std::shared_ptr<MapSource> source_;
+  std::shared_ptr<map::client::MapSource> source_;
   uint64_t landmark_revision_ ABSL_GUARDED_BY(mu_);
   v1::PoseEstimate current_ ABSL_GUARDED_BY(mu_);
   std::map<int, std::pair<Listener, std::function<void()>>> listeners_ ABSL_GUARDED_BY(mu_);

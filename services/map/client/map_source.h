@@ -1,5 +1,5 @@
-#ifndef ALTPILOT_SERVICES_LOCALIZATION_SERVER_MAP_SOURCE_H_
-#define ALTPILOT_SERVICES_LOCALIZATION_SERVER_MAP_SOURCE_H_
+#ifndef ALTPILOT_SERVICES_MAP_CLIENT_MAP_SOURCE_H_
+#define ALTPILOT_SERVICES_MAP_CLIENT_MAP_SOURCE_H_
 
 #include <chrono>
 #include <map>
@@ -15,11 +15,11 @@
 #include "services/map/landmark.h"
 #include "services/map/road_map.h"
 
-// Where localization gets its map and landmarks: the map service. The road map is loaded from the
+// Where the car's services (localization, planner) get their map and landmarks: the map service. The road map is loaded from the
 // file the map service reports (or a configured local path) and cached; the landmarks are mirrored
 // by a background WatchLandmarks stream (replayed from revision 0, then live), which reconnects
 // with backoff when the map service goes away, so sessions keep their last landmarks meanwhile.
-namespace altpilot::localization::server {
+namespace altpilot::map::client {
 
 struct MapSourceOptions {
   std::string map_service = "127.0.0.1:50051";
@@ -27,14 +27,14 @@ struct MapSourceOptions {
   // from the map service unless the session gives its own).
   std::string map_path;
   std::chrono::milliseconds deadline{5000};
-  // How long Initialize waits for the landmark mirror to catch up with the map service.
+  // How long Landmarks() waits for the landmark mirror to catch up with the map service.
   std::chrono::milliseconds catch_up{5000};
 };
 
 // The mirrored landmarks at one revision (immutable; replaced on every change).
 struct LandmarkSnapshot {
   uint64_t revision = 0;
-  std::shared_ptr<const std::map<std::string, map::Landmark>> landmarks;
+  std::shared_ptr<const std::map<std::string, Landmark>> landmarks;
 };
 
 class MapSource {
@@ -47,7 +47,7 @@ class MapSource {
   // The map to localize on and the map service's landmark revision at the time of asking (0 when
   // only a local map is configured and the map service does not answer). UNAVAILABLE naming the
   // address when the map service does not answer and no local map is configured.
-  absl::StatusOr<std::pair<std::shared_ptr<const map::RoadMap>, uint64_t>> Map();
+  absl::StatusOr<std::pair<std::shared_ptr<const RoadMap>, uint64_t>> Map();
 
   // The landmarks once the mirror has seen `revision` (waits up to catch_up; UNAVAILABLE after).
   absl::StatusOr<LandmarkSnapshot> Landmarks(uint64_t revision);
@@ -64,7 +64,7 @@ class MapSource {
 
   absl::Mutex map_mu_;
   std::string map_key_ ABSL_GUARDED_BY(map_mu_);
-  std::shared_ptr<const map::RoadMap> map_ ABSL_GUARDED_BY(map_mu_);
+  std::shared_ptr<const RoadMap> map_ ABSL_GUARDED_BY(map_mu_);
 
   mutable absl::Mutex mu_;
   LandmarkSnapshot snapshot_ ABSL_GUARDED_BY(mu_);
@@ -73,6 +73,6 @@ class MapSource {
   std::thread feed_;
 };
 
-}  // namespace altpilot::localization::server
+}  // namespace altpilot::map::client
 
-#endif  // ALTPILOT_SERVICES_LOCALIZATION_SERVER_MAP_SOURCE_H_
+#endif  // ALTPILOT_SERVICES_MAP_CLIENT_MAP_SOURCE_H_

@@ -1,4 +1,4 @@
-#include "services/localization/server/map_source.h"
+#include "services/map/client/map_source.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -8,14 +8,14 @@
 #include "common/rpc/client.h"
 #include "common/rpc/status.h"
 
-namespace altpilot::localization::server {
+namespace altpilot::map::client {
 namespace {
 
 // A watch stream lives this long, then reconnects from the last revision (every call has a deadline).
 constexpr auto kWatchLifetime = std::chrono::minutes(10);
 
-map::Landmark FromProto(const v1::Landmark& l) {
-  map::Landmark out;
+Landmark FromProto(const v1::Landmark& l) {
+  Landmark out;
   out.id = l.id();
   out.position = {l.position().lat(), l.position().lon()};
   out.tag = l.tag();
@@ -45,7 +45,7 @@ MapSource::~MapSource() {
   feed_.join();
 }
 
-absl::StatusOr<std::pair<std::shared_ptr<const map::RoadMap>, uint64_t>> MapSource::Map() {
+absl::StatusOr<std::pair<std::shared_ptr<const RoadMap>, uint64_t>> MapSource::Map() {
   v1::MapInfo info;
   auto ctx = rpc::MakeClientContext(options_.deadline);
   const grpc::Status st = map_rpc_->GetMapInfo(ctx.get(), v1::GetMapInfoRequest(), &info);
@@ -69,11 +69,11 @@ absl::StatusOr<std::pair<std::shared_ptr<const map::RoadMap>, uint64_t>> MapSour
   const std::string key = absl::StrCat(path, "@", mtime.time_since_epoch().count());
   absl::MutexLock lock(&map_mu_);
   if (map_ == nullptr || key != map_key_) {
-    auto loaded = map::RoadMap::Load(path);
+    auto loaded = RoadMap::Load(path);
     if (!loaded.ok()) return loaded.status();
     map_ = *loaded;
     map_key_ = key;
-    ALTPILOT_LOG(INFO) << "localization: map " << path << " loaded (" << map_->stats().edges << " edges)";
+    ALTPILOT_LOG(INFO) << "map source: map " << path << " loaded (" << map_->stats().edges << " edges)";
   }
   return std::make_pair(map_, revision);
 }
@@ -95,7 +95,7 @@ LandmarkSnapshot MapSource::Latest() const {
 }
 
 void MapSource::Apply(const v1::LandmarkChange& change) {
-  auto next = std::make_shared<std::map<std::string, map::Landmark>>(*snapshot_.landmarks);
+  auto next = std::make_shared<std::map<std::string, Landmark>>(*snapshot_.landmarks);
   if (change.kind() == v1::LandmarkChange::DELETED) {
     next->erase(change.landmark_id());
   } else {
@@ -131,7 +131,7 @@ void MapSource::Feed() {
     if (stopping_) return;
     if (any) backoff = std::chrono::milliseconds(100);
     if (st.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED) {
-      ALTPILOT_LOG(WARNING) << "localization: landmark stream from " << options_.map_service
+      ALTPILOT_LOG(WARNING) << "map source: landmark stream from " << options_.map_service
                             << " ended: " << st.error_message() << "; reconnecting in " << backoff.count() << " ms";
     }
     // Sleep interruptibly: the destructor sets stopping_.
@@ -142,4 +142,4 @@ void MapSource::Feed() {
   }
 }
 
-}  // namespace altpilot::localization::server
+}  // namespace altpilot::map::client
