@@ -142,4 +142,12 @@ std::string Config::Dump() const {
   return out.c_str();
 }
 
+Config Config::Section(const std::string& key) const {
+  Config out;
+  const YAML::Node node = Find(impl_->root, key);
+  if (node.IsDefined() && node.IsMap()) out.impl_->root = YAML::Clone(node);
+  out.source_ = source_ + ":" + key;
+  return out;
+}
+
 }  // namespace altpilot

@@ -34,6 +34,9 @@ class Config {
   absl::StatusOr<bool> GetBool(const std::string& key, bool fallback) const;
   absl::StatusOr<std::vector<std::string>> GetStringList(const std::string& key,
                                                          const std::vector<std::string>& fallback) const;
+  // The subtree under `key` as a config of its own (empty when absent): one file can hold every
+  // service's section (`altpilot up`).
+  Config Section(const std::string& key) const;
   // The whole config as YAML (for --print-config and logs).
   std::string Dump() const;
   // Where the config came from (a path or "<defaults>").

@@ -5,3 +5,4 @@ altpilot_proto_library(altpilot_sim_proto PROTO altpilot/v1/sim.proto DEPS altpi
 altpilot_proto_library(altpilot_perception_proto PROTO altpilot/v1/perception.proto DEPS altpilot_vehicle_proto)
 altpilot_proto_library(altpilot_localization_proto PROTO altpilot/v1/localization.proto DEPS altpilot_perception_proto)
 altpilot_proto_library(altpilot_planner_proto PROTO altpilot/v1/planner.proto DEPS altpilot_vehicle_proto)
+altpilot_proto_library(altpilot_pilot_proto PROTO altpilot/v1/pilot.proto DEPS altpilot_localization_proto)

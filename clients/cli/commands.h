@@ -18,6 +18,8 @@ void RegisterDemoCommand(CLI::App& app);
 void RegisterSimCommands(CLI::App& app);
 void RegisterPerceptionCommands(CLI::App& app);
 void RegisterBenchCommands(CLI::App& app);
+void RegisterUpCommand(CLI::App& app);
+void RegisterDriveCommand(CLI::App& app);
 
 // Ends the command with `status`: prints "error: <message>" to stderr and exits 1 (2 for
 // INVALID_ARGUMENT, i.e. a usage problem) unless OK.

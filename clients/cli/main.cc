@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   altpilot::cli::RegisterPerceptionCommands(app);
   altpilot::cli::RegisterBenchCommands(app);
   altpilot::cli::RegisterDemoCommand(app);
+  altpilot::cli::RegisterDriveCommand(app);
+  altpilot::cli::RegisterUpCommand(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -6,6 +6,7 @@
 #include "common/config.h"
 #include "common/logging.h"
 #include "services/map/server/map_server.h"
+#include "clients/cli/stack.h"
 #include "services/localization/server/localization_server.h"
 #include "services/perception/server/perception_server.h"
 #include "services/sim/server/sim_server.h"
@@ -135,6 +136,69 @@ void RegisterServeCommands(CLI::App& app) {
     auto server = localization::server::LocalizationServer::Start(*lc);
     Exit(server.status());
     ServeUntilSignal("localization", **server, lc->server.metrics_address, &signals);
+  });
+
+  auto* planner_cmd =
+      serve->add_subcommand("planner", "Planner: A* routes, Frenet trajectories on the ESDF, Stanley + PID over gRPC");
+  AddServeFlags(planner_cmd, *flags);
+  planner_cmd->callback([flags] {
+    auto config = LoadConfig(*flags);
+    Exit(config.status());
+    auto pc = planner::server::PlannerServerConfigFrom(*config);
+    Exit(pc.status());
+    ApplyPorts(*flags, &pc->server);
+    sigset_t signals;
+    BlockTerminationSignals(&signals);
+    auto server = planner::server::PlannerServer::Start(*pc);
+    Exit(server.status());
+    ServeUntilSignal("planner", **server, pc->server.metrics_address, &signals);
+  });
+
+  auto* pilot_cmd = serve->add_subcommand("pilot", "Pilot: missions and the tick loop over the other services");
+  AddServeFlags(pilot_cmd, *flags);
+  pilot_cmd->callback([flags] {
+    auto config = LoadConfig(*flags);
+    Exit(config.status());
+    auto pc = pilot::server::PilotServerConfigFrom(*config);
+    Exit(pc.status());
+    ApplyPorts(*flags, &pc->server);
+    sigset_t signals;
+    BlockTerminationSignals(&signals);
+    auto server = pilot::server::PilotServer::Start(*pc);
+    Exit(server.status());
+    ServeUntilSignal("pilot", **server, pc->server.metrics_address, &signals);
+  });
+}
+
+void RegisterUpCommand(CLI::App& app) {
+  auto* up = app.add_subcommand("up", "Every service on its configured ports until SIGINT/SIGTERM");
+  auto flags = std::make_shared<ServeFlags>();
+  auto osm = std::make_shared<std::string>();
+  up->add_option("--config", flags->config,
+                 "YAML with one section per service: map, sim, perception, localization, planner, pilot "
+                 "(deploy/config/altpilot.yaml)");
+  up->add_option("--set", flags->overrides, "Config override key.path=value (repeatable), e.g. --set map.map.osm=town.osm");
+  up->add_option("--map", *osm, "OSM file the map service loads at start");
+  up->callback([flags, osm] {
+    auto config = LoadConfig(*flags);
+    Exit(config.status());
+    StackOptions o;
+    o.config = *config;
+    o.free_ports = false;
+    o.map_osm = *osm;
+    auto services = config->GetStringList("services", {});
+    Exit(services.status());
+    if (!services->empty()) o.services = std::set<std::string>(services->begin(), services->end());
+    sigset_t signals;
+    BlockTerminationSignals(&signals);
+    auto stack = Stack::Start(o);
+    Exit(stack.status());
+    for (const std::string& line : (*stack)->Describe()) std::cout << line << "\n";
+    std::cout << "ready: Ctrl-C stops every service" << std::endl;
+    int sig = 0;
+    sigwait(&signals, &sig);
+    ALTPILOT_LOG(INFO) << "signal " << sig << ": shutting down every service";
+    (*stack)->Shutdown();
   });
 }
 

@@ -63,6 +63,10 @@ absl::Status ValidateLocalizerOptions(const LocalizerOptions& o) {
   if (o.feature_dimension < 1 || o.feature_dimension > 8192) {
     return absl::InvalidArgumentError(absl::StrCat("feature_dimension ", o.feature_dimension, " is not in [1, 8192]"));
   }
+  if (!(o.min_update_distance_m >= 0 && o.min_update_distance_m <= 100) ||
+      !(o.min_update_rotation_rad >= 0 && o.min_update_rotation_rad <= M_PI)) {
+    return absl::InvalidArgumentError("min_update_distance_m must be in [0, 100], min_update_rotation_rad in [0, π]");
+  }
   if (o.ground_samples < 0 || o.ground_samples > 5000) {
     return absl::InvalidArgumentError(absl::StrCat("ground_samples ", o.ground_samples, " is not in [0, 5000]"));
   }
@@ -131,11 +135,15 @@ void Localizer::RemoveLandmark(const std::string& id) {
 
 absl::Status Localizer::InitializeGlobal() {
   unknown_matches_ = 0;
+  pending_odometry_ = geo::Pose2();
+  standing_ = false;
   return filter_->InitializeGlobal();
 }
 
 absl::Status Localizer::InitializeAround(const geo::Pose2& pose, const Eigen::Matrix3d& covariance) {
   unknown_matches_ = 0;
+  pending_odometry_ = geo::Pose2();
+  standing_ = false;
   return filter_->InitializeAround(pose, covariance);
 }
 
@@ -145,6 +153,14 @@ absl::Status Localizer::Update(const geo::Pose2& odometry_delta, const FrameObse
   }
   if (frame != nullptr) {
     if (auto s = ValidateFrame(*frame); !s.ok()) return s;
+  }
+  if (!odometry_delta.IsFinite()) return absl::InvalidArgumentError("odometry delta has NaN/Inf");
+  const geo::Pose2 moved = pending_odometry_ * odometry_delta;
+  if (moved.translation().norm() < options_.min_update_distance_m &&
+      std::abs(moved.theta()) < options_.min_update_rotation_rad && filter_->estimate().updates > 0) {
+    pending_odometry_ = moved;
+    standing_ = true;
+    return absl::OkStatus();
   }
   Observation obs;
   int unknown = 0;
@@ -173,8 +189,10 @@ absl::Status Localizer::Update(const geo::Pose2& odometry_delta, const FrameObse
     obs.road_points = frame->road_samples;
     obs.offroad_points = frame->offroad_samples;
   }
-  if (auto s = filter_->Predict(odometry_delta); !s.ok()) return s;
+  if (auto s = filter_->Predict(moved); !s.ok()) return s;
   if (auto s = filter_->Update(frame != nullptr ? &obs : nullptr); !s.ok()) return s;
+  pending_odometry_ = geo::Pose2();
+  standing_ = false;
   unknown_matches_ = unknown;
   return absl::OkStatus();
 }

@@ -46,6 +46,12 @@ struct LocalizerOptions {
   int feature_dimension = 512;    // a landmark feature, when given, must have this dimension
   // MapLite input: ground samples scored per class (perception is asked for this many).
   int ground_samples = 200;
+  // The filter runs only once the car has moved this far or turned this much since its last run
+  // (odometry accumulated meanwhile), as AMCL's update_min_d/update_min_a: a car standing at a
+  // light would otherwise re-apply the same frame's likelihood every tick and collapse the set
+  // onto one particle, and the motion noise floors would random-walk it. 0 = every tick.
+  double min_update_distance_m = 0.2;
+  double min_update_rotation_rad = 0.05;
 };
 
 absl::Status ValidateLocalizerOptions(const LocalizerOptions& options);
@@ -91,7 +97,8 @@ class Localizer {
   absl::Status InitializeAround(const geo::Pose2& pose, const Eigen::Matrix3d& covariance);
 
   // One tick: motion update with `odometry_delta`, then the observation update with `frame` (null:
-  // motion only, and the estimate says so). The frame is validated before anything changes:
+  // motion only, and the estimate says so). Below the min_update_* motion the tick only
+  // accumulates the odometry (standing()). The frame is validated before anything changes:
   // INVALID_ARGUMENT for NaN/Inf or an inconsistent grid; FAILED_PRECONDITION before Initialize.
   // Matches naming unknown queries are ignored and counted (landmarks deleted meanwhile).
   absl::Status Update(const geo::Pose2& odometry_delta, const FrameObservation* frame);
@@ -99,6 +106,8 @@ class Localizer {
   Estimate estimate() const { return filter_->estimate(); }
   const ParticleFilter& filter() const { return *filter_; }
   int unknown_matches() const { return unknown_matches_; }
+  // The last tick did not run the filter: the car had not moved enough since its last run.
+  bool standing() const { return standing_; }
   const LocalizerOptions& options() const { return options_; }
   const map::RoadMap& map() const { return *map_; }
   // The queries for the next frame, at most max_landmark_queries: those whose landmarks are
@@ -121,6 +130,8 @@ class Localizer {
   // Query key → the landmarks that share it (pointers into landmarks_, rebuilt on every change).
   std::map<std::string, std::vector<const LandmarkEntry*>> groups_;
   int unknown_matches_ = 0;
+  geo::Pose2 pending_odometry_;  // accumulated since the filter last ran
+  bool standing_ = false;
 };
 
 }  // namespace altpilot::localization

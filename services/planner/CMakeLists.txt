@@ -12,3 +12,4 @@ foreach(test_src ${PLANNER_TESTS})
   altpilot_test(planner_${test_name} SRCS ${test_src}
     DEPS altpilot_planner altpilot_sim altpilot_map_test_fixtures)
 endforeach()
+add_subdirectory(server)

@@ -94,6 +94,10 @@ absl::Status ValidateRoutePlannerOptions(const RoutePlannerOptions& options) {
   };
   if (auto s = positive("max_goal_snap_m", options.max_goal_snap_m); !s.ok()) return s;
   if (auto s = positive("max_start_snap_m", options.max_start_snap_m); !s.ok()) return s;
+  if (!(options.max_turn_rad > 0 && options.max_turn_rad <= M_PI)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("route planner option max_turn_rad = ", options.max_turn_rad, " must be in (0, π]"));
+  }
   return positive("point_spacing_m", options.point_spacing_m);
 }
 
@@ -148,6 +152,7 @@ absl::StatusOr<Route> RoutePlanner::PlanRoute(const geo::Pose2& start, const Eig
   query.goal_station_m = goal_rp->station_m;
   query.goal_point = goal_rp->point;
   query.uturn_at_dead_ends = options_.uturn_at_dead_ends;
+  query.max_turn_rad = options_.max_turn_rad;
 
   const auto found = internal::AStarSearch(*graph_, query);
   if (!found) {

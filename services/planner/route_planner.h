@@ -24,6 +24,10 @@ struct RoutePlannerOptions {
   double max_start_snap_m = 30.0;
   // Allow turning around at dead ends (nodes of degree 1); U-turns elsewhere are never planned.
   bool uturn_at_dead_ends = true;
+  // Turns at a node sharper than this are not planned (rad, (0, π]): a car with a 4 m turning
+  // radius cannot take a 140° hairpin between two streets in one go, and the local planner does not
+  // reverse. π allows every turn.
+  double max_turn_rad = 2.3;
   // Largest gap between consecutive route polyline points (m, > 0).
   double point_spacing_m = 1.0;
 };

@@ -103,7 +103,10 @@ TEST(PlannerRoute, AStarMatchesDijkstraOnRandomGraphs) {
       ExpectLegal(g, astar->path, uturns);
     }
     // The public planner on the same graph: its route length is Dijkstra's cost for its endpoints.
-    auto planner = RoutePlanner::FromGraph(g, {.uturn_at_dead_ends = uturns});
+    RoutePlannerOptions options;
+    options.uturn_at_dead_ends = uturns;
+    options.max_turn_rad = M_PI;  // the reference search has no turn limit
+    auto planner = RoutePlanner::FromGraph(g, options);
     ASSERT_TRUE(planner.ok()) << planner.status();
     for (int q = 0; q < 3; ++q) {
       const Eigen::Vector2d a(unit(rng) * 300, unit(rng) * 300), b(unit(rng) * 300, unit(rng) * 300);

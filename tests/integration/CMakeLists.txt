@@ -16,3 +16,6 @@ altpilot_test(perception_service_test SRCS perception_service_test.cc
 altpilot_test(localization_service_test SRCS localization_service_test.cc
   DEPS altpilot_localization_server altpilot_localization_testing altpilot_map_server altpilot_town
        altpilot_map_test_fixtures LABELS integration)
+altpilot_test(planner_service_test SRCS planner_service_test.cc
+  DEPS altpilot_planner_server altpilot_map_server altpilot_town altpilot_map_test_fixtures altpilot_sim
+  LABELS integration)

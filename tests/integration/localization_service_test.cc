@@ -162,7 +162,8 @@ TEST_F(LocalizationServiceTest, SessionOverGrpcGivesTheLibrarysEstimates) {
         std::max({max_diff, std::abs(e.mean.x() - est.pose().pose().x()), std::abs(e.mean.y() - est.pose().pose().y()),
                   std::abs(e.mean.theta() - est.pose().pose().theta())});
     EXPECT_EQ(e.health == localization::Health::kLocalized, est.health() == v1::LOCALIZED);
-    EXPECT_EQ(est.updates(), static_cast<uint64_t>(t + 1));
+    EXPECT_EQ(est.updates(), e.updates);
+    EXPECT_EQ(est.standing(), (*lib)->standing());
     EXPECT_DOUBLE_EQ(est.time_s(), tick->truth.time_s);
   }
   std::printf("gRPC vs library: max |Δ| over 25 ticks = %g\n", max_diff);

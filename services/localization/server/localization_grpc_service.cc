@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "absl/strings/str_cat.h"
+#include "common/rpc/latest_value_writer.h"
 #include "common/rpc/reactors.h"
 #include "common/rpc/status.h"
 #include "services/localization/server/serialization.h"
@@ -12,87 +13,6 @@ namespace {
 
 constexpr size_t kMaxSessionIdChars = 128;
 constexpr int kMaxGivenLandmarks = 100000;
-
-// Streams one session's estimates. A slow client only ever has the newest estimate pending
-// (conflation: a display wants the latest belief, not a backlog). Deletes itself in OnDone.
-class WatchReactor : public grpc::ServerWriteReactor<v1::PoseEstimate> {
- public:
-  explicit WatchReactor(std::shared_ptr<Session> session) : session_(std::move(session)) {
-    // The session may call Offer/End (and a write may complete) before Subscribe returns; Finish is
-    // held back until the token is known, so OnDone always unsubscribes a registered listener.
-    const int token =
-        session_->Subscribe([this](const v1::PoseEstimate& e) { Offer(e); }, [this] { End(grpc::Status::OK); });
-    absl::MutexLock lock(&mu_);
-    token_ = token;
-    constructed_ = true;
-    if (deferred_finish_) FinishLocked(*deferred_finish_);
-  }
-
-  void OnWriteDone(bool ok) override {
-    absl::MutexLock lock(&mu_);
-    writing_ = false;
-    if (!ok) {
-      FinishLocked(grpc::Status(grpc::StatusCode::CANCELLED, "client went away"));
-      return;
-    }
-    WriteNextLocked();
-  }
-  void OnCancel() override { End(grpc::Status::CANCELLED); }
-  void OnDone() override {
-    int token;
-    {
-      absl::MutexLock lock(&mu_);
-      token = token_;
-    }
-    if (token != 0) session_->Unsubscribe(token);
-    delete this;
-  }
-
- private:
-  void Offer(const v1::PoseEstimate& e) {
-    absl::MutexLock lock(&mu_);
-    if (finished_) return;
-    pending_ = e;
-    has_pending_ = true;
-    WriteNextLocked();
-  }
-  void End(const grpc::Status& status) {
-    absl::MutexLock lock(&mu_);
-    end_ = status;
-    ending_ = true;
-    if (!writing_) FinishLocked(status);
-  }
-  void WriteNextLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    if (writing_ || finished_) return;
-    if (!has_pending_) {
-      if (ending_) FinishLocked(end_);
-      return;
-    }
-    current_ = std::move(pending_);
-    has_pending_ = false;
-    writing_ = true;
-    StartWrite(&current_);
-  }
-  void FinishLocked(const grpc::Status& status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    if (finished_) return;
-    if (!constructed_) {
-      if (!deferred_finish_) deferred_finish_ = status;
-      return;
-    }
-    finished_ = true;
-    Finish(status);
-  }
-
-  std::shared_ptr<Session> session_;
-  absl::Mutex mu_;
-  int token_ ABSL_GUARDED_BY(mu_) = 0;
-  bool writing_ ABSL_GUARDED_BY(mu_) = false, finished_ ABSL_GUARDED_BY(mu_) = false;
-  bool has_pending_ ABSL_GUARDED_BY(mu_) = false, ending_ ABSL_GUARDED_BY(mu_) = false;
-  bool constructed_ ABSL_GUARDED_BY(mu_) = false;
-  std::optional<grpc::Status> deferred_finish_ ABSL_GUARDED_BY(mu_);
-  grpc::Status end_ ABSL_GUARDED_BY(mu_);
-  v1::PoseEstimate pending_ ABSL_GUARDED_BY(mu_), current_ ABSL_GUARDED_BY(mu_);
-};
 
 }  // namespace
 
@@ -226,7 +146,13 @@ grpc::ServerWriteReactor<v1::PoseEstimate>* LocalizationGrpcService::Watch(grpc:
   if (!session.ok()) {
     return new rpc::FinishedWriteReactor<v1::PoseEstimate>(rpc::ToGrpcStatus(session.status()));
   }
-  return new WatchReactor(*session);
+  std::shared_ptr<Session> s = *session;
+  using Writer = rpc::LatestValueWriter<v1::PoseEstimate>;
+  return new Writer(
+      [s](Writer::Offer offer, Writer::End end) {
+        return s->Subscribe(std::move(offer), [end] { end(grpc::Status::OK); });
+      },
+      [s](int token) { s->Unsubscribe(token); });
 }
 
 grpc::ServerUnaryReactor* LocalizationGrpcService::CloseSession(grpc::CallbackServerContext* ctx,

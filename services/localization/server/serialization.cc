@@ -212,6 +212,7 @@ v1::PoseEstimate ToProto(const Localizer& loc, const std::string& session_id, do
     lq->set_tag(q.tag);
     for (float v : q.feature) lq->add_feature(v);
   }
+  out.set_standing(loc.standing());
   out.set_ground_samples(static_cast<uint32_t>(loc.wanted_ground_samples()));
   out.set_unknown_matches(static_cast<uint32_t>(loc.unknown_matches()));
   out.set_landmarks(static_cast<uint32_t>(loc.landmark_count()));

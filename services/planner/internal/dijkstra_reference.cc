@@ -36,7 +36,7 @@ std::optional<SearchResult> DijkstraSearch(const map::RoadGraph& graph, const Ro
       const DirectedEdge arrived{e, forward};
       for (const auto& [next_edge, next_forward] : graph.out_edges[EndNode(graph, arrived)]) {
         const DirectedEdge next{next_edge, next_forward};
-        if (!TurnAllowed(graph, arrived, next, query.uturn_at_dead_ends)) continue;
+        if (!TurnAllowed(graph, arrived, next, query)) continue;
         const map::RoadEdge& ne = graph.edges[next_edge];
         arcs[VertexOf(arrived)].push_back({VertexOf(next), ne.length_m, next});
         if (next_edge == query.goal_edge) {

@@ -51,9 +51,19 @@ bool GoalAheadOnStartEdge(const RouteQuery& query) {
                              : query.goal_station_m <= query.start_station_m;
 }
 
-bool TurnAllowed(const map::RoadGraph& graph, DirectedEdge arrived, DirectedEdge next, bool uturn_at_dead_ends) {
-  if (next.edge != arrived.edge || next.forward == arrived.forward) return true;
-  return uturn_at_dead_ends && graph.nodes[EndNode(graph, arrived)].degree == 1;
+bool TurnAllowed(const map::RoadGraph& graph, DirectedEdge arrived, DirectedEdge next, const RouteQuery& query) {
+  if (next.edge == arrived.edge && next.forward != arrived.forward) {
+    return query.uturn_at_dead_ends && graph.nodes[EndNode(graph, arrived)].degree == 1;
+  }
+  if (query.max_turn_rad >= M_PI) return true;
+  // Travel direction leaving `arrived` and entering `next`.
+  const auto& a = graph.edges[arrived.edge].polyline;
+  const auto& b = graph.edges[next.edge].polyline;
+  if (a.size() < 2 || b.size() < 2) return true;
+  const Eigen::Vector2d out = arrived.forward ? a[a.size() - 1] - a[a.size() - 2] : a[0] - a[1];
+  const Eigen::Vector2d in = next.forward ? b[1] - b[0] : b[b.size() - 2] - b[b.size() - 1];
+  const double turn = std::atan2(out.x() * in.y() - out.y() * in.x(), out.dot(in));
+  return std::abs(turn) <= query.max_turn_rad;
 }
 
 std::optional<SearchResult> AStarSearch(const map::RoadGraph& graph, const RouteQuery& query) {
@@ -94,7 +104,7 @@ std::optional<SearchResult> AStarSearch(const map::RoadGraph& graph, const Route
     const DirectedEdge arrived = EdgeOf(top.state);
     for (const auto& [edge, forward] : graph.out_edges[EndNode(graph, arrived)]) {
       const DirectedEdge next{edge, forward};
-      if (!TurnAllowed(graph, arrived, next, query.uturn_at_dead_ends)) continue;
+      if (!TurnAllowed(graph, arrived, next, query)) continue;
       const map::RoadEdge& e = graph.edges[edge];
       if (edge == query.goal_edge) {
         const double g_goal = top.g + DistanceFromStart(e, forward, query.goal_station_m);

@@ -1,6 +1,7 @@
 #ifndef ALTPILOT_SERVICES_PLANNER_INTERNAL_ROUTE_SEARCH_H_
 #define ALTPILOT_SERVICES_PLANNER_INTERNAL_ROUTE_SEARCH_H_
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct RouteQuery {
   double goal_station_m = 0.0;
   Eigen::Vector2d goal_point = Eigen::Vector2d::Zero();  // for the A* heuristic
   bool uturn_at_dead_ends = true;
+  // Turns at a node sharper than this (heading change between the arriving edge's last segment and
+  // the next edge's first, rad) are not driven; π allows all.
+  double max_turn_rad = M_PI;
 };
 
 struct SearchResult {
@@ -49,7 +53,7 @@ double DistanceFromStart(const map::RoadEdge& edge, bool forward, double station
 // Whether the goal is reached directly on the start edge (it lies ahead or at the start).
 bool GoalAheadOnStartEdge(const RouteQuery& query);
 // Whether leaving `next` after arriving on `arrived` respects the U-turn rule.
-bool TurnAllowed(const map::RoadGraph& graph, DirectedEdge arrived, DirectedEdge next, bool uturn_at_dead_ends);
+bool TurnAllowed(const map::RoadGraph& graph, DirectedEdge arrived, DirectedEdge next, const RouteQuery& query);
 
 // A* (Hart, Nilsson, Raphael 1968) over directed edges: cost = driven length, heuristic = straight
 // distance from the state's end node to the goal point. Edge polylines are at least as long as the

@@ -1,0 +1,101 @@
+// `altpilot drive`: one mission in simulation, through every service over gRPC.
+#include <iostream>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "clients/cli/commands.h"
+#include "clients/cli/mission_runner.h"
+#include "clients/cli/stack.h"
+
+namespace altpilot::cli {
+namespace {
+
+struct DriveFlags {
+  std::string map, goal_latlon, goal_xy, start_latlon, method = "altpilot", work_dir;
+  double noise = 0, max_sim_s = 600, reach_radius = 2.0;
+  uint64_t seed = 1;
+  int particles = 0;
+  bool global_start = false, json = false;
+};
+
+absl::StatusOr<std::pair<double, double>> ParsePair(const std::string& text, const char* flag) {
+  std::vector<std::string> parts = absl::StrSplit(text, ',');
+  try {
+    if (parts.size() != 2) throw std::invalid_argument(text);
+    return std::make_pair(std::stod(parts[0]), std::stod(parts[1]));
+  } catch (const std::exception&) {
+    return absl::InvalidArgumentError(absl::StrCat(flag, " '", text, "' is not two numbers A,B"));
+  }
+}
+
+absl::Status Run(const DriveFlags& f) {
+  MissionSpec spec;
+  spec.map_path = f.map;
+  if (!f.goal_latlon.empty() == !f.goal_xy.empty()) {
+    return absl::InvalidArgumentError("give exactly one of --goal-latlon LAT,LON and --goal-xy X,Y");
+  }
+  if (!f.goal_latlon.empty()) {
+    auto p = ParsePair(f.goal_latlon, "--goal-latlon");
+    if (!p.ok()) return p.status();
+    spec.goal_latlon = geo::LatLon{p->first, p->second};
+    if (auto s = geo::ValidateLatLon(*spec.goal_latlon, "--goal-latlon"); !s.ok()) return s;
+  } else {
+    auto p = ParsePair(f.goal_xy, "--goal-xy");
+    if (!p.ok()) return p.status();
+    spec.goal_xy = Eigen::Vector2d(p->first, p->second);
+  }
+  if (!f.start_latlon.empty()) {
+    auto p = ParsePair(f.start_latlon, "--start-latlon");
+    if (!p.ok()) return p.status();
+    spec.start_latlon = geo::LatLon{p->first, p->second};
+    if (auto s = geo::ValidateLatLon(*spec.start_latlon, "--start-latlon"); !s.ok()) return s;
+  }
+  spec.method = f.method;
+  spec.noise_pct = f.noise;
+  spec.seed = f.seed;
+  spec.global_start = f.global_start;
+  spec.particles = f.particles;
+  spec.max_sim_s = f.max_sim_s;
+  spec.reach_radius_m = f.reach_radius;
+  spec.work_dir = f.work_dir;
+  StackOptions so;
+  so.store_path = ":memory:";
+  auto stack = Stack::Start(so);
+  if (!stack.ok()) return stack.status();
+  std::ostream& log = f.json ? std::cerr : std::cout;
+  for (const std::string& line : (*stack)->Describe()) log << "service  " << line << "\n";
+  auto r = RunMission(spec, **stack, log);
+  if (!r.ok()) return r.status();
+  log << "result   " << r->state << (r->reached ? " (reached)" : " (not reached)") << ": " << r->final_goal_error_m
+      << " m from the goal (truth), mean position error " << r->ape_mean_m << " m over " << r->distance_m
+      << " m driven, " << r->ticks << " ticks, " << r->sim_s << " s simulated in " << r->wall_s << " s ("
+      << (r->wall_s > 0 ? r->sim_s / r->wall_s : 0) << "x real time)\n";
+  if (f.json) std::cout << r->ToJson().dump() << std::endl;
+  if (r->state != "ARRIVED") return absl::AbortedError(absl::StrCat("mission ended ", r->state, ": ", r->reason));
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+void RegisterDriveCommand(CLI::App& app) {
+  auto f = std::make_shared<DriveFlags>();
+  auto* cmd = app.add_subcommand("drive", "Drive one mission in simulation through the services over gRPC");
+  cmd->add_option("--map", f->map, "OSM file of the world (.osm/.osm.gz/.osm.bz2/.osm.pbf)")->required();
+  cmd->add_option("--goal-latlon", f->goal_latlon, "Goal as LAT,LON");
+  cmd->add_option("--goal-xy", f->goal_xy, "Goal as X,Y in the map frame (meters)");
+  cmd->add_option("--start-latlon", f->start_latlon, "Start as LAT,LON (default: a seeded road pose >= 300 m of route away)");
+  cmd->add_option("--method", f->method, "Localization: altpilot | altpilot-l | maplite | deadreck")
+      ->check(CLI::IsMember({"altpilot", "altpilot-l", "maplite", "deadreck"}));
+  cmd->add_option("--noise", f->noise, "Map noise: the car's map scaled by this percentage")->check(CLI::Range(0.0, 50.0));
+  cmd->add_option("--seed", f->seed, "Seed of the start, the sensors and the filter");
+  cmd->add_flag("--global-start", f->global_start, "The filter starts uniform over the map (the car does not know where it is)");
+  cmd->add_option("--particles", f->particles, "Particles while tracking (default: the localization service's)");
+  cmd->add_option("--max-sim-s", f->max_sim_s, "Fail the mission after this much simulated time")->check(CLI::Range(1.0, 86400.0));
+  cmd->add_option("--reach-radius", f->reach_radius, "`reached` = ARRIVED with the truth this close to the goal (m)");
+  cmd->add_option("--work-dir", f->work_dir, "Where the car's (given) map is written (default: a temp dir)");
+  cmd->add_flag("--json", f->json, "Print one JSON object (the last line); progress goes to stderr");
+  cmd->callback([f] { Exit(Run(*f)); });
+}
+
+}  // namespace altpilot::cli

@@ -1,0 +1,273 @@
+#include "clients/cli/mission_runner.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <unistd.h>
+
+#include "absl/strings/str_cat.h"
+#include "altpilot/v1/map.grpc.pb.h"
+#include "altpilot/v1/pilot.grpc.pb.h"
+#include "altpilot/v1/sim.grpc.pb.h"
+#include "common/rpc/client.h"
+#include "common/rpc/status.h"
+#include "services/map/road_map.h"
+#include "services/planner/route_planner.h"
+
+namespace altpilot::cli {
+namespace {
+
+using std::chrono::milliseconds;
+
+constexpr double kMaxSnapM = 30.0;
+
+absl::Status Call(const grpc::Status& st, const std::string& what) {
+  return st.ok() ? absl::OkStatus() : rpc::FromGrpcStatus(st, what);
+}
+
+// A pose on the road near `p`, heading in a legal direction (the first one).
+absl::StatusOr<geo::Pose2> OnRoad(const map::RoadMap& m, const Eigen::Vector2d& p, const char* what) {
+  auto rp = m.index().Nearest(p);
+  if (!rp || rp->distance_m > kMaxSnapM) {
+    return absl::InvalidArgumentError(absl::StrCat(what, " (", p.x(), ", ", p.y(), ") is ",
+                                                   rp ? rp->distance_m : 1e9, " m from the nearest road (at most ",
+                                                   kMaxSnapM, " m)"));
+  }
+  const map::RoadEdge& e = m.graph().edges[rp->edge];
+  return geo::Pose2(rp->point, e.forward ? rp->heading : rp->heading + M_PI);
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+std::string StateName(v1::MissionState s) {
+  std::string n = v1::MissionState_Name(s);
+  const std::string prefix = "MISSION_STATE_";
+  return n.rfind(prefix, 0) == 0 ? n.substr(prefix.size()) : n;
+}
+
+}  // namespace
+
+nlohmann::json MissionResult::ToJson() const {
+  nlohmann::json j;
+  j["state"] = state;
+  j["reason"] = reason;
+  j["reached"] = reached;
+  j["final_goal_error_m"] = final_goal_error_m;
+  j["ape_mean_m"] = ape_mean_m;
+  j["distance_m"] = distance_m;
+  j["route_length_m"] = route_length_m;
+  j["converged_after_m"] = converged_after_m < 0 ? nlohmann::json(nullptr) : nlohmann::json(converged_after_m);
+  j["ticks"] = ticks;
+  j["sim_s"] = sim_s;
+  j["wall_s"] = wall_s;
+  j["sim_to_wall"] = wall_s > 0 ? sim_s / wall_s : 0.0;
+  j["start"] = {start.x(), start.y(), start.theta()};
+  j["goal"] = {goal.x(), goal.y()};
+  j["latency_ms"] = latency;
+  return j;
+}
+
+absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, std::ostream& log) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  auto loaded = map::RoadMap::Load(spec.map_path);
+  if (!loaded.ok()) return loaded.status();
+  const map::RoadMap& m = **loaded;
+  MissionResult r;
+
+  // The goal and the start, on the true map.
+  Eigen::Vector2d goal;
+  if (spec.goal_xy) {
+    goal = *spec.goal_xy;
+  } else if (spec.goal_latlon) {
+    auto xy = m.projection().ToMapChecked(*spec.goal_latlon);
+    if (!xy.ok()) return xy.status();
+    goal = *xy;
+  } else {
+    return absl::InvalidArgumentError("give a goal: --goal-latlon LAT,LON or --goal-xy X,Y");
+  }
+  if (auto g = OnRoad(m, goal, "the goal"); !g.ok()) return g.status();
+  planner::RoutePlannerOptions route_options;
+  route_options.uturn_at_dead_ends = false;  // as the planner service: the car drives forward only
+  auto routes = planner::RoutePlanner::Create(*loaded, route_options);
+  if (!routes.ok()) return routes.status();
+  geo::Pose2 start;
+  if (spec.start_latlon) {
+    auto xy = m.projection().ToMapChecked(*spec.start_latlon);
+    if (!xy.ok()) return xy.status();
+    auto s = OnRoad(m, *xy, "the start");
+    if (!s.ok()) return s.status();
+    start = *s;
+    if (!routes->PlanRoute(start, goal).ok()) {
+      return absl::InvalidArgumentError("the goal cannot be reached from the start on this road network");
+    }
+  } else {
+    // A seeded road pose with at least min_route_m of route to the goal (else the longest found).
+    double best = -1;
+    for (const geo::Pose2& p : m.SamplePoses(200, spec.seed, false)) {
+      auto route = routes->PlanRoute(p, goal);
+      if (!route.ok() || route->length_m <= best) continue;
+      best = route->length_m;
+      start = p;
+      if (best >= spec.min_route_m) break;
+    }
+    if (best < 0) return absl::InvalidArgumentError("no road pose on this map has a route to the goal");
+    if (best < spec.min_route_m) log << "note     the longest route to the goal found is " << best << " m\n";
+    // On the centerline, so the car starts where a driver would.
+    auto s = OnRoad(m, start.translation(), "the start");
+    if (s.ok() && std::cos(s->theta() - start.theta()) > 0) start = geo::Pose2(s->translation(), start.theta());
+  }
+  r.start = start;
+
+  // The simulator on the true map, and the given map for the car's map service.
+  std::string dir = spec.work_dir;
+  if (dir.empty()) {
+    dir = (std::filesystem::temp_directory_path() / absl::StrCat("altpilot-mission-", getpid(), "-", spec.seed)).string();
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return absl::PermissionDeniedError(absl::StrCat("cannot create ", dir, ": ", ec.message()));
+  auto sim_rpc = v1::SimService::NewStub(rpc::MakeChannel(stack.sim()));
+  v1::ResetRequest reset;
+  reset.set_map_path(spec.map_path);
+  reset.mutable_start_pose()->set_x(start.x());
+  reset.mutable_start_pose()->set_y(start.y());
+  reset.mutable_start_pose()->set_theta(start.theta());
+  reset.set_seed(spec.seed);
+  reset.mutable_corruption()->set_scale_pct(spec.noise_pct);
+  reset.set_given_map_dir(dir);
+  v1::ResetResponse world;
+  auto ctx = rpc::MakeClientContext(milliseconds(120000));
+  if (auto s = Call(sim_rpc->Reset(ctx.get(), reset, &world), "sim service"); !s.ok()) return s;
+  log << "sim      world with " << world.landmark_objects() << " landmark objects (" << world.build_ms()
+      << " ms); the car's map: " << world.given_osm_path() << "\n";
+
+  auto map_rpc = v1::MapService::NewStub(rpc::MakeChannel(stack.map()));
+  v1::LoadMapRequest load;
+  load.set_path(world.given_osm_path());
+  v1::MapInfo info;
+  ctx = rpc::MakeClientContext(milliseconds(120000));
+  if (auto s = Call(map_rpc->LoadMap(ctx.get(), load, &info), "map service"); !s.ok()) return s;
+  std::ifstream in(world.given_landmarks_path());
+  std::stringstream geojson;
+  geojson << in.rdbuf();
+  v1::ImportGeoJsonRequest import;
+  import.set_geojson(geojson.str());
+  v1::ImportGeoJsonResponse imported;
+  ctx = rpc::MakeClientContext(milliseconds(60000));
+  if (auto s = Call(map_rpc->ImportGeoJson(ctx.get(), import, &imported), "map service"); !s.ok()) return s;
+  log << "map      " << info.road_km() << " km of road, " << imported.created() + imported.updated()
+      << " landmarks\n";
+
+  // Everything the car is told is in the given map's frame.
+  const Eigen::Vector2d center(world.corruption_center().x(), world.corruption_center().y());
+  const double scale = world.corruption_scale() > 0 ? world.corruption_scale() : 1.0;
+  const auto given = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d { return center + scale * (p - center); };
+  const Eigen::Vector2d goal_given = given(goal);
+  r.goal = goal_given;
+  v1::StartMissionRequest mission;
+  mission.mutable_goal()->mutable_xy()->set_x(goal_given.x());
+  mission.mutable_goal()->mutable_xy()->set_y(goal_given.y());
+  v1::MissionOptions* o = mission.mutable_options();
+  o->set_method(spec.method);
+  o->set_global_start(spec.global_start);
+  o->set_report_truth(true);
+  o->set_seed(spec.seed);
+  o->set_max_sim_s(spec.max_sim_s);
+  if (spec.particles > 0) o->set_particles(static_cast<uint32_t>(spec.particles));
+  if (!spec.global_start) {
+    const Eigen::Vector2d s = given(start.translation());
+    o->mutable_start()->mutable_pose()->set_x(s.x());
+    o->mutable_start()->mutable_pose()->set_y(s.y());
+    o->mutable_start()->mutable_pose()->set_theta(start.theta());
+    for (double v : {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.01}) o->mutable_start()->add_covariance(v);
+  }
+
+  auto pilot_rpc = v1::PilotService::NewStub(rpc::MakeChannel(stack.pilot()));
+  grpc::ClientContext watch_ctx;
+  watch_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(static_cast<int>(spec.max_sim_s * 20 + 600)));
+  auto reader = pilot_rpc->Watch(&watch_ctx, v1::WatchMissionRequest());
+  v1::MissionStatus started;
+  ctx = rpc::MakeClientContext(milliseconds(10000));
+  if (auto s = Call(pilot_rpc->StartMission(ctx.get(), mission, &started), "pilot service"); !s.ok()) return s;
+  log << "mission  " << started.mission_id() << ": " << (spec.global_start ? "global start" : "known start") << ", "
+      << spec.method << ", goal (" << goal_given.x() << ", " << goal_given.y() << ")\n";
+
+  v1::MissionStatus st;
+  double ape_sum = 0;
+  int ape_n = 0;
+  std::map<std::string, std::vector<double>> lat;
+  std::string last_state, last_reason;
+  const bool trace = std::getenv("ALTPILOT_DRIVE_TRACE") != nullptr;
+  while (reader->Read(&st)) {
+    if (st.mission_id() != started.mission_id()) continue;
+    if (st.tick() > 0 && st.has_truth()) {
+      const auto& e = st.estimate().pose().pose();
+      const double err = std::hypot(e.x() - st.truth_pose().x(), e.y() - st.truth_pose().y());
+      ape_sum += err;
+      ++ape_n;
+      if (r.converged_after_m < 0 && st.estimate().position_variance_m2() < 10.0) {
+        std::vector<double> d;
+        for (const auto& p : st.estimate().particles()) {
+          d.push_back(std::hypot(p.x() - st.truth_pose().x(), p.y() - st.truth_pose().y()));
+        }
+        if (!d.empty() && Percentile(d, 0.5) < 5.0) r.converged_after_m = st.truth_distance_m();
+      }
+      if (trace) {
+        log << "tick " << st.tick() << " t=" << st.time_s() << " d=" << st.truth_distance_m() << " err=" << err
+            << " var=" << st.estimate().position_variance_m2() << " " << v1::LocalizationHealth_Name(st.estimate().health())
+            << " agr q=" << st.estimate().landmark_queries_size() << " v=" << st.speed_m_s() << " truth=("
+            << st.truth_pose().x() << "," << st.truth_pose().y() << "," << st.truth_pose().theta() << ") est=("
+            << e.x() << "," << e.y() << "," << e.theta() << ")\n";
+      }
+      lat["vehicle"].push_back(st.latency().vehicle_ms());
+      lat["perception"].push_back(st.latency().perception_ms());
+      lat["localization"].push_back(st.latency().localization_ms());
+      lat["planner"].push_back(st.latency().planner_ms());
+      lat["tick"].push_back(st.latency().tick_ms());
+    }
+    const std::string state = StateName(st.state());
+    if (state != last_state || st.reason() != last_reason) {
+      last_reason = st.reason();
+      const auto& e = st.estimate().pose().pose();
+      log << "state    " << state << " at " << st.time_s() << " s, " << st.distance_m() << " m";
+      if (st.has_truth()) {
+        log << " (estimate " << std::hypot(e.x() - st.truth_pose().x(), e.y() - st.truth_pose().y())
+            << " m from the truth)";
+      }
+      log << (st.reason().empty() ? "" : ": " + st.reason()) << "\n";
+      last_state = state;
+    }
+    if (st.state() == v1::MISSION_STATE_ARRIVED || st.state() == v1::MISSION_STATE_FAILED ||
+        st.state() == v1::MISSION_STATE_CANCELLED) break;
+  }
+  watch_ctx.TryCancel();
+  (void)reader->Finish();
+  r.state = StateName(st.state());
+  r.reason = st.reason();
+  r.ticks = st.tick();
+  r.sim_s = st.time_s();
+  r.distance_m = st.truth_distance_m();
+  r.route_length_m = st.route_length_m();
+  r.ape_mean_m = ape_n > 0 ? ape_sum / ape_n : 0;
+  const Eigen::Vector2d target = st.has_goal_on_road() ? Eigen::Vector2d(st.goal_on_road().x(), st.goal_on_road().y())
+                                                        : goal_given;
+  r.final_goal_error_m = (Eigen::Vector2d(st.truth_pose().x(), st.truth_pose().y()) - target).norm();
+  r.reached = st.state() == v1::MISSION_STATE_ARRIVED && r.final_goal_error_m <= spec.reach_radius_m;
+  for (const auto& [stage, v] : lat) {
+    r.latency[stage] = {{"p50", Percentile(v, 0.5)}, {"p90", Percentile(v, 0.9)}, {"p99", Percentile(v, 0.99)},
+                        {"max", Percentile(v, 1.0)}};
+  }
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return r;
+}
+
+}  // namespace altpilot::cli

@@ -1,0 +1,58 @@
+#ifndef ALTPILOT_CLIENTS_CLI_MISSION_RUNNER_H_
+#define ALTPILOT_CLIENTS_CLI_MISSION_RUNNER_H_
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "absl/status/statusor.h"
+#include "clients/cli/stack.h"
+#include "common/geo/geodesy.h"
+#include "common/geo/se2.h"
+#include "nlohmann/json.hpp"
+
+// One mission in simulation, through the services over gRPC: the simulator is reset on the true
+// map, the map service is given the (optionally corrupted) map the simulator writes, the pilot
+// drives from a start to a goal, and the truth is used only to score the run afterwards.
+namespace altpilot::cli {
+
+struct MissionSpec {
+  std::string map_path;
+  std::optional<Eigen::Vector2d> goal_xy;      // map frame of `map_path`
+  std::optional<geo::LatLon> goal_latlon;
+  std::optional<geo::LatLon> start_latlon;     // default: a seeded road pose ≥ min_route_m from the goal
+  double min_route_m = 300;
+  std::string method = "altpilot";
+  double noise_pct = 0;                        // map scale corruption
+  uint64_t seed = 1;
+  bool global_start = false;
+  int particles = 0;                           // 0: the localization default
+  double max_sim_s = 600;
+  double reach_radius_m = 2.0;                 // `reached`: ARRIVED and the truth this close to the goal
+  std::string work_dir;                        // the given map goes here (default: a temp dir)
+};
+
+struct MissionResult {
+  std::string state, reason;
+  bool reached = false;
+  double final_goal_error_m = 0, ape_mean_m = 0, distance_m = 0, route_length_m = 0;
+  double converged_after_m = -1;  // driven (truth) until median-free convergence test first passed
+  uint64_t ticks = 0;
+  double sim_s = 0, wall_s = 0;
+  geo::Pose2 start;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();
+  nlohmann::json latency;  // per stage: p50, p90, p99, max (ms)
+  nlohmann::json ToJson() const;
+};
+
+// Picks the start, resets the simulator, loads the map service, runs the mission on `stack`'s
+// pilot and scores it. Progress lines go to `log`. INVALID_ARGUMENT for a goal/start off the map
+// or unreachable (with the distance), UNAVAILABLE when a service does not answer.
+absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, std::ostream& log);
+
+}  // namespace altpilot::cli
+
+#endif  // ALTPILOT_CLIENTS_CLI_MISSION_RUNNER_H_

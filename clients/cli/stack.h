@@ -1,0 +1,79 @@
+#ifndef ALTPILOT_CLIENTS_CLI_STACK_H_
+#define ALTPILOT_CLIENTS_CLI_STACK_H_
+
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "common/config.h"
+#include "services/localization/server/localization_server.h"
+#include "services/map/server/map_server.h"
+#include "services/perception/server/perception_server.h"
+#include "services/pilot/server/pilot_server.h"
+#include "services/planner/server/planner_server.h"
+#include "services/sim/server/sim_server.h"
+
+// The whole product in one process: every service on its own gRPC server (real sockets), wired to
+// each other by the addresses they actually got. `altpilot up`, `drive` and `demo` run it; the
+// services are the same as `altpilot serve <name>` runs one at a time.
+namespace altpilot::cli {
+
+struct StackOptions {
+  // One section per service, each as that service's own config file: map:, sim:, perception:,
+  // localization:, planner:, pilot: (deploy/config/altpilot.yaml). Empty: all defaults.
+  Config config;
+  // Every server on a free port of 127.0.0.1, metrics off (drive, demo, tests), instead of the
+  // configured addresses (up).
+  bool free_ports = true;
+  // Services to run here (default all); the others are reached at their configured addresses.
+  std::set<std::string> services = {"map", "sim", "perception", "localization", "planner", "pilot"};
+  // Overrides of the map section: the OSM file loaded at start, whether to import its landmarks,
+  // and the landmark store.
+  std::string map_osm;
+  bool import_landmarks = true;
+  std::string store_path;
+};
+
+class Stack {
+ public:
+  static absl::StatusOr<std::unique_ptr<Stack>> Start(const StackOptions& options);
+  ~Stack();
+
+  // host:port of each service (running here or configured).
+  const std::string& map() const { return map_address_; }
+  const std::string& sim() const { return sim_address_; }
+  const std::string& perception() const { return perception_address_; }
+  const std::string& localization() const { return localization_address_; }
+  const std::string& planner() const { return planner_address_; }
+  const std::string& pilot() const { return pilot_address_; }
+  // "name: host:port" lines (and metrics), in start order.
+  std::vector<std::string> Describe() const;
+
+  // Stops perception (its port goes dark) and starts it again on the same port: fault injection
+  // for the service-level tests and `demo --kill-perception`.
+  void StopPerception();
+  absl::Status RestartPerception();
+
+  void Shutdown();
+
+ private:
+  Stack() = default;
+  absl::Status StartPerceptionOn(const std::string& address);
+
+  StackOptions options_;
+  std::string map_address_, sim_address_, perception_address_, localization_address_, planner_address_,
+      pilot_address_;
+  std::vector<std::string> describe_;
+  std::unique_ptr<map::server::MapServer> map_;
+  std::unique_ptr<sim::server::SimServer> sim_;
+  std::unique_ptr<perception::server::PerceptionServer> perception_;
+  std::unique_ptr<localization::server::LocalizationServer> localization_;
+  std::unique_ptr<planner::server::PlannerServer> planner_;
+  std::unique_ptr<pilot::server::PilotServer> pilot_;
+};
+
+}  // namespace altpilot::cli
+
+#endif  // ALTPILOT_CLIENTS_CLI_STACK_H_

@@ -1,0 +1,119 @@
+#include "services/pilot/mission_machine.h"
+
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace altpilot::pilot {
+
+const char* MissionStateName(MissionState s) {
+  switch (s) {
+    case MissionState::kIdle:
+      return "IDLE";
+    case MissionState::kLocalizing:
+      return "LOCALIZING";
+    case MissionState::kDriving:
+      return "DRIVING";
+    case MissionState::kArrived:
+      return "ARRIVED";
+    case MissionState::kFailed:
+      return "FAILED";
+    case MissionState::kCancelled:
+      return "CANCELLED";
+  }
+  return "?";
+}
+
+bool IsTerminal(MissionState s) {
+  return s == MissionState::kArrived || s == MissionState::kFailed || s == MissionState::kCancelled;
+}
+
+absl::Status ValidateMissionConfig(const MissionConfig& c) {
+  if (!(c.arrival_radius_m > 0 && c.arrival_radius_m <= 50)) {
+    return absl::InvalidArgumentError(absl::StrCat("arrival_radius_m ", c.arrival_radius_m, " is not in (0, 50]"));
+  }
+  if (!(c.stopped_speed_m_s > 0 && c.stopped_speed_m_s <= 2)) {
+    return absl::InvalidArgumentError("stopped_speed_m_s must be in (0, 2]");
+  }
+  if (!(c.creep_speed_m_s > 0 && c.creep_speed_m_s <= 5)) {
+    return absl::InvalidArgumentError(absl::StrCat("creep_speed_m_s ", c.creep_speed_m_s, " is not in (0, 5]"));
+  }
+  if (!(c.max_sim_s > 0 && c.max_sim_s <= 86400)) {
+    return absl::InvalidArgumentError(absl::StrCat("max_sim_s ", c.max_sim_s, " is not in (0, 86400]"));
+  }
+  return absl::OkStatus();
+}
+
+TickDecision MissionMachine::Step(const TickInput& in) {
+  TickDecision d;
+  if (IsTerminal(state_) || state_ == MissionState::kIdle) {
+    d.state = state_;
+    d.drive = DriveMode::kStop;
+    return d;
+  }
+  if (!in.route_error.empty()) {
+    state_ = MissionState::kFailed;
+    d.state = state_;
+    d.reason = in.route_error;
+    return d;
+  }
+  if (in.time_s > config_.max_sim_s) {
+    state_ = MissionState::kFailed;
+    d.state = state_;
+    d.reason = absl::StrCat("did not arrive within ", config_.max_sim_s, " s");
+    return d;
+  }
+  // Fail-safe first: without every service's answer the car does not know enough to move.
+  if (!in.service_failure.empty() || !in.have_estimate) {
+    d.state = state_;
+    d.drive = DriveMode::kStop;
+    d.safe_stop = true;
+    d.reason = in.service_failure.empty() ? "no localization estimate" : in.service_failure;
+    return d;
+  }
+  const bool standing = in.speed_m_s < config_.stopped_speed_m_s;
+  if (state_ == MissionState::kDriving && in.health == localization::Health::kLost) {
+    // The estimate is no longer trusted: stop, then relocalize (creeping) and re-plan.
+    state_ = MissionState::kLocalizing;
+    d.drop_route = true;
+    d.reason = "localization lost: relocalizing";
+  }
+  if (state_ == MissionState::kLocalizing) {
+    d.state = state_;
+    if (in.health == localization::Health::kLocalized) {
+      if (!in.have_route) {
+        d.plan_route = true;
+        d.drive = DriveMode::kStop;
+        d.reason = "localized: planning the route";
+        return d;
+      }
+      state_ = MissionState::kDriving;
+    } else {
+      // Creep only from (near) standstill or creep speed; slow down first otherwise.
+      const bool slow = in.speed_m_s <= config_.creep_speed_m_s + 0.5;
+      d.drive = config_.wait_while_localizing || !slow ? DriveMode::kStop : DriveMode::kCreep;
+      if (d.reason.empty()) d.reason = "localizing";
+      return d;
+    }
+  }
+  // DRIVING.
+  d.state = state_;
+  if (in.health != localization::Health::kLocalized) {
+    d.drive = DriveMode::kStop;
+    d.safe_stop = true;
+    d.reason = "localization too uncertain to drive: holding until it is LOCALIZED";
+    return d;
+  }
+  const double to_goal = (in.estimate - in.goal_on_road).norm();
+  if (standing && to_goal <= config_.arrival_radius_m) {
+    state_ = MissionState::kArrived;
+    d.state = state_;
+    d.drive = DriveMode::kStop;
+    d.reason = absl::StrCat("stopped ", std::round(to_goal * 100) / 100, " m from the goal (estimate)");
+    return d;
+  }
+  d.drive = DriveMode::kFollowRoute;
+  return d;
+}
+
+}  // namespace altpilot::pilot

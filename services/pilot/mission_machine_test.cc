@@ -1,0 +1,130 @@
+#include "services/pilot/mission_machine.h"
+
+#include <gtest/gtest.h>
+
+#include "services/pilot/creep_controller.h"
+
+namespace altpilot::pilot {
+namespace {
+
+using localization::Health;
+
+TickInput Tick(double t, double speed, Health h, Eigen::Vector2d est = {0, 0}) {
+  TickInput in;
+  in.time_s = t;
+  in.speed_m_s = speed;
+  in.have_estimate = true;
+  in.health = h;
+  in.estimate = est;
+  return in;
+}
+
+TEST(MissionMachine, LocalizesThenPlansThenDrivesThenArrivesOnTheEstimate) {
+  MissionMachine m({});
+  EXPECT_EQ(m.Step(Tick(0, 0, Health::kLocalizing)).state, MissionState::kIdle);
+  m.Start();
+  TickDecision d = m.Step(Tick(0, 0, Health::kLocalizing));
+  EXPECT_EQ(d.state, MissionState::kLocalizing);
+  EXPECT_EQ(d.drive, DriveMode::kCreep);
+  d = m.Step(Tick(1, 1, Health::kLocalized));
+  EXPECT_TRUE(d.plan_route);
+  EXPECT_EQ(d.state, MissionState::kLocalizing);
+  TickInput in = Tick(2, 1, Health::kLocalized, {0, 0});
+  in.have_route = true;
+  in.goal_on_road = {100, 0};
+  d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kDriving);
+  EXPECT_EQ(d.drive, DriveMode::kFollowRoute);
+  in.estimate = {99.7, 0};
+  in.speed_m_s = 0.5;  // not yet standing
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.speed_m_s = 0.0;
+  in.estimate = {99.0, 0};  // standing, but 1 m from the goal
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.estimate = {99.7, 0.1};
+  d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kArrived);
+  EXPECT_EQ(d.drive, DriveMode::kStop);
+  EXPECT_EQ(m.Step(in).state, MissionState::kArrived) << "terminal states stay";
+}
+
+TEST(MissionMachine, FailSafeStopsAndResumes) {
+  MissionMachine m({});
+  m.Start();
+  TickInput in = Tick(0, 5, Health::kLocalized);
+  in.have_route = true;
+  in.goal_on_road = {500, 0};
+  ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.service_failure = "perception at 127.0.0.1:1 did not answer";
+  TickDecision d = m.Step(in);
+  EXPECT_TRUE(d.safe_stop);
+  EXPECT_EQ(d.drive, DriveMode::kStop);
+  EXPECT_EQ(d.reason, in.service_failure);
+  EXPECT_EQ(d.state, MissionState::kDriving) << "a stop, not an end";
+  in.service_failure.clear();
+  d = m.Step(in);
+  EXPECT_FALSE(d.safe_stop);
+  EXPECT_EQ(d.drive, DriveMode::kFollowRoute);
+  in.health = Health::kLocalizing;  // too uncertain: hold
+  d = m.Step(in);
+  EXPECT_TRUE(d.safe_stop);
+  EXPECT_EQ(d.state, MissionState::kDriving);
+  in.health = Health::kLost;  // lost: drop the route, relocalize (stop first at speed)
+  d = m.Step(in);
+  EXPECT_TRUE(d.drop_route);
+  EXPECT_EQ(d.state, MissionState::kLocalizing);
+  EXPECT_EQ(d.drive, DriveMode::kStop);
+  in.speed_m_s = 0.0;
+  in.have_route = false;
+  EXPECT_EQ(m.Step(in).drive, DriveMode::kCreep);
+}
+
+TEST(MissionMachine, FailsForGoodOnRouteErrorsAndTimeouts) {
+  MissionMachine m({});
+  m.Start();
+  TickInput in = Tick(0, 0, Health::kLocalized);
+  in.route_error = "no route to the goal: unreachable";
+  TickDecision d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kFailed);
+  EXPECT_EQ(d.reason, in.route_error);
+  MissionConfig c;
+  c.max_sim_s = 10;
+  MissionMachine slow(c);
+  slow.Start();
+  EXPECT_EQ(slow.Step(Tick(11, 0, Health::kLocalizing)).state, MissionState::kFailed);
+  MissionMachine cancelled({});
+  cancelled.Start();
+  cancelled.Cancel();
+  EXPECT_EQ(cancelled.Step(Tick(0, 0, Health::kLocalizing)).state, MissionState::kCancelled);
+  c.arrival_radius_m = -1;
+  EXPECT_FALSE(ValidateMissionConfig(c).ok());
+}
+
+TEST(CreepController, SteersTowardTheRoadMiddleAndStopsWithoutRoad) {
+  perception::Grid g;
+  g.x_min = -10;
+  g.y_min = -7.5;
+  g.resolution_m = 0.5;
+  g.rows = 60;
+  g.cols = 30;
+  g.data.assign(g.rows * g.cols, -1.0f);
+  // A 6 m road whose middle is 2 m to the left.
+  for (int r = 0; r < g.rows; ++r) {
+    for (int c = 0; c < g.cols; ++c) {
+      const double y = g.CellCenter(r, c).y();
+      g.at(r, c) = static_cast<float>(3.0 - std::abs(y - 2.0));
+    }
+  }
+  CreepOptions o;
+  const planner::Command c = CreepCommand(&g, 0.0, o);
+  EXPECT_GT(c.steer, 0.05);
+  EXPECT_GT(c.throttle, 0.5);
+  const planner::Command fast = CreepCommand(&g, 4.0, o);
+  EXPECT_GT(fast.brake, 0.0);
+  std::fill(g.data.begin(), g.data.end(), -1.0f);
+  EXPECT_GT(CreepCommand(&g, 1.0, o).brake, 0.0);
+  EXPECT_GT(CreepCommand(nullptr, 1.0, o).brake, 0.0);
+}
+
+}  // namespace
+}  // namespace altpilot::pilot

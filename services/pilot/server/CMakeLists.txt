@@ -1,0 +1,4 @@
+altpilot_library(altpilot_pilot_server SRCS pilot.cc pilot_server.cc
+  DEPS altpilot_pilot altpilot_pilot_proto altpilot_localization_proto altpilot_planner_proto altpilot_sim_proto
+       altpilot_perception_proto altpilot_localization_server altpilot_rpc altpilot_config
+  PRIVATE_DEPS absl::strings altpilot_logging)

@@ -1,0 +1,78 @@
+#ifndef ALTPILOT_SERVICES_PILOT_SERVER_PILOT_H_
+#define ALTPILOT_SERVICES_PILOT_SERVER_PILOT_H_
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "altpilot/v1/localization.grpc.pb.h"
+#include "altpilot/v1/perception.grpc.pb.h"
+#include "altpilot/v1/pilot.pb.h"
+#include "altpilot/v1/planner.grpc.pb.h"
+#include "altpilot/v1/sim.grpc.pb.h"
+
+namespace altpilot::pilot::server {
+
+// Where the pilot's services are, and how long each may take per tick.
+struct PilotConfig {
+  std::string sim = "127.0.0.1:50056";  // the vehicle (the simulator's lockstep Step)
+  std::string perception = "127.0.0.1:50052";
+  std::string localization = "127.0.0.1:50053";
+  std::string planner = "127.0.0.1:50054";
+  std::chrono::milliseconds vehicle_deadline{10000};
+  std::chrono::milliseconds stage_deadline{2000};  // perception, localization, planner per call
+  std::chrono::milliseconds initialize_deadline{30000};
+  // Consecutive ticks without a frame from the vehicle before the mission fails.
+  int max_vehicle_failures = 50;
+};
+
+// The per-vehicle executive: one mission at a time, run by a tick loop on its own thread:
+// vehicle Step(command) → frame → perception Process → localization Update → mission state
+// machine → planner (route once, then Plan each tick) or the creep controller → the next command.
+// Every call has a deadline; a call that fails puts the car in a controlled stop with the reason,
+// and the loop keeps ticking (so it resumes when the service is back). Thread-safe.
+class Pilot {
+ public:
+  using Listener = std::function<void(const v1::MissionStatus&)>;
+
+  explicit Pilot(PilotConfig config);
+  ~Pilot();  // cancels a running mission and joins its thread
+
+  // FAILED_PRECONDITION while a mission runs; INVALID_ARGUMENT for a goal or options that cannot
+  // work. Returns the first status (LOCALIZING) at once; the loop runs on.
+  absl::StatusOr<v1::MissionStatus> Start(const v1::StartMissionRequest& request);
+  absl::StatusOr<v1::MissionStatus> Cancel(const std::string& mission_id);
+  absl::StatusOr<v1::MissionStatus> Get(const std::string& mission_id);
+  // Blocks until the current mission has ended (or `timeout`); its final status.
+  absl::StatusOr<v1::MissionStatus> Wait(std::chrono::milliseconds timeout);
+
+  int Subscribe(Listener listener);
+  void Unsubscribe(int token);
+
+ private:
+  struct Stubs;
+  void Run(v1::StartMissionRequest request, std::string mission_id);
+  void Publish(const v1::MissionStatus& status);
+
+  const PilotConfig config_;
+  std::unique_ptr<Stubs> stubs_;
+  absl::Mutex mu_;
+  v1::MissionStatus current_ ABSL_GUARDED_BY(mu_);
+  std::map<std::string, v1::MissionStatus> finished_ ABSL_GUARDED_BY(mu_);
+  bool running_ ABSL_GUARDED_BY(mu_) = false;
+  bool cancel_ ABSL_GUARDED_BY(mu_) = false;
+  bool shutdown_ ABSL_GUARDED_BY(mu_) = false;
+  uint64_t next_mission_ ABSL_GUARDED_BY(mu_) = 1;
+  std::map<int, Listener> listeners_ ABSL_GUARDED_BY(mu_);
+  int next_token_ ABSL_GUARDED_BY(mu_) = 1;
+  std::thread thread_;
+};
+
+}  // namespace altpilot::pilot::server
+
+#endif  // ALTPILOT_SERVICES_PILOT_SERVER_PILOT_H_
