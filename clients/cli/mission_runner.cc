@@ -226,7 +226,9 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
             << " var=" << st.estimate().position_variance_m2() << " " << v1::LocalizationHealth_Name(st.estimate().health())
             << " agr q=" << st.estimate().landmark_queries_size() << " v=" << st.speed_m_s() << " truth=("
             << st.truth_pose().x() << "," << st.truth_pose().y() << "," << st.truth_pose().theta() << ") est=("
-            << e.x() << "," << e.y() << "," << e.theta() << ")\n";
+            << e.x() << "," << e.y() << "," << e.theta() << ") rem=" << st.remaining_m() << " cmd=("
+            << st.command().steer() << "," << st.command().throttle() << "," << st.command().brake() << ") "
+            << st.reason() << "\n";
       }
       lat["vehicle"].push_back(st.latency().vehicle_ms());
       lat["perception"].push_back(st.latency().perception_ms());

@@ -82,7 +82,7 @@ struct TrackingOptions {
   // car and the target speed or the car's speed is below stop_speed_m_s: it has arrived where the
   // plan stops.
   double stop_speed_m_s = 0.2;
-  double stop_distance_m = 0.5;
+  double stop_distance_m = 0.2;
 };
 
 absl::Status ValidateTrackingOptions(const TrackingOptions& options);

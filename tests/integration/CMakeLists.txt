@@ -19,3 +19,5 @@ altpilot_test(localization_service_test SRCS localization_service_test.cc
 altpilot_test(planner_service_test SRCS planner_service_test.cc
   DEPS altpilot_planner_server altpilot_map_server altpilot_town altpilot_map_test_fixtures altpilot_sim
   LABELS integration)
+altpilot_test(pilot_service_test SRCS pilot_service_test.cc
+  DEPS altpilot_stack altpilot_pilot_proto altpilot_town altpilot_map_test_fixtures LABELS integration)

@@ -308,7 +308,9 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     bool have_estimate = false;
     {
       const auto t = Clock::now();
-      auto ctx = rpc::MakeClientContext(config_.stage_deadline);
+      // The first update after a global start scores tens of thousands of particles and builds the
+      // map's road-point tiles: it gets the initialization's deadline.
+      auto ctx = rpc::MakeClientContext(estimate.updates() == 0 ? config_.initialize_deadline : config_.stage_deadline);
       v1::PoseEstimate next;
       const grpc::Status st = stubs_->localization->Update(ctx.get(), up, &next);
       latency.set_localization_ms(MsSince(t));

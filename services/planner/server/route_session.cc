@@ -11,6 +11,9 @@ constexpr double kStartAccelLimitMS2 = 1.0;
 constexpr double kFallbackSpeedMS = 1.5;     // creep speed along the route when Frenet finds nothing
 constexpr double kFallbackMaxStartMS = 3.0;  // only at low speed (faster: brake first)
 constexpr double kFallbackLookaheadM = 12.0;
+constexpr double kFallbackDecelMS2 = 1.0;
+constexpr double kFallbackMinSpeedMS = 0.3;
+constexpr double kFallbackEndM = 0.1;  // the creep's stop short of the route end
 
 // The route's own centerline ahead, driven slowly: the way out when no Frenet candidate is
 // feasible at low speed (a tight corner entered off-center, a heading error after a stop). The
@@ -19,10 +22,11 @@ Trajectory CenterlineCreep(const RouteTracker& tracker, double station_m, const 
                            double min_clearance_m) {
   Trajectory t;
   const std::vector<Eigen::Vector2d> w = tracker.Waypoints(station_m, kFallbackLookaheadM, 0.5);
-  if (w.size() < 3) return t;
-  double s = 0;
+  if (w.size() < 2) return t;
+  double s = 0, time = 0;
   for (size_t i = 0; i < w.size(); ++i) {
-    if (i > 0) s += (w[i] - w[i - 1]).norm();
+    const double ds = i > 0 ? (w[i] - w[i - 1]).norm() : 0.0;
+    s += ds;
     const Eigen::Vector2d dir = i + 1 < w.size() ? w[i + 1] - w[i] : w[i] - w[i - 1];
     if (clearance) {
       const double c = clearance(w[i]);
@@ -32,9 +36,14 @@ Trajectory CenterlineCreep(const RouteTracker& tracker, double station_m, const 
     p.position = w[i];
     p.yaw_rad = std::atan2(dir.y(), dir.x());
     p.s_m = s;
+    // Braking gently into the route's end, but never so slow short of it that the car stalls
+    // there (the time axis must reach the end for the controller's look-ahead).
     const double remaining = tracker.route().length_m - (station_m + s);
-    p.speed_m_s = std::min(kFallbackSpeedMS, std::sqrt(std::max(0.0, 2.0 * 0.5 * remaining)));
-    p.t_s = s / kFallbackSpeedMS;
+    p.speed_m_s = remaining <= kFallbackEndM
+                      ? 0.0
+                      : std::clamp(std::sqrt(2.0 * kFallbackDecelMS2 * remaining), kFallbackMinSpeedMS, kFallbackSpeedMS);
+    if (i > 0) time += ds / std::max(kFallbackMinSpeedMS, 0.5 * (p.speed_m_s + t.points.back().speed_m_s));
+    p.t_s = time;
     t.points.push_back(p);
   }
   return t;
