@@ -118,6 +118,7 @@ absl::StatusOr<v1::MissionStatus> Pilot::Start(const v1::StartMissionRequest& re
   MissionConfig mc;
   auto options = Normalize(req.options(), &mc);
   if (!options.ok()) return options.status();
+  absl::MutexLock start_lock(&start_mu_);
   {
     absl::MutexLock lock(&mu_);
     if (running_) {
@@ -234,7 +235,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   command.set_brake(1.0);
   std::string route_id, route_error;
   v1::Point2 goal_on_road;
-  double distance = 0, t0 = -1, last_time = 0;
+  double distance = 0, t0 = -1;
   int vehicle_failures = 0;
   bool first_plan = true;
   auto next_tick = Clock::now();
@@ -271,7 +272,6 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       vehicle_failures = 0;
     }
     if (t0 < 0) t0 = frame.time_s();
-    last_time = frame.time_s();
     distance += std::hypot(frame.odometry_delta().x(), frame.odometry_delta().y());
     if (o.report_truth()) {
       v1::Truth truth;
@@ -435,7 +435,6 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       std::this_thread::sleep_until(next_tick);
     }
   }
-  (void)last_time;
   // Terminal: release the session and the route.
   if (machine.state() == MissionState::kCancelled) finish(MissionState::kCancelled, "cancelled");
   {

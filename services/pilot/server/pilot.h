@@ -61,6 +61,7 @@ class Pilot {
 
   const PilotConfig config_;
   std::unique_ptr<Stubs> stubs_;
+  absl::Mutex start_mu_;  // serializes Start (it joins the previous mission's thread)
   absl::Mutex mu_;
   v1::MissionStatus current_ ABSL_GUARDED_BY(mu_);
   std::map<std::string, v1::MissionStatus> finished_ ABSL_GUARDED_BY(mu_);
