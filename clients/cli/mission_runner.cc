@@ -197,7 +197,11 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   auto reader = pilot_rpc->Watch(&watch_ctx, v1::WatchMissionRequest());
   v1::MissionStatus started;
   ctx = rpc::MakeClientContext(milliseconds(10000));
-  if (auto s = Call(pilot_rpc->StartMission(ctx.get(), mission, &started), "pilot service"); !s.ok()) return s;
+  if (auto s = Call(pilot_rpc->StartMission(ctx.get(), mission, &started), "pilot service"); !s.ok()) {
+    watch_ctx.TryCancel();
+    (void)reader->Finish();
+    return s;
+  }
   log << "mission  " << started.mission_id() << ": " << (spec.global_start ? "global start" : "known start") << ", "
       << spec.method << ", goal (" << goal_given.x() << ", " << goal_given.y() << ")\n";
 
