@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: install what is missing, build, then run.
-#   scripts/bootstrap.sh demo   -> main job (for now: `altpilot map info` on a generated town)
+#   scripts/bootstrap.sh demo   -> main job: `altpilot demo`, a closed-loop mission on a generated town
 #   scripts/bootstrap.sh test   -> the whole test suite (ctest)
 #   scripts/bootstrap.sh deps   -> only install packages
 #   scripts/bootstrap.sh build  -> install + build
