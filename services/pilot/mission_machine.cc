@@ -38,6 +38,7 @@ absl::Status ValidateMissionConfig(const MissionConfig& c) {
   if (!(c.creep_speed_m_s > 0 && c.creep_speed_m_s <= 5)) {
     return absl::InvalidArgumentError(absl::StrCat("creep_speed_m_s ", c.creep_speed_m_s, " is not in (0, 5]"));
   }
+  if (!(c.max_localizing_m > 0)) return absl::InvalidArgumentError("max_localizing_m must be > 0");
   if (!(c.max_sim_s > 0 && c.max_sim_s <= 86400)) {
     return absl::InvalidArgumentError(absl::StrCat("max_sim_s ", c.max_sim_s, " is not in (0, 86400]"));
   }
@@ -75,8 +76,15 @@ TickDecision MissionMachine::Step(const TickInput& in) {
   if (state_ == MissionState::kDriving && in.health == localization::Health::kLost) {
     // The estimate is no longer trusted: stop, then relocalize (creeping) and re-plan.
     state_ = MissionState::kLocalizing;
+    localizing_since_m_ = in.distance_m;
     d.drop_route = true;
     d.reason = "localization lost: relocalizing";
+  }
+  if (state_ == MissionState::kLocalizing && in.distance_m - localizing_since_m_ > config_.max_localizing_m) {
+    state_ = MissionState::kFailed;
+    d.state = state_;
+    d.reason = absl::StrCat("could not localize within ", config_.max_localizing_m, " m of driving");
+    return d;
   }
   if (state_ == MissionState::kLocalizing) {
     d.state = state_;

@@ -30,6 +30,9 @@ struct MissionConfig {
   bool wait_while_localizing = false;
   double creep_speed_m_s = 2.0;
   double max_sim_s = 600.0;
+  // FAILED when localizing (creeping) has not succeeded within this much driving (m): a car that
+  // does not know where it is should not wander the town.
+  double max_localizing_m = 400.0;
 };
 
 absl::Status ValidateMissionConfig(const MissionConfig& config);
@@ -38,6 +41,7 @@ absl::Status ValidateMissionConfig(const MissionConfig& config);
 struct TickInput {
   double time_s = 0;  // since the mission started
   double speed_m_s = 0;
+  double distance_m = 0;  // driven since the mission started (odometry)
   // A service that did not answer this tick (empty: all answered), with the error.
   std::string service_failure;
   bool have_estimate = false;
@@ -80,6 +84,7 @@ class MissionMachine {
  private:
   const MissionConfig config_;
   MissionState state_ = MissionState::kIdle;
+  double localizing_since_m_ = 0;  // odometry distance when LOCALIZING began
 };
 
 }  // namespace altpilot::pilot

@@ -92,6 +92,15 @@ TEST(MissionMachine, FailsForGoodOnRouteErrorsAndTimeouts) {
   MissionMachine slow(c);
   slow.Start();
   EXPECT_EQ(slow.Step(Tick(11, 0, Health::kLocalizing)).state, MissionState::kFailed);
+  MissionMachine wandering({});
+  wandering.Start();
+  TickInput far = Tick(50, 2, Health::kLocalizing);
+  far.distance_m = 399;
+  EXPECT_EQ(wandering.Step(far).state, MissionState::kLocalizing);
+  far.distance_m = 401;
+  const TickDecision gave_up = wandering.Step(far);
+  EXPECT_EQ(gave_up.state, MissionState::kFailed);
+  EXPECT_NE(gave_up.reason.find("could not localize"), std::string::npos);
   MissionMachine cancelled({});
   cancelled.Start();
   cancelled.Cancel();

@@ -325,6 +325,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     TickInput in;
     in.time_s = frame.time_s() - t0;
     in.speed_m_s = frame.speed_m_s();
+    in.distance_m = distance;
     in.service_failure = failure;
     in.have_estimate = have_estimate;
     in.health = FromProto(estimate.health());
