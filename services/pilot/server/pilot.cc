@@ -237,6 +237,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   v1::Point2 goal_on_road;
   double distance = 0, t0 = -1;
   int vehicle_failures = 0;
+  bool vehicle_gone = false;  // the mission failed because the vehicle stopped answering
   bool first_plan = true;
   auto next_tick = Clock::now();
   while (true) {
@@ -261,8 +262,8 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
         status.set_safe_stop(true);
         status.set_reason(Failure("vehicle", config_.sim, st));
         if (++vehicle_failures > config_.max_vehicle_failures) {
-          machine.Cancel();
           finish(MissionState::kFailed, status.reason());
+          vehicle_gone = true;
           break;
         }
         Publish(status);
@@ -437,7 +438,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     }
   }
   // Terminal: release the session and the route.
-  if (machine.state() == MissionState::kCancelled) finish(MissionState::kCancelled, "cancelled");
+  if (!vehicle_gone && machine.state() == MissionState::kCancelled) finish(MissionState::kCancelled, "cancelled");
   {
     v1::CloseSessionRequest close;
     close.set_session_id(id);
