@@ -33,6 +33,31 @@ constexpr auto kFraction = [](double v) { return std::isfinite(v) && v >= 0 && v
 
 }  // namespace
 
+absl::StatusOr<perception::Grid> GridFromProto(const v1::Grid2& g) {
+  if (g.origin().theta() != 0.0) {
+    return absl::InvalidArgumentError("perception.esdf: a rotated grid origin is not supported (theta must be 0)");
+  }
+  const uint64_t cells = static_cast<uint64_t>(g.rows()) * g.cols();
+  if (cells != static_cast<uint64_t>(g.data_size()) || cells > (1u << 24)) {
+    return absl::InvalidArgumentError(absl::StrCat("perception.esdf: ", g.rows(), "×", g.cols(), " cells but ",
+                                                   g.data_size(), " values (at most 16M cells)"));
+  }
+  perception::Grid grid;
+  grid.x_min = g.origin().x();
+  grid.y_min = g.origin().y();
+  grid.resolution_m = g.resolution_m();
+  // Grid2 rows run along y and columns along x; Grid's rows run along x: transpose.
+  grid.rows = static_cast<int>(g.cols());
+  grid.cols = static_cast<int>(g.rows());
+  grid.data.resize(cells);
+  for (int r2 = 0; r2 < static_cast<int>(g.rows()); ++r2) {
+    for (int c2 = 0; c2 < static_cast<int>(g.cols()); ++c2) {
+      grid.at(c2, r2) = g.data(r2 * static_cast<int>(g.cols()) + c2);
+    }
+  }
+  return grid;
+}
+
 absl::StatusOr<FrameObservation> FromProto(const v1::PerceptionResult& r) {
   FrameObservation f;
   f.matches.reserve(r.matches_size());
@@ -45,29 +70,9 @@ absl::StatusOr<FrameObservation> FromProto(const v1::PerceptionResult& r) {
     f.matches.push_back(std::move(fm));
   }
   if (r.has_esdf()) {
-    const v1::Grid2& g = r.esdf();
-    if (g.origin().theta() != 0.0) {
-      return absl::InvalidArgumentError("perception.esdf: a rotated grid origin is not supported (theta must be 0)");
-    }
-    const uint64_t cells = static_cast<uint64_t>(g.rows()) * g.cols();
-    if (cells != static_cast<uint64_t>(g.data_size()) || cells > (1u << 24)) {
-      return absl::InvalidArgumentError(absl::StrCat("perception.esdf: ", g.rows(), "×", g.cols(), " cells but ",
-                                                     g.data_size(), " values (at most 16M cells)"));
-    }
-    perception::Grid grid;
-    grid.x_min = g.origin().x();
-    grid.y_min = g.origin().y();
-    grid.resolution_m = g.resolution_m();
-    // Grid2 rows run along y and columns along x; Grid's rows run along x: transpose.
-    grid.rows = static_cast<int>(g.cols());
-    grid.cols = static_cast<int>(g.rows());
-    grid.data.resize(cells);
-    for (int r2 = 0; r2 < static_cast<int>(g.rows()); ++r2) {
-      for (int c2 = 0; c2 < static_cast<int>(g.cols()); ++c2) {
-        grid.at(c2, r2) = g.data(r2 * static_cast<int>(g.cols()) + c2);
-      }
-    }
-    f.esdf = std::move(grid);
+    auto grid = GridFromProto(r.esdf());
+    if (!grid.ok()) return grid.status();
+    f.esdf = std::move(*grid);
   }
   if (auto s = SamplesFromProto(r.road_samples_xy(), "perception.road_samples_xy", &f.road_samples); !s.ok()) return s;
   if (auto s = SamplesFromProto(r.offroad_samples_xy(), "perception.offroad_samples_xy", &f.offroad_samples); !s.ok()) {

@@ -15,6 +15,9 @@ namespace altpilot::localization::server {
 // inconsistent grid or an odd number of sample coordinates.
 absl::StatusOr<FrameObservation> FromProto(const v1::PerceptionResult& result);
 
+// Perception's ESDF grid alone (the same checks and transposition as above).
+absl::StatusOr<perception::Grid> GridFromProto(const v1::Grid2& grid);
+
 // Session settings over `defaults` (unset fields keep them). INVALID_ARGUMENT naming the field for
 // out-of-range values (the options are validated as a whole by Localizer::Create).
 absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& config, const LocalizerOptions& defaults);

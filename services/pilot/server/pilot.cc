@@ -81,18 +81,18 @@ absl::StatusOr<v1::MissionOptions> Normalize(const v1::MissionOptions& in, Missi
 
 }  // namespace
 
-struct Pilot::Stubs {
+struct Pilot::Clients {
   std::unique_ptr<v1::SimService::Stub> sim;
   std::unique_ptr<v1::PerceptionService::Stub> perception;
   std::unique_ptr<v1::LocalizationService::Stub> localization;
   std::unique_ptr<v1::PlannerService::Stub> planner;
 };
 
-Pilot::Pilot(PilotConfig config) : config_(std::move(config)), stubs_(std::make_unique<Stubs>()) {
-  stubs_->sim = v1::SimService::NewStub(rpc::MakeChannel(config_.sim));
-  stubs_->perception = v1::PerceptionService::NewStub(rpc::MakeChannel(config_.perception));
-  stubs_->localization = v1::LocalizationService::NewStub(rpc::MakeChannel(config_.localization));
-  stubs_->planner = v1::PlannerService::NewStub(rpc::MakeChannel(config_.planner));
+Pilot::Pilot(PilotConfig config) : config_(std::move(config)), clients_(std::make_unique<Clients>()) {
+  clients_->sim = v1::SimService::NewStub(rpc::MakeChannel(config_.sim));
+  clients_->perception = v1::PerceptionService::NewStub(rpc::MakeChannel(config_.perception));
+  clients_->localization = v1::LocalizationService::NewStub(rpc::MakeChannel(config_.localization));
+  clients_->planner = v1::PlannerService::NewStub(rpc::MakeChannel(config_.planner));
   absl::MutexLock lock(&mu_);
   current_.set_state(v1::MISSION_STATE_IDLE);
 }
@@ -221,7 +221,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   v1::PoseEstimate estimate;
   {
     auto ctx = rpc::MakeClientContext(config_.initialize_deadline);
-    const grpc::Status st = stubs_->localization->Initialize(ctx.get(), init, &estimate);
+    const grpc::Status st = clients_->localization->Initialize(ctx.get(), init, &estimate);
     if (!st.ok()) {
       finish(MissionState::kFailed, Failure("localization", config_.localization, st));
       absl::MutexLock lock(&mu_);
@@ -256,7 +256,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     v1::SensorFrame frame;
     {
       auto ctx = rpc::MakeClientContext(config_.vehicle_deadline);
-      const grpc::Status st = stubs_->sim->Step(ctx.get(), step, &frame);
+      const grpc::Status st = clients_->sim->Step(ctx.get(), step, &frame);
       latency.set_vehicle_ms(MsSince(tick_start));
       if (!st.ok()) {
         status.set_safe_stop(true);
@@ -277,7 +277,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     if (o.report_truth()) {
       v1::Truth truth;
       auto ctx = rpc::MakeClientContext(config_.stage_deadline);
-      if (stubs_->sim->GetTruth(ctx.get(), v1::GetTruthRequest(), &truth).ok()) {
+      if (clients_->sim->GetTruth(ctx.get(), v1::GetTruthRequest(), &truth).ok()) {
         status.set_has_truth(true);
         *status.mutable_truth_pose() = truth.pose_given();
         status.set_truth_distance_m(truth.distance_m());
@@ -295,7 +295,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     {
       const auto t = Clock::now();
       auto ctx = rpc::MakeClientContext(config_.stage_deadline);
-      const grpc::Status st = stubs_->perception->Process(ctx.get(), preq, &perception);
+      const grpc::Status st = clients_->perception->Process(ctx.get(), preq, &perception);
       latency.set_perception_ms(MsSince(t));
       have_perception = st.ok();
       if (!st.ok()) failure = Failure("perception", config_.perception, st);
@@ -313,7 +313,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       // map's road-point tiles: it gets the initialization's deadline.
       auto ctx = rpc::MakeClientContext(estimate.updates() == 0 ? config_.initialize_deadline : config_.stage_deadline);
       v1::PoseEstimate next;
-      const grpc::Status st = stubs_->localization->Update(ctx.get(), up, &next);
+      const grpc::Status st = clients_->localization->Update(ctx.get(), up, &next);
       latency.set_localization_ms(MsSince(t));
       if (st.ok()) {
         estimate = std::move(next);
@@ -340,7 +340,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       drop.set_route_id(route_id);
       v1::DropRouteResponse dropped;
       auto ctx = rpc::MakeClientContext(config_.stage_deadline);
-      (void)stubs_->planner->DropRoute(ctx.get(), drop, &dropped);
+      (void)clients_->planner->DropRoute(ctx.get(), drop, &dropped);
       route_id.clear();
       status.clear_route();
     }
@@ -361,7 +361,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       v1::Route route;
       const auto t = Clock::now();
       auto ctx = rpc::MakeClientContext(config_.stage_deadline);
-      const grpc::Status st = stubs_->planner->PlanRoute(ctx.get(), rreq, &route);
+      const grpc::Status st = clients_->planner->PlanRoute(ctx.get(), rreq, &route);
       latency.set_planner_ms(MsSince(t));
       if (st.ok()) {
         route_id = route.route_id();
@@ -391,7 +391,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       v1::PlanResponse planned;
       const auto t = Clock::now();
       auto ctx = rpc::MakeClientContext(config_.stage_deadline);
-      const grpc::Status st = stubs_->planner->Plan(ctx.get(), plan, &planned);
+      const grpc::Status st = clients_->planner->Plan(ctx.get(), plan, &planned);
       latency.set_planner_ms(latency.planner_ms() + MsSince(t));
       if (st.ok()) {
         next = planned.command();
@@ -409,10 +409,12 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
         safe_stop = true;
       }
     } else if (d.drive == DriveMode::kCreep && have_perception) {
-      auto obs = localization::server::FromProto(perception);
+      // Only the ESDF is needed here (the matches went to localization).
+      auto esdf = perception.has_esdf() ? localization::server::GridFromProto(perception.esdf())
+                                        : absl::StatusOr<perception::Grid>(absl::NotFoundError("no ESDF"));
       CreepOptions co;
       co.speed_m_s = mc.creep_speed_m_s;
-      const planner::Command c = CreepCommand(obs.ok() && obs->esdf ? &*obs->esdf : nullptr, frame.speed_m_s(), co);
+      const planner::Command c = CreepCommand(esdf.ok() ? &*esdf : nullptr, frame.speed_m_s(), co);
       next.set_steer(c.steer);
       next.set_throttle(c.throttle);
       next.set_brake(c.brake);
@@ -444,14 +446,14 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     close.set_session_id(id);
     v1::CloseSessionResponse closed;
     auto ctx = rpc::MakeClientContext(config_.stage_deadline);
-    (void)stubs_->localization->CloseSession(ctx.get(), close, &closed);
+    (void)clients_->localization->CloseSession(ctx.get(), close, &closed);
   }
   if (!route_id.empty()) {
     v1::DropRouteRequest drop;
     drop.set_route_id(route_id);
     v1::DropRouteResponse dropped;
     auto ctx = rpc::MakeClientContext(config_.stage_deadline);
-    (void)stubs_->planner->DropRoute(ctx.get(), drop, &dropped);
+    (void)clients_->planner->DropRoute(ctx.get(), drop, &dropped);
   }
   ALTPILOT_LOG(INFO) << "pilot: " << id << " ended " << v1::MissionState_Name(status.state()) << ": "
                      << status.reason();

@@ -55,12 +55,12 @@ class Pilot {
   void Unsubscribe(int token);
 
  private:
-  struct Stubs;
+  struct Clients;  // the gRPC clients of the services the loop drives
   void Run(v1::StartMissionRequest request, std::string mission_id);
   void Publish(const v1::MissionStatus& status);
 
   const PilotConfig config_;
-  std::unique_ptr<Stubs> stubs_;
+  std::unique_ptr<Clients> clients_;
   absl::Mutex start_mu_;  // serializes Start (it joins the previous mission's thread)
   absl::Mutex mu_;
   v1::MissionStatus current_ ABSL_GUARDED_BY(mu_);
