@@ -106,7 +106,8 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
   log_weights->resize(particles.size());
   RoadPointCache::Scratch scratch;
   for (size_t i = 0; i < particles.size(); ++i) {
-    const ParticleFrame pf(particles[i]);
+    const ParticleFrame pf(particles[i], /*scaled=*/true);
+    const ParticleFrame road(particles[i], /*scaled=*/false);
     const double w_lm = grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
       return internal::LandmarkTerm(pf, cam, l.kx, l.ky, l.lx, l.ly, l.c, options_);
     });
@@ -114,10 +115,10 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
     if (use_esdf) {
       const Eigen::Vector2d p(particles[i].x, particles[i].y);
       const RoadPointCache::Split r = cache_.LookupSplit(p, &scratch);
-      w_yaw = internal::YawTerm(esdf_view, pf, r.sure.data, r.sure.size);
+      w_yaw = internal::YawTerm(esdf_view, road, r.sure.data, r.sure.size);
       const int need = std::min(cache_.v() - r.sure.size, r.boundary.size);
       if (need == r.boundary.size) {
-        w_yaw += internal::YawTerm(esdf_view, pf, r.boundary.data, r.boundary.size);
+        w_yaw += internal::YawTerm(esdf_view, road, r.boundary.data, r.boundary.size);
       } else if (need > 0) {
         // The `need` nearest boundary candidates (ties: lowest index, as RoadPointCache::Lookup).
         std::vector<double>& d2 = scratch.d2;
@@ -126,7 +127,7 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
         for (int k = 0; k < need; ++k) {
           int best = 0;
           for (int b = 1; b < r.boundary.size; ++b) best = d2[b] < d2[best] ? b : best;
-          w_yaw += internal::EsdfAt(esdf_view, pf, r.boundary.data[best]);
+          w_yaw += internal::EsdfAt(esdf_view, road, r.boundary.data[best]);
           d2[best] = std::numeric_limits<double>::infinity();
         }
       }
@@ -136,9 +137,8 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
   return absl::OkStatus();
 }
 
-std::optional<double> AltPilotModel::Agreement(const geo::Pose2& pose, const Observation& observation) const {
-  const Particle particle{pose.x(), pose.y(), pose.theta(), 1.0};
-  const ParticleFrame pf(particle);
+std::optional<double> AltPilotModel::Agreement(const Particle& state, const Observation& observation) const {
+  const ParticleFrame pf(state, /*scaled=*/true);
   const double range_sq = observation.camera.max_range_m * observation.camera.max_range_m;
   int evidence = 0, explained = 0;
   for (size_t d = 0; d < observation.detections.size(); ++d) {
@@ -202,7 +202,8 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
   std::vector<double> out(particles.size());
   RoadPointCache::Scratch scratch;
   for (size_t i = 0; i < particles.size(); ++i) {
-    const ParticleFrame pf(particles[i]);
+    const ParticleFrame pf(particles[i], /*scaled=*/true);
+    const ParticleFrame road(particles[i], /*scaled=*/false);
     double w_lm = 0.0;
     for (int j = 0; j < static_cast<int>(landmark_positions.size()); ++j) {
       const Eigen::Vector2d& k = landmark_positions[j];
@@ -216,10 +217,10 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
     if (use_esdf) {
       if (road_points != nullptr) {
         const RoadPointCache::Span r = road_points->Lookup({particles[i].x, particles[i].y}, &scratch);
-        w_yaw = internal::YawTerm(esdf_view, pf, r.data, r.size);
+        w_yaw = internal::YawTerm(esdf_view, road, r.data, r.size);
       } else {
         scratch.points = map.index().ClosestSamples({particles[i].x, particles[i].y}, options.road_points_v);
-        w_yaw = internal::YawTerm(esdf_view, pf, scratch.points.data(), static_cast<int>(scratch.points.size()));
+        w_yaw = internal::YawTerm(esdf_view, road, scratch.points.data(), static_cast<int>(scratch.points.size()));
       }
     }
     out[i] = (w_lm + options.lambda * w_yaw) / options.temperature;

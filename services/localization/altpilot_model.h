@@ -39,8 +39,9 @@ class AltPilotModel : public ObservationModel {
   // the camera range): the fraction that the map explains from `pose`, i.e. that have a landmark of
   // their query within agreement_radius_m. An object the map does not have there is evidence
   // against the pose, which catches a wrong pose even where the map expects nothing in view.
-  std::optional<double> Agreement(const geo::Pose2& pose, const Observation& observation) const override;
+  std::optional<double> Agreement(const Particle& state, const Observation& observation) const override;
   bool judges_by_agreement() const override { return true; }
+  bool observes_scale() const override { return true; }
 
   const RoadPointCache& road_points() const { return cache_; }
 

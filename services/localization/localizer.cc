@@ -231,7 +231,7 @@ std::vector<LandmarkQueryItem> Localizer::LandmarkQueries() const {
   const size_t stride = std::max<size_t>(1, particles.size() / static_cast<size_t>(options_.query_particles));
   for (size_t i = 0; i < particles.size(); i += stride) {
     const Particle& p = particles[i];
-    const internal::ParticleFrame pf(p);
+    const internal::ParticleFrame pf(p, /*scaled=*/true);
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         auto it = cells.find(CellKey(p.x + dx * reach, p.y + dy * reach));

@@ -81,6 +81,7 @@ absl::Status MapLiteModel::LogWeights(const std::vector<Particle>& particles, co
   log_weights->resize(particles.size());
   for (size_t i = 0; i < particles.size(); ++i) {
     const geo::Pose2 pose = particles[i].pose();
+    // Unscaled (see ParticleFrame): a sum over road points rewards shrinking them toward the car.
     const Eigen::Matrix2d r = pose.rotation();
     double sum = 0.0;
     for (const Eigen::Vector2d& q : road) {

@@ -31,6 +31,8 @@ class MapLiteModel : public ObservationModel {
 
   std::string name() const override { return "maplite"; }
   bool uses_observations() const override { return true; }
+  // Road geometry alone does not tell one street from another (see ObservationModel).
+  bool supports_relocalization() const override { return false; }
   absl::Status LogWeights(const std::vector<Particle>& particles, const Observation& observation,
                           std::vector<double>* log_weights) const override;
 

@@ -32,7 +32,18 @@ struct MotionOptions {
   double alpha4 = 0.001;  // α4, translation noise from rotation (m²/rad²)
   double translation_floor_m = 0.02;   // sd added to every translation (m)
   double rotation_floor_rad = 0.002;   // sd added to every rotation (rad)
+  // Odometry-to-map scale carried by each particle: drawn N(1, scale_sd) (clamped to ±3 sd) when
+  // the set is initialized or particles are injected, then a random walk of scale_walk_sd per √m
+  // driven. A map off by 20 % in scale makes odometry disagree with the map by 20 % of every
+  // meter: a bias no zero-mean α3 noise can follow between landmarks (the set drifts off, goes
+  // LOST); with the scale in the state the landmarks select it. 0.1 covers ±30 %; 0 = odometry
+  // is at map scale. Only models that observe the scale use it (ObservationModel::observes_scale).
+  double scale_sd = 0.1;
+  double scale_walk_sd = 0.002;  // per √m
 };
+
+// A scale drawn from the prior N(1, scale_sd), clamped to ±3 sd (two raw draws).
+double SampleScale(const MotionOptions& options, std::mt19937_64& rng);
 
 // OK, or INVALID_ARGUMENT naming the first negative or non-finite field.
 absl::Status ValidateMotionOptions(const MotionOptions& options);
@@ -41,8 +52,10 @@ absl::Status ValidateMotionOptions(const MotionOptions& options);
 // draws taken from `rng` (four raw 64-bit draws per call, via common/random.h, so a seed gives
 // the same samples on every standard library). With all α and floors zero the result is exactly
 // pose * odometry_delta. Preconditions (checked by callers): options valid, inputs finite.
+// `scale` (when given): the translation is multiplied by *scale before the noise, then *scale
+// takes one random-walk step (the same four draws).
 geo::Pose2 SampleMotion(const geo::Pose2& pose, const geo::Pose2& odometry_delta, const MotionOptions& options,
-                        std::mt19937_64& rng);
+                        std::mt19937_64& rng, double* scale = nullptr);
 
 }  // namespace altpilot::localization
 

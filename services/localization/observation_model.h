@@ -26,17 +26,27 @@ class ObservationModel {
   // (non-finite values); an observation without the parts the model needs gives all zeros.
   virtual absl::Status LogWeights(const std::vector<Particle>& particles, const Observation& observation,
                                   std::vector<double>* log_weights) const = 0;
-  // The fraction in [0, 1] of this frame's confident evidence that agrees with `pose` (an innovation
+  // The fraction in [0, 1] of this frame's confident evidence that agrees with `state` (the set's
+  // mean pose and scale; an innovation
   // test for the health state), or nullopt when the frame holds no such evidence. The filter uses it,
   // when given, to decide whether an update is "unlikely"; otherwise it compares the likelihood with
   // its long-run average (Thrun et al. Table 8.3), which only works for models whose likelihood
   // scale does not depend on how much the frame happens to contain.
-  virtual std::optional<double> Agreement(const geo::Pose2& /*pose*/, const Observation& /*observation*/) const {
+  virtual std::optional<double> Agreement(const Particle& /*state*/, const Observation& /*observation*/) const {
     return std::nullopt;
   }
   // True when Agreement is this model's health test even on frames where it returns nullopt (the
   // likelihood test is then not used at all).
   virtual bool judges_by_agreement() const { return false; }
+  // True when the model's evidence can tell one place of the map from another, so that while LOST
+  // the filter may replace part of its set with poses from anywhere (augmented MCL). A model of
+  // road geometry alone scores a random pose on any similar street as well as the right one: the
+  // injected poses would spread the set over the town instead of recovering it.
+  virtual bool supports_relocalization() const { return true; }
+  // True when the model measures distances along the road (landmark positions), so that the
+  // particles' odometry scale (MotionOptions::scale_sd) is observable; otherwise the filter keeps
+  // every particle at scale 1.
+  virtual bool observes_scale() const { return false; }
 };
 
 // Options of the observation models (Algorithm 1 symbols; defaults documented in the .cc).

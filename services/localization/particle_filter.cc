@@ -94,6 +94,12 @@ absl::StatusOr<std::unique_ptr<ParticleFilter>> ParticleFilter::Create(FilterOpt
   if (absl::Status s = ValidateFilterOptions(options); !s.ok()) return s;
   if (model == nullptr) return absl::InvalidArgumentError("particle filter: observation model is null");
   if (map == nullptr) return absl::InvalidArgumentError("particle filter: map is null");
+  if (!model->observes_scale()) {
+    // Nothing in such a model's evidence selects a scale: spreading it would only blur the set
+    // along the road (MapLite's APE on carla-town01 went from 1.5 to 46 m with it).
+    options.motion.scale_sd = 0;
+    options.motion.scale_walk_sd = 0;
+  }
   return std::unique_ptr<ParticleFilter>(new ParticleFilter(std::move(options), std::move(model), std::move(map)));
 }
 
@@ -121,7 +127,9 @@ absl::Status ParticleFilter::InitializeGlobal() {
   if (poses.empty()) return absl::FailedPreconditionError("particle filter: the map has no road surface to sample");
   particles_.clear();
   particles_.reserve(poses.size());
-  for (const geo::Pose2& p : poses) particles_.push_back({p.x(), p.y(), p.theta(), 0.0});
+  for (const geo::Pose2& p : poses) {
+    particles_.push_back({p.x(), p.y(), p.theta(), 0.0, SampleScale(options_.motion, rng_)});
+  }
   ResetAfterInit();
   confirmed_ = false;  // nothing is known yet
   UpdateHealth();
@@ -145,10 +153,10 @@ absl::Status ParticleFilter::InitializeAround(const geo::Pose2& pose, const Eige
   particles_.assign(options_.particles, Particle{});
   for (Particle& p : particles_) {
     const auto [z0, z1] = random::StandardNormalPair(rng_);
-    const auto [z2, unused] = random::StandardNormalPair(rng_);
-    (void)unused;
+    const auto [z2, z3] = random::StandardNormalPair(rng_);
     const Eigen::Vector3d d = a * Eigen::Vector3d(z0, z1, z2);
-    p = {pose.x() + d.x(), pose.y() + d.y(), geo::WrapAngle(pose.theta() + d.z()), 0.0};
+    p = {pose.x() + d.x(), pose.y() + d.y(), geo::WrapAngle(pose.theta() + d.z()), 0.0,
+         1.0 + options_.motion.scale_sd * std::clamp(z3, -3.0, 3.0)};
   }
   ResetAfterInit();
   return absl::OkStatus();
@@ -158,7 +166,7 @@ absl::Status ParticleFilter::Predict(const geo::Pose2& odometry_delta) {
   if (!odometry_delta.IsFinite()) return absl::InvalidArgumentError("Predict: odometry delta is NaN or infinite");
   if (!initialized_) return absl::FailedPreconditionError("Predict: the filter is not initialized");
   for (Particle& p : particles_) {
-    const geo::Pose2 q = SampleMotion(p.pose(), odometry_delta, options_.motion, rng_);
+    const geo::Pose2 q = SampleMotion(p.pose(), odometry_delta, options_.motion, rng_, &p.scale);
     p.x = q.x(), p.y = q.y(), p.theta = q.theta();
   }
   return absl::OkStatus();
@@ -208,7 +216,10 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   // mean of a multi-modal set is no claim, so nothing is judged.
   if (std::isfinite(log_avg)) {
     const internal::Moments m = internal::ComputeMoments(particles_);
-    const std::optional<double> agreement = model_->Agreement(m.mean, *observation);
+    double scale = 0;
+    for (const Particle& p : particles_) scale += p.weight * p.scale;
+    const Particle mean{m.mean.x(), m.mean.y(), m.mean.theta(), 1.0, scale};
+    const std::optional<double> agreement = model_->Agreement(mean, *observation);
     agreement_ = agreement.value_or(std::nan(""));
     if (agreement.has_value() || model_->judges_by_agreement()) {
       unlikely = false;
@@ -228,7 +239,7 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
 
   ess_ = internal::EffectiveSampleSize(particles_);
   if (lost || ess_ < options_.resample_ess_fraction * static_cast<double>(particles_.size())) Resample();
-  if (lost) {
+  if (lost && model_->supports_relocalization()) {
     const double thrun = have_averages_ ? 1.0 - std::exp(log_w_fast_ - log_w_slow_) : 1.0;
     if (absl::Status s = Inject(std::min(kMaxInjectedFraction, std::max(options_.recovery_fraction, thrun)));
         !s.ok()) {
@@ -260,7 +271,7 @@ absl::Status ParticleFilter::Inject(double fraction) {
       map_->SamplePoses(k, random::SplitMix64(options_.seed + 0x9e3779b9ULL * ++injections_), true);
   const std::vector<int> order = random::Permutation(n, rng_);
   for (size_t i = 0; i < poses.size() && i < order.size(); ++i) {
-    particles_[order[i]] = {poses[i].x(), poses[i].y(), poses[i].theta(), 1.0 / n};
+    particles_[order[i]] = {poses[i].x(), poses[i].y(), poses[i].theta(), 1.0 / n, SampleScale(options_.motion, rng_)};
   }
   recovering_ = !poses.empty();
   return absl::OkStatus();
@@ -289,6 +300,7 @@ Estimate ParticleFilter::estimate() const {
   e.covariance = m.covariance;
   e.position_variance_m2 = m.position_variance_m2;
   e.heading_sd_rad = m.heading_sd_rad;
+  for (const Particle& p : particles_) e.odometry_scale += p.weight * p.scale;
   e.ess = ess_;
   e.health = health_;
   e.recovering = recovering_;

@@ -229,6 +229,27 @@ TEST(ParticleFilter, UniformlyUnlikelyObservationsMakeItLost) {
   EXPECT_EQ(f->estimate().particle_count, 2000);
 }
 
+// A model that cannot tell one place from another (MapLite's road geometry) is not recovered by
+// injecting poses from anywhere: LOST is reported, the set is left where it is.
+class NoRelocalizationModel : public GaussianModel {
+ public:
+  using GaussianModel::GaussianModel;
+  bool supports_relocalization() const override { return false; }
+};
+
+TEST(ParticleFilter, LostWithoutRelocalizationInjectsNothing) {
+  Drive drive(Ladder(), {100, 0});
+  auto f = ParticleFilter::Create({}, std::make_unique<NoRelocalizationModel>(drive.measured()), Ladder());
+  ASSERT_TRUE(f.ok()) << f.status();
+  ASSERT_TRUE((*f)->InitializeAround(drive.truth(), Eigen::Vector3d(1, 1, 0.01).asDiagonal()).ok());
+  for (int i = 0; i < 10; ++i) drive.Step(**f);
+  drive.measured()->offset = -30;
+  for (int i = 1; i <= 8; ++i) drive.Step(**f);
+  EXPECT_EQ((*f)->estimate().health, Health::kLost);
+  EXPECT_FALSE((*f)->estimate().recovering);
+  EXPECT_LT(drive.MedianDistance(**f), 5.0) << "the set stays around the pose it tracked";
+}
+
 TEST(ParticleFilter, KldKeepsCountWithinBoundsAndShrinksWhenConverged) {
   Drive drive(Ladder(), {100, 0});
   FilterOptions o;

@@ -17,8 +17,13 @@ namespace altpilot::localization::internal {
 // A particle pose with its rotation evaluated once: maps map-frame points into the vehicle frame.
 struct ParticleFrame {
   double x, y, c, s;
-  explicit ParticleFrame(const Particle& p) : x(p.x), y(p.y), c(std::cos(p.theta)), s(std::sin(p.theta)) {}
-  // p⁻¹ ∘ (mx, my): vehicle-frame coordinates of a map-frame point.
+  // With `scaled` the rotation carries 1/scale: map meters become the vehicle's (world) meters, in
+  // which perception measures landmarks. The road terms (ESDF, MapLite) stay unscaled: their sums
+  // over road points reward shrinking the points toward the car, which would bias the scale up;
+  // a few percent of scale hardly moves a road edge a few meters away anyway.
+  ParticleFrame(const Particle& p, bool scaled)
+      : x(p.x), y(p.y), c(std::cos(p.theta) / (scaled ? p.scale : 1.0)), s(std::sin(p.theta) / (scaled ? p.scale : 1.0)) {}
+  // p⁻¹ ∘ (mx, my) (/ scale): vehicle-frame coordinates of a map-frame point.
   Eigen::Vector2d ToVehicle(double mx, double my) const {
     const double dx = mx - x, dy = my - y;
     return {c * dx + s * dy, -s * dx + c * dy};

@@ -59,43 +59,28 @@ absl::Status LocalizationGrpcService::DoInitialize(const v1::InitializeRequest& 
   if (req.start_case() == v1::InitializeRequest::START_NOT_SET) {
     return absl::InvalidArgumentError("give a start: global = true, or around = a pose with covariance");
   }
-  auto options = FromProto(req.config(), defaults_);
-  if (!options.ok()) return options.status();
+  // Settings first: a bad request is refused for what it says, whatever the map service's state.
+  if (auto options = FromProto(req.config(), defaults_); !options.ok()) return options.status();
   const auto& given = req.config().landmarks();
   if (given.size() > kMaxGivenLandmarks) {
     return absl::InvalidArgumentError(absl::StrCat(given.size(), " landmarks given; at most ", kMaxGivenLandmarks));
   }
   auto map = source_->Map();
   if (!map.ok()) return map.status();
-  auto localizer = Localizer::Create(*options, map->first);
-  if (!localizer.ok()) return localizer.status();
+  std::vector<LandmarkEntry> entries;
   uint64_t revision = 0;
   if (req.config().use_given_landmarks()) {
-    std::vector<LandmarkEntry> entries;
-    for (const auto& l : given) {
-      auto e = FromProto(l);
-      if (!e.ok()) return e.status();
-      entries.push_back(std::move(*e));
-    }
-    if (auto s = (*localizer)->SetLandmarks(std::move(entries)); !s.ok()) return s;
+    auto e = GivenEntries(req.config());
+    if (!e.ok()) return e.status();
+    entries = std::move(*e);
   } else {
     auto snapshot = source_->Landmarks(map->second);
     if (!snapshot.ok()) return snapshot.status();
-    if (auto s = (*localizer)->SetLandmarks(ToEntries(*snapshot, *map->first)); !s.ok()) return s;
+    entries = ToEntries(*snapshot, *map->first);
     revision = snapshot->revision;
   }
-  absl::Status init;
-  if (req.has_around()) {
-    const auto& p = req.around().pose();
-    auto cov = CovarianceFromProto(req.around());
-    if (!cov.ok()) return cov.status();
-    init = (*localizer)->InitializeAround(geo::Pose2(p.x(), p.y(), p.theta()), *cov);
-  } else if (req.global()) {
-    init = (*localizer)->InitializeGlobal();
-  } else {
-    return absl::InvalidArgumentError("start.global is false: give global = true or around");
-  }
-  if (!init.ok()) return init;
+  auto localizer = StartLocalizer(req, defaults_, map->first, std::move(entries));
+  if (!localizer.ok()) return localizer.status();
 
   auto session_source = req.config().use_given_landmarks() ? nullptr : source_;
   absl::MutexLock lock(&mu_);

@@ -120,6 +120,11 @@ absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& c, const Loc
             ">= 0", kNonNegative, &m.translation_floor_m));
   chain(Set(f.has_motion_rotation_floor_rad(), f.motion_rotation_floor_rad(), "filter.motion_rotation_floor_rad",
             ">= 0", kNonNegative, &m.rotation_floor_rad));
+  chain(Set(
+      f.has_motion_scale_sd(), f.motion_scale_sd(), "filter.motion_scale_sd", "[0, 0.3]",
+      [](double v) { return v >= 0 && v <= 0.3; }, &m.scale_sd));
+  chain(Set(f.has_motion_scale_walk_sd(), f.motion_scale_walk_sd(), "filter.motion_scale_walk_sd", ">= 0",
+            kNonNegative, &m.scale_walk_sd));
 
   const v1::ObservationSettings& b = c.observation();
   ObservationOptions& oo = o.observation;
@@ -199,6 +204,7 @@ v1::PoseEstimate ToProto(const Localizer& loc, const std::string& session_id, do
   for (int i = 0; i < 9; ++i) pose->add_covariance(e.covariance(i / 3, i % 3));
   out.set_position_variance_m2(e.position_variance_m2);
   out.set_heading_sd_rad(e.heading_sd_rad);
+  out.set_odometry_scale(e.odometry_scale);
   out.set_ess(e.ess);
   out.set_particle_count(static_cast<uint32_t>(e.particle_count));
   out.set_health(ToProto(e.health));

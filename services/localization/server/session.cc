@@ -7,6 +7,41 @@
 
 namespace altpilot::localization::server {
 
+absl::StatusOr<std::vector<LandmarkEntry>> GivenEntries(const v1::SessionConfig& config) {
+  std::vector<LandmarkEntry> entries;
+  entries.reserve(config.landmarks_size());
+  for (const auto& l : config.landmarks()) {
+    auto e = FromProto(l);
+    if (!e.ok()) return e.status();
+    entries.push_back(std::move(*e));
+  }
+  return entries;
+}
+
+absl::StatusOr<std::unique_ptr<Localizer>> StartLocalizer(const v1::InitializeRequest& request,
+                                                          const LocalizerOptions& defaults,
+                                                          std::shared_ptr<const map::RoadMap> map,
+                                                          std::vector<LandmarkEntry> landmarks) {
+  auto options = FromProto(request.config(), defaults);
+  if (!options.ok()) return options.status();
+  auto localizer = Localizer::Create(*options, std::move(map));
+  if (!localizer.ok()) return localizer.status();
+  if (auto s = (*localizer)->SetLandmarks(std::move(landmarks)); !s.ok()) return s;
+  absl::Status init;
+  if (request.has_around()) {
+    const auto& p = request.around().pose();
+    auto cov = CovarianceFromProto(request.around());
+    if (!cov.ok()) return cov.status();
+    init = (*localizer)->InitializeAround(geo::Pose2(p.x(), p.y(), p.theta()), *cov);
+  } else if (request.global()) {
+    init = (*localizer)->InitializeGlobal();
+  } else {
+    return absl::InvalidArgumentError("give a start: global = true, or around = a pose with covariance");
+  }
+  if (!init.ok()) return init;
+  return localizer;
+}
+
 std::vector<LandmarkEntry> ToEntries(const map::client::LandmarkSnapshot& snapshot, const map::RoadMap& map) {
   std::vector<LandmarkEntry> out;
   if (snapshot.landmarks == nullptr) return out;

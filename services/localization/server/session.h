@@ -18,6 +18,17 @@ namespace altpilot::localization::server {
 // The map service's landmarks put in the map frame of `map` (ids kept).
 std::vector<LandmarkEntry> ToEntries(const map::client::LandmarkSnapshot& snapshot, const map::RoadMap& map);
 
+// The landmarks a use_given_landmarks request carries (INVALID_ARGUMENT naming a bad one).
+absl::StatusOr<std::vector<LandmarkEntry>> GivenEntries(const v1::SessionConfig& config);
+
+// Initialize as the service runs it, without the transport: the options of `request.config()`
+// over `defaults`, the localizer on `map` with `landmarks`, and the start (global or around).
+// In-process callers (evaluation) use it so their filter is exactly a session's.
+absl::StatusOr<std::unique_ptr<Localizer>> StartLocalizer(const v1::InitializeRequest& request,
+                                                          const LocalizerOptions& defaults,
+                                                          std::shared_ptr<const map::RoadMap> map,
+                                                          std::vector<LandmarkEntry> landmarks);
+
 // One vehicle's session in the service: its Localizer, where its landmarks come from, the latest
 // estimate, and the Watch streams that follow it. Thread-safe; calls are serialized.
 class Session {
