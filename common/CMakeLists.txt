@@ -1,5 +1,7 @@
 altpilot_library(altpilot_logging SRCS logging.cc)
 
+altpilot_library(altpilot_atomic_file SRCS atomic_file.cc DEPS absl::status PRIVATE_DEPS absl::strings)
+
 altpilot_library(altpilot_config SRCS config.cc
   DEPS absl::status absl::statusor
   PRIVATE_DEPS yaml-cpp absl::strings)

@@ -10,6 +10,6 @@ altpilot_library(altpilot_stack SRCS stack.cc mission_runner.cc
 
 altpilot_executable(altpilot
   SRCS main.cc exit.cc map_commands.cc landmark_commands.cc serve_commands.cc town_command.cc demo_command.cc
-       sim_commands.cc perception_commands.cc bench_commands.cc drive_command.cc
-  DEPS altpilot_map_server altpilot_sim_server altpilot_perception_server altpilot_localization altpilot_localization_server altpilot_stack altpilot_sensor_files altpilot_map altpilot_town altpilot_logging
+       sim_commands.cc perception_commands.cc bench_commands.cc drive_command.cc eval_command.cc
+  DEPS altpilot_map_server altpilot_sim_server altpilot_perception_server altpilot_localization altpilot_localization_server altpilot_stack altpilot_eval altpilot_sensor_files altpilot_map altpilot_town altpilot_logging
        CLI11::CLI11 nlohmann_json::nlohmann_json absl::strings)

@@ -100,7 +100,12 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   auto routes = planner::RoutePlanner::Create(*loaded, route_options);
   if (!routes.ok()) return routes.status();
   geo::Pose2 start;
-  if (spec.start_latlon) {
+  if (spec.start_pose) {
+    start = *spec.start_pose;
+    if (!routes->PlanRoute(start, goal).ok()) {
+      return absl::InvalidArgumentError("the goal cannot be reached from the start on this road network");
+    }
+  } else if (spec.start_latlon) {
     auto xy = m.projection().ToMapChecked(*spec.start_latlon);
     if (!xy.ok()) return xy.status();
     auto s = OnRoad(m, *xy, "the start");
@@ -143,6 +148,9 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   reset.mutable_start_pose()->set_theta(start.theta());
   reset.set_seed(spec.seed);
   reset.mutable_corruption()->set_scale_pct(spec.noise_pct);
+  reset.mutable_corruption()->set_false_positive_pct(spec.fp_pct);
+  reset.mutable_corruption()->set_false_negative_pct(spec.fn_pct);
+  reset.mutable_corruption()->set_landmark_noise_sigma_m(spec.landmark_noise_m);
   reset.set_given_map_dir(dir);
   v1::ResetResponse world;
   auto ctx = rpc::MakeClientContext(milliseconds(120000));

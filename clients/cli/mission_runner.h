@@ -24,9 +24,12 @@ struct MissionSpec {
   std::optional<Eigen::Vector2d> goal_xy;      // map frame of `map_path`
   std::optional<geo::LatLon> goal_latlon;
   std::optional<geo::LatLon> start_latlon;     // default: a seeded road pose ≥ min_route_m from the goal
+  std::optional<geo::Pose2> start_pose;        // map frame of `map_path`, on a road (instead of start_latlon)
   double min_route_m = 300;
   std::string method = "altpilot";
   double noise_pct = 0;                        // map scale corruption
+  double fp_pct = 0, fn_pct = 0;               // false positive / negative landmarks
+  double landmark_noise_m = 0;                 // σ of landmark position noise
   uint64_t seed = 1;
   bool global_start = false;
   int particles = 0;                           // 0: the localization default

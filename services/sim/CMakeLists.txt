@@ -4,7 +4,7 @@ file(GLOB SIM_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc ${CMAKE_CU
 list(FILTER SIM_SRCS EXCLUDE REGEX "_test\\.cc$")
 altpilot_library(altpilot_sim SRCS ${SIM_SRCS}
   DEPS altpilot_map altpilot_text altpilot_geo Eigen3::Eigen absl::status absl::statusor absl::synchronization
-  PRIVATE_DEPS absl::strings absl::str_format)
+  PRIVATE_DEPS altpilot_atomic_file absl::strings absl::str_format)
 
 # One test binary per *_test.cc.
 file(GLOB SIM_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)

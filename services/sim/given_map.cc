@@ -6,29 +6,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "common/atomic_file.h"
 #include "services/map/geojson.h"
 #include "services/map/osm_xml.h"
 
 namespace altpilot::sim {
-namespace {
-
-absl::Status WriteAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) return absl::PermissionDeniedError(absl::StrCat("cannot write ", tmp));
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return absl::PermissionDeniedError(absl::StrCat("cannot rename ", tmp, " to ", path));
-  }
-  return absl::OkStatus();
-}
-
-}  // namespace
-
 absl::Status WriteGivenMap(const map::RoadMap& world_map, const CorruptionTransform& transform,
                            const CorruptedLandmarks& landmarks, const std::string& osm_path,
                            const std::string& geojson_path) {
@@ -60,7 +42,7 @@ absl::Status WriteGivenMap(const map::RoadMap& world_map, const CorruptionTransf
   const std::string osm = absl::StrCat("<?xml version='1.0' encoding='UTF-8'?>\n",
                                        "<osm version=\"0.6\" generator=\"altpilot sim given map\">\n", nodes.str(),
                                        ways.str(), "</osm>\n");
-  if (auto s = WriteAtomically(osm_path, osm); !s.ok()) return s;
+  if (auto s = WriteFileAtomically(osm_path, osm); !s.ok()) return s;
 
   std::vector<map::Landmark> given;
   for (size_t i = 0; i < landmarks.landmarks.size(); ++i) {
@@ -72,7 +54,7 @@ absl::Status WriteGivenMap(const map::RoadMap& world_map, const CorruptionTransf
     lm.source = map::LandmarkSource::kFleet;
     given.push_back(std::move(lm));
   }
-  return WriteAtomically(geojson_path, map::LandmarksToGeoJson(given));
+  return WriteFileAtomically(geojson_path, map::LandmarksToGeoJson(given));
 }
 
 }  // namespace altpilot::sim

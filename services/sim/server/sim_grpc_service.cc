@@ -13,6 +13,36 @@ absl::Status NoRun() { return absl::FailedPreconditionError("no simulation is ru
 
 }  // namespace
 
+absl::StatusOr<std::unique_ptr<Simulator>> ResetFromRequest(const v1::ResetRequest& request, v1::ResetResponse* response) {
+  auto scenario = FromProto(request);
+  if (!scenario.ok()) return scenario.status();
+  auto sim = Simulator::Create(*scenario);
+  if (!sim.ok()) return sim.status();
+  std::string osm, geojson;
+  if (!request.given_map_dir().empty()) {
+    osm = request.given_map_dir() + "/given.osm";
+    geojson = request.given_map_dir() + "/given_landmarks.geojson";
+    if (auto s = WriteGivenMap((*sim)->world().map(), (*sim)->corruption(), (*sim)->given_landmarks(), osm, geojson);
+        !s.ok()) {
+      return s;
+    }
+  }
+  *response = ToResetResponse(**sim);
+  response->set_given_osm_path(osm);
+  response->set_given_landmarks_path(geojson);
+  return sim;
+}
+
+absl::Status StepFromRequest(Simulator& sim, const v1::StepRequest& request, v1::SensorFrame* frame) {
+  auto command = FromProto(request.command());
+  if (!command.ok()) return command.status();
+  const double dt = request.dt_s() == 0 ? kDefaultDtS : request.dt_s();
+  auto sensed = sim.Step(*command, dt);
+  if (!sensed.ok()) return sensed.status();
+  *frame = ToProto(*sensed, sim.scenario());
+  return absl::OkStatus();
+}
+
 SimGrpcService::SimGrpcService() : executor_(std::make_unique<rpc::BoundedExecutor>(1, 8)) {}
 
 SimGrpcService::~SimGrpcService() { executor_.reset(); }
@@ -26,24 +56,10 @@ grpc::ServerUnaryReactor* SimGrpcService::Offload(grpc::CallbackServerContext* c
 grpc::ServerUnaryReactor* SimGrpcService::Reset(grpc::CallbackServerContext* ctx, const v1::ResetRequest* req,
                                                 v1::ResetResponse* resp) {
   return Offload(ctx, [this, req, resp]() -> absl::Status {
-    auto scenario = FromProto(*req);
-    if (!scenario.ok()) return scenario.status();
-    auto sim = Simulator::Create(*scenario);
+    auto sim = ResetFromRequest(*req, resp);
     if (!sim.ok()) return sim.status();
-    std::string osm, geojson;
-    if (!req->given_map_dir().empty()) {
-      osm = req->given_map_dir() + "/given.osm";
-      geojson = req->given_map_dir() + "/given_landmarks.geojson";
-      if (auto s = WriteGivenMap((*sim)->world().map(), (*sim)->corruption(), (*sim)->given_landmarks(), osm, geojson);
-          !s.ok()) {
-        return s;
-      }
-    }
     absl::MutexLock lock(&mu_);
     sim_ = std::move(*sim);
-    *resp = ToResetResponse(*sim_);
-    resp->set_given_osm_path(osm);
-    resp->set_given_landmarks_path(geojson);
     return absl::OkStatus();
   });
 }
@@ -52,14 +68,10 @@ grpc::ServerUnaryReactor* SimGrpcService::Step(grpc::CallbackServerContext* ctx,
                                                v1::SensorFrame* resp) {
   auto command = FromProto(req->command());
   if (!command.ok()) return rpc::FinishNow(ctx, command.status());
-  return Offload(ctx, [this, req, resp, command = *command]() -> absl::Status {
+  return Offload(ctx, [this, req, resp]() -> absl::Status {
     absl::MutexLock lock(&mu_);
     if (!sim_) return NoRun();
-    const double dt = req->dt_s() == 0 ? kDefaultDtS : req->dt_s();
-    auto frame = sim_->Step(command, dt);
-    if (!frame.ok()) return frame.status();
-    *resp = ToProto(*frame, sim_->scenario());
-    return absl::OkStatus();
+    return StepFromRequest(*sim_, *req, resp);
   });
 }
 

@@ -11,6 +11,14 @@
 
 namespace altpilot::sim::server {
 
+// Reset as the service runs it, without the transport: the scenario from the request, the
+// simulator, and (when given_map_dir is set) the given map written there. In-process callers
+// (evaluation) use it so they run exactly the service's simulation.
+absl::StatusOr<std::unique_ptr<Simulator>> ResetFromRequest(const v1::ResetRequest& request, v1::ResetResponse* response);
+
+// Step as the service runs it (dt 0 = the default 0.1 s).
+absl::Status StepFromRequest(Simulator& sim, const v1::StepRequest& request, v1::SensorFrame* frame);
+
 // The thin gRPC adapter of the simulator (callback API). One simulated vehicle per service;
 // Reset, Step and GetTruth run on a one-thread worker (the simulation is lockstep, so calls are
 // serialized and none blocks a callback thread); a full queue answers RESOURCE_EXHAUSTED.

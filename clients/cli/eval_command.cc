@@ -1,0 +1,157 @@
+// `altpilot eval`: the paper's tables for any OSM map (DESIGN.md §5), with plots.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstdio>
+#include <iostream>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_split.h"
+#include "clients/cli/commands.h"
+#include "clients/eval/evaluation.h"
+#include "clients/eval/report.h"
+#include "common/logging.h"
+
+namespace altpilot::cli {
+namespace {
+
+struct EvalFlags {
+  std::vector<std::string> maps;
+  std::string methods = "deadreck,maplite,altpilot-l,altpilot", noise = "0,10,15,20", fp = "0", fn = "0",
+              landmark_noise = "0", modes, out;
+  int scenarios = 3, seeds = 1, jobs = 0, particles = 0;
+  uint64_t seed = 1;
+  bool closed_loop = false, no_global = false, via_grpc = false, traces = false;
+};
+
+absl::StatusOr<std::vector<double>> ParseList(const std::string& text, const char* flag) {
+  std::vector<double> out;
+  for (const std::string& part : std::vector<std::string>(absl::StrSplit(text, ',', absl::SkipWhitespace()))) {
+    try {
+      size_t used = 0;
+      out.push_back(std::stod(part, &used));
+      if (used != part.size()) throw std::invalid_argument(part);
+    } catch (const std::exception&) {
+      return absl::InvalidArgumentError(absl::StrCat(flag, ": '", part, "' is not a number"));
+    }
+  }
+  if (out.empty()) return absl::InvalidArgumentError(absl::StrCat(flag, ": give at least one value"));
+  return out;
+}
+
+std::string Duration(double s) {
+  if (s < 60) return absl::StrFormat("%.0fs", s);
+  if (s < 3600) return absl::StrFormat("%dm%02ds", static_cast<int>(s) / 60, static_cast<int>(s) % 60);
+  return absl::StrFormat("%dh%02dm", static_cast<int>(s) / 3600, static_cast<int>(s) / 60 % 60);
+}
+
+absl::Status Run(const EvalFlags& f) {
+  // The services of closed-loop runs log at info; the evaluation's own output is the progress.
+  if (std::getenv("ALTPILOT_LOG_LEVEL") == nullptr) SetLogLevel(LogLevel::kWarning);
+  eval::EvalOptions o;
+  o.maps = f.maps;
+  o.methods = absl::StrSplit(f.methods, ',', absl::SkipWhitespace());
+  auto noise = ParseList(f.noise, "--noise");
+  if (!noise.ok()) return noise.status();
+  auto fp = ParseList(f.fp, "--fp");
+  if (!fp.ok()) return fp.status();
+  auto fn = ParseList(f.fn, "--fn");
+  if (!fn.ok()) return fn.status();
+  auto lm = ParseList(f.landmark_noise, "--landmark-noise");
+  if (!lm.ok()) return lm.status();
+  o.noise_pct = *noise;
+  o.fp_pct = *fp;
+  o.fn_pct = *fn;
+  o.landmark_noise_m = *lm;
+  o.scenarios = f.scenarios;
+  o.seeds = f.seeds;
+  o.seed = f.seed;
+  o.jobs = f.jobs;
+  o.global = !f.no_global;
+  o.closed_loop = f.closed_loop;
+  if (!f.modes.empty()) {
+    o.open_loop_runs = o.global = o.closed_loop = false;
+    for (const std::string& m : std::vector<std::string>(absl::StrSplit(f.modes, ',', absl::SkipWhitespace()))) {
+      if (m == eval::kModeOpenLoop) o.open_loop_runs = true;
+      else if (m == eval::kModeGlobal) o.global = true;
+      else if (m == eval::kModeClosedLoop) o.closed_loop = true;
+      else return absl::InvalidArgumentError(absl::StrCat("--modes: unknown mode '", m, "' (open-loop, global, closed-loop)"));
+    }
+  }
+  o.via_grpc = f.via_grpc;
+  o.out_dir = f.out;
+  o.open_loop.particles = f.particles;
+  if (auto s = eval::ValidateEvalOptions(o); !s.ok()) return s;
+
+  auto plan = eval::PlanEvaluation(o);
+  if (!plan.ok()) return plan.status();
+  for (const std::string& n : plan->notes) std::cerr << "note: " << n << "\n";
+  std::cerr << plan->runs.size() << " runs on " << o.maps.size() << " map(s), " << (o.via_grpc ? "through gRPC" : "in-process")
+            << (o.closed_loop ? ", closed-loop runs through gRPC" : "") << "\n";
+  const bool tty = isatty(fileno(stderr));
+  const auto t0 = std::chrono::steady_clock::now();
+  int failed = 0;
+  auto records = eval::RunEvaluation(o, *plan, [&](int done, int total, const eval::RunRecord& r) {
+    failed += !r.error.empty();
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double eta = elapsed / done * (total - done);
+    if (tty) {
+      constexpr int kWidth = 30;
+      const int fill = done * kWidth / total;
+      std::cerr << "\r[" << std::string(fill, '#') << std::string(kWidth - fill, '.') << "] " << done << "/" << total
+                << " runs, " << Duration(elapsed) << " elapsed, ETA " << Duration(eta)
+                << (failed ? absl::StrCat(", ", failed, " failed") : "") << "   " << std::flush;
+      if (done == total) std::cerr << "\n";
+    } else {
+      std::cerr << "run " << done << "/" << total << "  " << r.spec.map << " " << r.spec.method << " " << r.spec.mode
+                << " noise " << r.spec.condition.noise_pct << " fp " << r.spec.condition.fp_pct << " fn "
+                << r.spec.condition.fn_pct << " scenario " << r.spec.scenario << " seed " << r.spec.seed << ": "
+                << (r.error.empty() ? "" : "FAILED " + r.error)
+                << (r.ape_m ? absl::StrFormat("APE %.2f m", *r.ape_m) : "")
+                << (r.converge_m ? absl::StrFormat(", converged after %.1f m", *r.converge_m) : "")
+                << (r.reach_m ? absl::StrFormat(", %s %.2f m from the goal", r.state, *r.reach_m) : "") << " ("
+                << absl::StrFormat("%.1f", r.wall_s) << " s), ETA " << Duration(eta) << std::endl;
+    }
+  });
+  const std::string csv = f.out + "/results.csv";
+  if (auto s = eval::WriteResultsCsv(records, csv); !s.ok()) return s;
+  if (auto s = eval::WriteReports(records, f.out); !s.ok()) return s;
+  if (f.traces) {
+    if (auto s = eval::WriteTraces(records, f.out + "/traces"); !s.ok()) return s;
+  }
+  std::cout << eval::TablesMarkdown(records) << "\n";
+  std::cout << "wrote " << csv << ", " << f.out << "/tables.md, " << f.out << "/report.html (" << records.size()
+            << " runs, " << failed << " failed, "
+            << Duration(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) << ")\n";
+  if (failed == static_cast<int>(records.size())) return absl::AbortedError("every run failed; see results.csv");
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+void RegisterEvalCommand(CLI::App& app) {
+  auto f = std::make_shared<EvalFlags>();
+  auto* cmd = app.add_subcommand("eval", "Reproduce the paper's tables on OSM maps: results.csv, tables.md, report.html");
+  cmd->add_option("--map", f->maps, "OSM file of a world (repeatable)")->required();
+  cmd->add_option("--methods", f->methods, "Comma list of deadreck, maplite, altpilot-l, altpilot");
+  cmd->add_option("--noise", f->noise, "Map scale noise sweep, % (comma list; default 0,10,15,20)");
+  cmd->add_option("--fp", f->fp, "False-positive landmark sweep, % (e.g. 0,10,20,...,80)");
+  cmd->add_option("--fn", f->fn, "False-negative landmark sweep, % (e.g. 0,10,20,...,80)");
+  cmd->add_option("--landmark-noise", f->landmark_noise, "Landmark position noise sweep, sigma in m");
+  cmd->add_option("--scenarios", f->scenarios, "Start/goal pairs per map (default 3)");
+  cmd->add_option("--seeds", f->seeds, "Repetitions of every run with seeds SEED, SEED+1, ... (default 1)");
+  cmd->add_option("--seed", f->seed, "Seed of the scenarios and of the first repetition (default 1)");
+  cmd->add_flag("--closed-loop", f->closed_loop, "Also drive every scenario on the car's own estimate (Table III)");
+  cmd->add_flag("--no-global", f->no_global, "Skip the global-start runs (distance to converge)");
+  cmd->add_option("--modes", f->modes, "Exactly these modes: open-loop,global,closed-loop (overrides the two flags)");
+  cmd->add_flag("--via-grpc", f->via_grpc, "Run the open-loop runs through the services over loopback gRPC");
+  cmd->add_option("--jobs", f->jobs, "Runs in parallel (default: the number of cores)");
+  cmd->add_option("--particles", f->particles, "Particles while tracking (default: the localization service's)");
+  cmd->add_flag("--traces", f->traces, "Also write every run's per-tick trace to DIR/traces/<run>.csv");
+  cmd->add_option("--out", f->out, "Output directory")->required();
+  cmd->callback([f] { Exit(Run(*f)); });
+}
+
+}  // namespace altpilot::cli

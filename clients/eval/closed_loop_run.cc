@@ -1,0 +1,46 @@
+#include "clients/eval/closed_loop_run.h"
+
+#include <sstream>
+
+#include "clients/cli/mission_runner.h"
+#include "clients/cli/stack.h"
+
+namespace altpilot::eval {
+
+absl::StatusOr<RunRecord> RunClosedLoop(const RunSpec& spec, const Scenario& scenario, const std::string& work_dir) {
+  if (spec.mode != kModeClosedLoop) return absl::InvalidArgumentError("not a closed-loop run");
+  cli::StackOptions so;
+  so.store_path = ":memory:";
+  so.import_landmarks = false;
+  auto stack = cli::Stack::Start(so);
+  if (!stack.ok()) return stack.status();
+  cli::MissionSpec m;
+  m.map_path = spec.map_path;
+  m.goal_xy = scenario.goal;
+  m.start_pose = scenario.start;
+  m.method = spec.method;
+  m.noise_pct = spec.condition.noise_pct;
+  m.fp_pct = spec.condition.fp_pct;
+  m.fn_pct = spec.condition.fn_pct;
+  m.landmark_noise_m = spec.condition.landmark_noise_m;
+  m.seed = spec.seed;
+  // Time enough for the route at a crawl, not for wandering the town.
+  m.max_sim_s = 120 + scenario.route_length_m / 2.0;
+  m.work_dir = work_dir;
+  std::ostringstream log;  // the mission's progress lines are not the evaluation's output
+  auto r = cli::RunMission(m, **stack, log);
+  (*stack)->Shutdown();
+  if (!r.ok()) return r.status();
+  RunRecord record;
+  record.spec = spec;
+  record.goal_category = scenario.goal_category;
+  record.route_length_m = scenario.route_length_m;
+  record.distance_m = r->distance_m;
+  record.ape_m = r->ape_mean_m;
+  record.reach_m = r->final_goal_error_m;
+  record.state = r->state;
+  record.wall_s = r->wall_s;
+  return record;
+}
+
+}  // namespace altpilot::eval

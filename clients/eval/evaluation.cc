@@ -1,0 +1,258 @@
+#include "clients/eval/evaluation.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "clients/eval/closed_loop_run.h"
+#include "clients/eval/run_backend.h"
+#include "common/atomic_file.h"
+#include "services/map/road_map.h"
+
+namespace altpilot::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::set<std::string>& KnownMethods() {
+  static const std::set<std::string> m = {"deadreck", "maplite", "altpilot-l", "altpilot"};
+  return m;
+}
+
+absl::Status CheckPercentages(const std::vector<double>& values, const char* flag) {
+  if (values.empty()) return absl::InvalidArgumentError(absl::StrCat(flag, ": give at least one value"));
+  for (double v : values) {
+    if (!(v >= 0 && v <= 100)) {
+      return absl::InvalidArgumentError(absl::StrCat(flag, ": ", v, " is not a percentage in [0, 100]"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+std::vector<Condition> Conditions(const EvalOptions& o) {
+  std::vector<Condition> out;
+  const auto add = [&out](Condition c) {
+    for (const Condition& e : out) {
+      if (e.noise_pct == c.noise_pct && e.fp_pct == c.fp_pct && e.fn_pct == c.fn_pct &&
+          e.landmark_noise_m == c.landmark_noise_m) {
+        return;
+      }
+    }
+    out.push_back(c);
+  };
+  for (double v : o.noise_pct) add({v, 0, 0, 0});
+  for (double v : o.fp_pct) add({0, v, 0, 0});
+  for (double v : o.fn_pct) add({0, 0, v, 0});
+  for (double v : o.landmark_noise_m) add({0, 0, 0, v});
+  return out;
+}
+
+bool UsesLandmarks(const std::string& method) { return method == "altpilot" || method == "altpilot-l"; }
+
+bool IsNoiseSweep(const Condition& c) { return c.fp_pct == 0 && c.fn_pct == 0 && c.landmark_noise_m == 0; }
+
+std::string Cell(const std::optional<double>& v) { return v ? absl::StrFormat("%.4f", *v) : std::string(); }
+
+std::string CsvText(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+}  // namespace
+
+absl::Status ValidateEvalOptions(const EvalOptions& o) {
+  if (o.maps.empty()) return absl::InvalidArgumentError("give at least one --map FILE");
+  for (const std::string& m : o.maps) {
+    std::error_code ec;
+    if (!fs::is_regular_file(m, ec)) return absl::NotFoundError(absl::StrCat("map file '", m, "' does not exist"));
+    std::ifstream probe(m);
+    if (!probe) return absl::PermissionDeniedError(absl::StrCat("map file '", m, "' is not readable"));
+  }
+  if (o.methods.empty()) return absl::InvalidArgumentError("give at least one method");
+  for (const std::string& m : o.methods) {
+    if (!KnownMethods().count(m)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("unknown method '", m, "' (known: deadreck, maplite, altpilot-l, altpilot)"));
+    }
+  }
+  if (auto s = CheckPercentages(o.noise_pct, "--noise"); !s.ok()) return s;
+  if (auto s = CheckPercentages(o.fp_pct, "--fp"); !s.ok()) return s;
+  if (auto s = CheckPercentages(o.fn_pct, "--fn"); !s.ok()) return s;
+  for (double v : o.landmark_noise_m) {
+    if (!(v >= 0 && v <= 100)) {
+      return absl::InvalidArgumentError(absl::StrCat("--landmark-noise: ", v, " m is not in [0, 100]"));
+    }
+  }
+  if (!o.open_loop_runs && !o.global && !o.closed_loop) return absl::InvalidArgumentError("no mode to run");
+  if (o.scenarios < 1 || o.scenarios > 100) return absl::InvalidArgumentError("--scenarios must be in [1, 100]");
+  if (o.seeds < 1 || o.seeds > 100) return absl::InvalidArgumentError("--seeds must be in [1, 100]");
+  if (o.jobs < 0 || o.jobs > 256) return absl::InvalidArgumentError("--jobs must be in [0, 256]");
+  if (o.out_dir.empty()) return absl::InvalidArgumentError("give --out DIR");
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec || !fs::is_directory(o.out_dir)) {
+    return absl::PermissionDeniedError(
+        absl::StrCat("output directory '", o.out_dir, "' cannot be created: ", ec ? ec.message() : "not a directory"));
+  }
+  const std::string probe = (fs::path(o.out_dir) / absl::StrCat(".write-test-", getpid())).string();
+  {
+    std::ofstream out(probe);
+    if (!out) return absl::PermissionDeniedError(absl::StrCat("output directory '", o.out_dir, "' is not writable"));
+  }
+  fs::remove(probe, ec);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& o) {
+  if (auto s = ValidateEvalOptions(o); !s.ok()) return s;
+  EvalPlan plan;
+  const std::vector<Condition> conditions = Conditions(o);
+  for (size_t mi = 0; mi < o.maps.size(); ++mi) {
+    auto map = map::RoadMap::Load(o.maps[mi]);
+    if (!map.ok()) return map.status();
+    auto scenarios = MakeScenarios(*map, o.scenarios, o.seed, o.scenario);
+    if (!scenarios.ok()) return scenarios.status();
+    if (static_cast<int>(scenarios->size()) < o.scenarios) {
+      plan.notes.push_back(absl::StrCat(o.maps[mi], ": ", scenarios->size(), " of ", o.scenarios,
+                                        " scenarios found within the route bounds"));
+    }
+    const std::string name = fs::path(o.maps[mi]).filename().string();
+    for (int si = 0; si < static_cast<int>(scenarios->size()); ++si) {
+      for (int k = 0; k < o.seeds; ++k) {
+        for (const Condition& c : conditions) {
+          for (const std::string& method : o.methods) {
+            // Landmark errors cannot change a method that uses no landmarks: not run for them.
+            if (!IsNoiseSweep(c) && !UsesLandmarks(method)) continue;
+            RunSpec r{name, o.maps[mi], method, kModeOpenLoop, c, si, o.seed + static_cast<uint64_t>(k)};
+            if (o.open_loop_runs) plan.runs.push_back(r);
+            // Dead reckoning cannot localize from nothing and is not in the paper's Tables II/III.
+            if (method == "deadreck" || !IsNoiseSweep(c)) continue;
+            if (o.global) {
+              r.mode = kModeGlobal;
+              plan.runs.push_back(r);
+            }
+            if (o.closed_loop) {
+              r.mode = kModeClosedLoop;
+              plan.runs.push_back(r);
+            }
+          }
+        }
+      }
+    }
+    plan.scenarios.push_back(std::move(*scenarios));
+  }
+  return plan;
+}
+
+std::vector<RunRecord> RunEvaluation(const EvalOptions& o, const EvalPlan& plan, const ProgressFn& progress) {
+  std::vector<RunRecord> records(plan.runs.size());
+  std::map<std::string, size_t> map_index;
+  for (size_t i = 0; i < o.maps.size(); ++i) map_index[o.maps[i]] = i;
+  const int jobs = std::max(1, std::min<int>(o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()),
+                                             static_cast<int>(plan.runs.size())));
+  const fs::path work_root = fs::path(o.out_dir) / absl::StrCat(".work-", getpid());
+  std::atomic<size_t> next{0};
+  std::mutex mu;
+  int done = 0;
+  const auto worker = [&] {
+    std::unique_ptr<RunBackend> backend;
+    absl::Status backend_status;
+    for (size_t i = next++; i < plan.runs.size(); i = next++) {
+      const RunSpec& spec = plan.runs[i];
+      const Scenario& scenario = plan.scenarios[map_index.at(spec.map_path)][spec.scenario];
+      const std::string dir = (work_root / std::to_string(i)).string();
+      std::error_code ec;
+      fs::create_directories(dir, ec);
+      absl::StatusOr<RunRecord> r = absl::InternalError("not run");
+      if (ec) {
+        r = absl::PermissionDeniedError(absl::StrCat("cannot create ", dir, ": ", ec.message()));
+      } else if (spec.mode == kModeClosedLoop) {
+        r = RunClosedLoop(spec, scenario, dir);
+      } else {
+        if (!backend && backend_status.ok()) {
+          auto b = o.via_grpc ? MakeGrpcBackend() : MakeInProcessBackend();
+          if (b.ok()) backend = std::move(*b);
+          else backend_status = b.status();
+        }
+        r = backend ? RunOpenLoop(spec, scenario, *backend, dir, o.open_loop) : absl::StatusOr<RunRecord>(backend_status);
+      }
+      fs::remove_all(dir, ec);
+      RunRecord record;
+      if (r.ok()) {
+        record = std::move(*r);
+      } else {
+        record.spec = spec;
+        record.goal_category = scenario.goal_category;
+        record.route_length_m = scenario.route_length_m;
+        record.error = std::string(r.status().message());
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      records[i] = std::move(record);
+      ++done;
+      if (progress) progress(done, static_cast<int>(plan.runs.size()), records[i]);
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 0; j < jobs; ++j) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+  std::error_code ec;
+  fs::remove_all(work_root, ec);
+  return records;
+}
+
+std::string ResultsCsv(const std::vector<RunRecord>& records) {
+  std::ostringstream out;
+  out << "map,method,mode,noise_pct,fp_pct,fn_pct,landmark_noise_m,seed,scenario,goal_category,route_length_m,"
+         "distance_m,ape_m,recall_at_1,recall_at_3,recall_at_5,dclr_5_m,dclr_10_m,dclr_20_m,variance_m2,converge_m,"
+         "reach_m,state,error,wall_s\n";
+  for (const RunRecord& r : records) {
+    const RunSpec& s = r.spec;
+    out << CsvText(s.map) << ',' << s.method << ',' << s.mode << ',' << s.condition.noise_pct << ','
+        << s.condition.fp_pct << ',' << s.condition.fn_pct << ',' << s.condition.landmark_noise_m << ',' << s.seed
+        << ',' << s.scenario << ',' << CsvText(r.goal_category) << ',' << absl::StrFormat("%.1f", r.route_length_m)
+        << ',' << absl::StrFormat("%.1f", r.distance_m) << ',' << Cell(r.ape_m) << ',' << Cell(r.recall_at_1) << ','
+        << Cell(r.recall_at_3) << ',' << Cell(r.recall_at_5) << ',' << Cell(r.dclr_5_m) << ',' << Cell(r.dclr_10_m)
+        << ',' << Cell(r.dclr_20_m) << ',' << Cell(r.variance_m2) << ',' << Cell(r.converge_m) << ','
+        << Cell(r.reach_m) << ',' << CsvText(r.state) << ',' << CsvText(r.error) << ','
+        << absl::StrFormat("%.1f", r.wall_s) << '\n';
+  }
+  return out.str();
+}
+
+absl::Status WriteResultsCsv(const std::vector<RunRecord>& records, const std::string& path) {
+  return WriteFileAtomically(path, ResultsCsv(records));
+}
+
+absl::Status WriteTraces(const std::vector<RunRecord>& records, const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return absl::PermissionDeniedError(absl::StrCat("cannot create ", dir, ": ", ec.message()));
+  for (size_t i = 0; i < records.size(); ++i) {
+    const RunRecord& r = records[i];
+    std::ostringstream out;
+    out << "distance_m,true_x,true_y,est_x,est_y,error_m,sigma_m\n";
+    for (const TracePoint& t : r.trace) {
+      out << absl::StrFormat("%.2f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n", t.distance_m, t.true_x, t.true_y, t.est_x, t.est_y,
+                             t.error_m, t.sigma_m);
+    }
+    std::string name = absl::StrCat(i, "-", r.spec.map, "-", r.spec.method, "-", r.spec.mode, ".csv");
+    for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' ? c : '_';
+    if (auto s = WriteFileAtomically((fs::path(dir) / name).string(), out.str()); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace altpilot::eval

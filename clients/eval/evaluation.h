@@ -1,0 +1,71 @@
+#ifndef ALTPILOT_CLIENTS_EVAL_EVALUATION_H_
+#define ALTPILOT_CLIENTS_EVAL_EVALUATION_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "clients/eval/eval_types.h"
+#include "clients/eval/open_loop_run.h"
+#include "clients/eval/scenarios.h"
+
+// The evaluation of DESIGN.md §5 on a set of maps: which runs (maps × scenarios × methods ×
+// conditions × modes × seeds), running them in parallel, and results.csv. Every run is independent
+// and seeded, so the numbers do not depend on --jobs or on the order runs finish in.
+namespace altpilot::eval {
+
+struct EvalOptions {
+  std::vector<std::string> maps;
+  std::vector<std::string> methods = {"deadreck", "maplite", "altpilot-l", "altpilot"};
+  // Each sweep varies one thing with the others at 0 (the paper's tables do the same); the
+  // condition with everything at 0 is run once.
+  std::vector<double> noise_pct = {0, 10, 15, 20};
+  std::vector<double> fp_pct = {0};
+  std::vector<double> fn_pct = {0};
+  std::vector<double> landmark_noise_m = {0};
+  int scenarios = 3;   // start/goal pairs per map
+  int seeds = 1;       // repetitions of each run with seeds seed, seed + 1, ...
+  uint64_t seed = 1;   // of the scenarios and the first repetition
+  bool open_loop_runs = true;  // open-loop runs from a known start (Tables I, IV, Recall/DCLR)
+  bool global = true;       // global-start runs (distance to converge) for the noise sweep
+  bool closed_loop = false; // closed-loop runs (reachability) for the noise sweep
+  bool via_grpc = false;    // open-loop runs through the services on loopback gRPC
+  int jobs = 0;             // parallel runs; 0 = the number of cores
+  std::string out_dir;
+  ScenarioOptions scenario;
+  OpenLoopOptions open_loop;
+};
+
+// Before any run: maps readable, methods known, percentages in [0, 100], counts ≥ 1, the output
+// directory creatable and writable. INVALID_ARGUMENT / NOT_FOUND / PERMISSION_DENIED naming it.
+absl::Status ValidateEvalOptions(const EvalOptions& options);
+
+// The runs of an evaluation, in a fixed order, and the scenarios they refer to (per map).
+struct EvalPlan {
+  std::vector<RunSpec> runs;
+  std::vector<std::vector<Scenario>> scenarios;  // [map index][scenario]
+  std::vector<std::string> notes;                // e.g. a map with fewer scenarios than asked
+};
+absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& options);
+
+// Called after every run (from worker threads, serialized).
+using ProgressFn = std::function<void(int done, int total, const RunRecord& record)>;
+
+// Runs the plan; a run that fails is recorded with its error (the others go on). The records come
+// back in plan order.
+std::vector<RunRecord> RunEvaluation(const EvalOptions& options, const EvalPlan& plan, const ProgressFn& progress);
+
+// One row per run (the columns of results.csv, README "Evaluation"); empty cells where a metric
+// does not apply. Written atomically.
+std::string ResultsCsv(const std::vector<RunRecord>& records);
+absl::Status WriteResultsCsv(const std::vector<RunRecord>& records, const std::string& path);
+
+// Every run's trace as `dir`/<plan index>-<map>-<method>-<mode>.csv (distance_m, true_x, true_y,
+// est_x, est_y, error_m, sigma_m), for plots of one's own.
+absl::Status WriteTraces(const std::vector<RunRecord>& records, const std::string& dir);
+
+}  // namespace altpilot::eval
+
+#endif  // ALTPILOT_CLIENTS_EVAL_EVALUATION_H_

@@ -1,0 +1,118 @@
+#include "clients/eval/open_loop_run.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+#include "clients/eval/metrics.h"
+
+namespace altpilot::eval {
+namespace {
+
+v1::ResetRequest MakeReset(const RunSpec& spec, const Scenario& scenario, const std::string& work_dir) {
+  v1::ResetRequest r;
+  r.set_map_path(spec.map_path);
+  r.mutable_start_pose()->set_x(scenario.start.x());
+  r.mutable_start_pose()->set_y(scenario.start.y());
+  r.mutable_start_pose()->set_theta(scenario.start.theta());
+  r.set_seed(spec.seed);
+  auto* c = r.mutable_corruption();
+  c->set_scale_pct(spec.condition.noise_pct);
+  c->set_landmark_noise_sigma_m(spec.condition.landmark_noise_m);
+  c->set_false_negative_pct(spec.condition.fn_pct);
+  c->set_false_positive_pct(spec.condition.fp_pct);
+  r.set_given_map_dir(work_dir);
+  return r;
+}
+
+v1::InitializeRequest MakeInitialize(const RunSpec& spec, const v1::ResetResponse& world, int particles) {
+  v1::InitializeRequest req;
+  auto* config = req.mutable_config();
+  config->set_method(spec.method);
+  config->mutable_filter()->set_seed(spec.seed);
+  if (particles > 0) config->mutable_filter()->set_particles(static_cast<uint32_t>(particles));
+  config->set_use_given_landmarks(true);
+  for (int i = 0; i < world.given_landmarks_size(); ++i) {
+    auto* l = config->add_landmarks();
+    l->set_id(absl::StrCat("lm-", i));
+    *l->mutable_position_map() = world.given_landmarks(i).position();
+    l->set_tag(world.given_landmarks(i).tag());
+  }
+  if (spec.mode == kModeGlobal) {
+    req.set_global(true);
+  } else {
+    // The true start on the given map, with a small covariance (a known start).
+    const double s = world.corruption_scale() > 0 ? world.corruption_scale() : 1.0;
+    const auto& c = world.corruption_center();
+    const auto& p = world.start_pose();
+    auto* a = req.mutable_around();
+    a->mutable_pose()->set_x(c.x() + s * (p.x() - c.x()));
+    a->mutable_pose()->set_y(c.y() + s * (p.y() - c.y()));
+    a->mutable_pose()->set_theta(p.theta());
+    for (double v : {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.01}) a->add_covariance(v);
+  }
+  return req;
+}
+
+}  // namespace
+
+absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scenario, RunBackend& backend,
+                                      const std::string& work_dir, const OpenLoopOptions& options) {
+  if (spec.mode != kModeOpenLoop && spec.mode != kModeGlobal) {
+    return absl::InvalidArgumentError(absl::StrCat("mode '", spec.mode, "' is not an open-loop mode"));
+  }
+  if (!(options.dt_s > 0 && options.dt_s <= 1)) return absl::InvalidArgumentError("dt_s must be in (0, 1]");
+  const auto wall0 = std::chrono::steady_clock::now();
+  RunRecord record;
+  record.spec = spec;
+  record.goal_category = scenario.goal_category;
+  record.route_length_m = scenario.route_length_m;
+
+  v1::ResetResponse world;
+  if (auto s = backend.Reset(MakeReset(spec, scenario, work_dir), &world); !s.ok()) return s;
+  if (auto s = backend.LoadMap(world.given_osm_path()); !s.ok()) return s;
+  std::vector<Eigen::Vector2d> landmarks;
+  for (const auto& l : world.given_landmarks()) landmarks.emplace_back(l.position().x(), l.position().y());
+  RunMetrics metrics(landmarks);
+
+  v1::PoseEstimate estimate;
+  if (auto s = backend.Initialize(MakeInitialize(spec, world, options.particles), &estimate); !s.ok()) return s;
+  v1::Truth truth;
+  if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
+
+  RouteFollower follower(scenario.route, options.follower);
+  const int max_ticks =
+      options.max_ticks > 0
+          ? options.max_ticks
+          : static_cast<int>(scenario.route_length_m / options.follower.min_speed_m_s / options.dt_s) + 200;
+  for (int tick = 0; tick < max_ticks; ++tick) {
+    const auto& tp = truth.pose();
+    const DriveCommand c = follower.Command(geo::Pose2(tp.x(), tp.y(), tp.theta()), truth.speed_m_s());
+    if (follower.done() && truth.speed_m_s() < 0.05) break;
+    v1::StepRequest step;
+    step.mutable_command()->set_steer(c.steer);
+    step.mutable_command()->set_throttle(c.throttle);
+    step.mutable_command()->set_brake(c.brake);
+    step.set_dt_s(options.dt_s);
+    v1::ProcessRequest perceive;
+    if (auto s = backend.Step(step, perceive.mutable_frame()); !s.ok()) return s;
+    *perceive.mutable_landmarks() = estimate.landmark_queries();
+    perceive.set_ground_samples(estimate.ground_samples());
+    v1::UpdateRequest update;
+    if (auto s = backend.Process(perceive, update.mutable_perception()); !s.ok()) return s;
+    update.set_session_id(estimate.session_id());
+    *update.mutable_odometry_delta() = perceive.frame().odometry_delta();
+    update.set_time_s(perceive.frame().time_s());
+    if (auto s = backend.Update(update, &estimate); !s.ok()) return s;
+    if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
+    const auto& e = estimate.pose().pose();
+    metrics.Add(truth.distance_m(), Eigen::Vector2d(truth.pose_given().x(), truth.pose_given().y()),
+                Eigen::Vector2d(e.x(), e.y()), estimate.position_variance_m2());
+  }
+  metrics.Fill(spec.mode == kModeGlobal, &record);
+  if (spec.mode != kModeGlobal) record.converge_m.reset();  // convergence is measured from a global start
+  record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return record;
+}
+
+}  // namespace altpilot::eval

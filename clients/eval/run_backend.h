@@ -1,0 +1,40 @@
+#ifndef ALTPILOT_CLIENTS_EVAL_RUN_BACKEND_H_
+#define ALTPILOT_CLIENTS_EVAL_RUN_BACKEND_H_
+
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "altpilot/v1/localization.pb.h"
+#include "altpilot/v1/perception.pb.h"
+#include "altpilot/v1/sim.pb.h"
+
+// What an evaluation run talks to: the simulator, perception, localization and the car's map, in
+// the services' own messages. Two implementations run the same code: in-process (the services'
+// request functions called directly, the fast path) and over gRPC (a Stack of real services on
+// loopback). Same requests → same answers, bit for bit; eval_test checks it.
+namespace altpilot::eval {
+
+class RunBackend {
+ public:
+  virtual ~RunBackend() = default;
+  virtual absl::Status Reset(const v1::ResetRequest& request, v1::ResetResponse* response) = 0;
+  virtual absl::Status Step(const v1::StepRequest& request, v1::SensorFrame* frame) = 0;
+  virtual absl::Status GetTruth(v1::Truth* truth) = 0;
+  virtual absl::Status Process(const v1::ProcessRequest& request, v1::PerceptionResult* result) = 0;
+  // The car's map (an OSM file written by Reset's given_map_dir), as the map service loads it.
+  virtual absl::Status LoadMap(const std::string& osm_path) = 0;
+  virtual absl::Status Initialize(const v1::InitializeRequest& request, v1::PoseEstimate* estimate) = 0;
+  virtual absl::Status Update(const v1::UpdateRequest& request, v1::PoseEstimate* estimate) = 0;
+};
+
+// The services' request functions in this process; the default configuration of each service.
+absl::StatusOr<std::unique_ptr<RunBackend>> MakeInProcessBackend();
+
+// Every service on loopback gRPC (a cli::Stack of its own, free ports).
+absl::StatusOr<std::unique_ptr<RunBackend>> MakeGrpcBackend();
+
+}  // namespace altpilot::eval
+
+#endif  // ALTPILOT_CLIENTS_EVAL_RUN_BACKEND_H_
