@@ -63,6 +63,7 @@ absl::Status ValidateFilterOptions(const FilterOptions& o) {
     return OutOfRange("localized_heading_sd_rad", o.localized_heading_sd_rad, "> 0");
   }
   if (o.lost_after_updates < 1) return OutOfRange("lost_after_updates", o.lost_after_updates, ">= 1");
+  if (o.confirm_agreements < 1) return OutOfRange("confirm_agreements", o.confirm_agreements, ">= 1");
   if (!(o.lost_agreement_threshold >= 0 && o.lost_agreement_threshold <= 1)) {
     return OutOfRange("lost_agreement_threshold", o.lost_agreement_threshold, "in [0, 1]");
   }
@@ -132,6 +133,7 @@ absl::Status ParticleFilter::InitializeGlobal() {
   }
   ResetAfterInit();
   confirmed_ = false;  // nothing is known yet
+  agreeing_streak_ = 0;
   UpdateHealth();
   return absl::OkStatus();
 }
@@ -212,8 +214,10 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
     log_w_fast_ = LogBlend(log_w_fast_, log_avg, options_.alpha_fast);
   }
   // A model with an innovation test overrides the likelihood test: judged at the weighted mean, and
-  // only once the filter has claimed a pose (LOCALIZED, or LOST and recovering). While LOCALIZING the
-  // mean of a multi-modal set is no claim, so nothing is judged.
+  // only once the filter claims a pose: LOCALIZED, LOST and recovering, or a set that has collapsed
+  // to one place (tight) but is not yet confirmed. The mean of a multi-modal set is no claim, so
+  // nothing is judged then; a tight set that the landmarks keep contradicting is a wrong mode (a
+  // global start locked onto a look-alike street) and must go LOST to be recovered.
   if (std::isfinite(log_avg)) {
     const internal::Moments m = internal::ComputeMoments(particles_);
     double scale = 0;
@@ -223,11 +227,16 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
     agreement_ = agreement.value_or(std::nan(""));
     if (agreement.has_value() || model_->judges_by_agreement()) {
       unlikely = false;
-      have_evidence = agreement.has_value() && health_ != Health::kLocalizing;
+      const bool tight = m.position_variance_m2 < options_.localized_variance_m2;
+      have_evidence = agreement.has_value() && (health_ != Health::kLocalizing || tight);
       if (have_evidence) unlikely = *agreement < options_.lost_agreement_threshold;
-      // A tight set is not yet a claim: it must also have been confirmed by agreeing evidence
-      // since the last global start or LOST (a featureless road collapses a set anywhere).
-      if (agreement.has_value() && *agreement >= options_.lost_agreement_threshold) confirmed_ = true;
+      // A tight set is not yet a claim: it must also have been confirmed by agreeing evidence,
+      // judged at a tight set, on confirm_agreements frames in a row since the last global start
+      // or LOST (a featureless road collapses a set anywhere, and one look-alike landmark agrees).
+      if (have_evidence) {
+        agreeing_streak_ = *agreement >= options_.lost_agreement_threshold ? agreeing_streak_ + 1 : 0;
+        if (agreeing_streak_ >= options_.confirm_agreements) confirmed_ = true;
+      }
     }
   }
   if (!have_evidence) {
@@ -281,6 +290,7 @@ void ParticleFilter::UpdateHealth() {
   if (unlikely_streak_ >= options_.lost_after_updates) {
     health_ = Health::kLost;
     confirmed_ = false;
+    agreeing_streak_ = 0;
     return;
   }
   if (model_->judges_by_agreement() && !confirmed_) {

@@ -44,6 +44,10 @@ struct FilterOptions {
   // For models with an innovation test (ObservationModel::Agreement), an update is unlikely when
   // the agreement at the weighted mean is below this instead. [0, 1].
   double lost_agreement_threshold = 0.34;
+  // Agreeing frames in a row (judged at a tight set) that confirm a pose after a global start or
+  // LOST; LOCALIZED needs the confirmation. One was not enough: a look-alike corner of the demo
+  // town confirmed a set 173 m off after relocalizing, and the car planned from there.
+  int confirm_agreements = 3;
   double alpha_slow = 0.001;  // α_slow of Table 8.3: w_slow += α_slow (w_avg − w_slow)
   double alpha_fast = 0.1;    // α_fast of Table 8.3 (0 < α_slow < α_fast ≤ 1)
   // While LOST, each update replaces max(recovery_fraction, 1 − w_fast/w_slow) of the set (at most
@@ -134,6 +138,7 @@ class ParticleFilter {
   bool recovering_ = false, motion_only_ = false;
   double agreement_ = std::nan("");
   bool confirmed_ = false;  // agreeing evidence since the last global start or LOST
+  int agreeing_streak_ = 0;
 };
 
 }  // namespace altpilot::localization
