@@ -1,7 +1,8 @@
 // `altpilot demo`: the built-in main job. Generates a town, starts every service on free ports
 // (real gRPC over loopback), and drives one mission from a seeded start at least 300 m of route
-// away (the filter told the start with a small covariance; --global-start: the car does not know
-// where it is) to a goal away from any intersection; prints what happened and where it went.
+// away, from a global start (the car does not know where it is: the filter starts uniform over the
+// town; --known-start tells it the start with a small covariance), to a goal away from any
+// intersection; prints what happened and where it went.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -23,7 +24,7 @@ struct DemoFlags {
   double size_m = 600;
   std::string dir;
   std::string method = "altpilot";
-  bool global_start = false;
+  bool known_start = false;
 };
 
 // A goal on a road at least 30 m from every intersection (the paper's "not near" goals), seeded.
@@ -67,7 +68,7 @@ absl::Status RunDemo(const DemoFlags& f) {
   MissionSpec spec;
   spec.map_path = osm;
   spec.goal_xy = *goal;
-  spec.global_start = f.global_start;
+  spec.global_start = !f.known_start;
   spec.seed = f.seed;
   spec.method = f.method;
   spec.work_dir = dir;
@@ -78,7 +79,7 @@ absl::Status RunDemo(const DemoFlags& f) {
   std::cout << "result   " << r->state << (r->reached ? ", reached" : ", NOT reached") << ": stopped "
             << r->final_goal_error_m << " m from the goal (truth) after " << r->distance_m << " m on a "
             << r->route_length_m << " m route; converged after " << r->converged_after_m << " m"
-            << (f.global_start ? " from a global start" : "") << "; mean position error " << r->ape_mean_m << " m\n";
+            << (f.known_start ? "" : " from a global start") << "; mean position error " << r->ape_mean_m << " m\n";
   std::cout << "speed    " << r->ticks << " ticks, " << r->sim_s << " s simulated in " << r->wall_s << " s ("
             << (r->wall_s > 0 ? r->sim_s / r->wall_s : 0) << "x real time); tick p50 "
             << r->latency.value("tick", nlohmann::json::object()).value("p50", 0.0) << " ms\n";
@@ -99,8 +100,8 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_option("--size", flags->size_m, "Town size in meters")->check(CLI::Range(200.0, 5000.0));
   cmd->add_option("--method", flags->method, "Localization: altpilot | altpilot-l | maplite | deadreck")
       ->check(CLI::IsMember({"altpilot", "altpilot-l", "maplite", "deadreck"}));
-  cmd->add_flag("--global-start", flags->global_start,
-                 "The filter starts uniform over the town (global localization while creeping)");
+  cmd->add_flag("--known-start", flags->known_start,
+                 "Start the filter around the true start (±1 m) instead of uniform over the town");
   cmd->add_option("--dir", flags->dir, "Where to write the town, the landmark store and the result (default: a temp dir)");
   cmd->callback([flags] { Exit(RunDemo(*flags)); });
 }
