@@ -137,8 +137,10 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
   return absl::OkStatus();
 }
 
-std::optional<double> AltPilotModel::Agreement(const Particle& state, const Observation& observation) const {
+std::optional<double> AltPilotModel::Agreement(const Particle& state, const Observation& observation,
+                                               bool count_unmapped) const {
   const ParticleFrame pf(state, /*scaled=*/true);
+  const CameraFrame cam(observation.camera);
   const double range_sq = observation.camera.max_range_m * observation.camera.max_range_m;
   int evidence = 0, explained = 0;
   for (size_t d = 0; d < observation.detections.size(); ++d) {
@@ -146,14 +148,21 @@ std::optional<double> AltPilotModel::Agreement(const Particle& state, const Obse
     if (!det.found || !(det.similarity >= options_.agreement_min_similarity)) continue;
     const Eigen::Vector2d point = det.point.cast<double>();
     if ((point - observation.camera.position).squaredNorm() > range_sq) continue;
-    ++evidence;
+    // Explained: a landmark of the query lies at the detected point. Contradicted: the map has
+    // one in view but elsewhere. Neither: an object the map does not have here (unmapped, or
+    // removed from the map: the paper's false negatives), evidence only with count_unmapped.
+    bool hit = false, expected = false;
     for (const LandmarkObservation& l : observation.landmarks) {
       if (l.detection != static_cast<int>(d)) continue;
-      if ((pf.ToVehicle(l.map_position.x(), l.map_position.y()) - point).norm() <= options_.agreement_radius_m) {
-        ++explained;
+      const Eigen::Vector2d q = pf.ToVehicle(l.map_position.x(), l.map_position.y());
+      if ((q - point).norm() <= options_.agreement_radius_m) {
+        hit = true;
         break;
       }
+      expected = expected || cam.Sees(q);
     }
+    evidence += hit || expected || count_unmapped;
+    explained += hit;
   }
   if (evidence == 0) return std::nullopt;
   return static_cast<double>(explained) / evidence;

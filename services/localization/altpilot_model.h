@@ -36,10 +36,14 @@ class AltPilotModel : public ObservationModel {
   absl::Status LogWeights(const std::vector<Particle>& particles, const Observation& observation,
                           std::vector<double>* log_weights) const override;
   // An innovation test on the frame's confident detections (c ≥ agreement_min_similarity, within
-  // the camera range): the fraction that the map explains from `pose`, i.e. that have a landmark of
-  // their query within agreement_radius_m. An object the map does not have there is evidence
-  // against the pose, which catches a wrong pose even where the map expects nothing in view.
-  std::optional<double> Agreement(const Particle& state, const Observation& observation) const override;
+  // the camera range) that the map has an opinion on from `state`: explained (a landmark of their
+  // query within agreement_radius_m of the detected point) or contradicted (one in view, but
+  // elsewhere). An object with no landmark of its query in view counts against the state only
+  // with `count_unmapped`: counting it always made every landmark missing from the map (the
+  // paper's false negatives) a reason to go LOST, and the recovery then jumped across the town
+  // (APE > 100 m at 40 % FN); never counting it left a kidnapped car undetected.
+  std::optional<double> Agreement(const Particle& state, const Observation& observation,
+                                  bool count_unmapped) const override;
   bool judges_by_agreement() const override { return true; }
   bool observes_scale() const override { return true; }
 

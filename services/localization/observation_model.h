@@ -32,7 +32,11 @@ class ObservationModel {
   // when given, to decide whether an update is "unlikely"; otherwise it compares the likelihood with
   // its long-run average (Thrun et al. Table 8.3), which only works for models whose likelihood
   // scale does not depend on how much the frame happens to contain.
-  virtual std::optional<double> Agreement(const Particle& /*state*/, const Observation& /*observation*/) const {
+  // `count_unmapped`: whether evidence the map has no opinion on (an object with no landmark of
+  // its kind in view) counts against the state; the filter sets it once nothing has been
+  // explained for a while (FilterOptions::unmapped_evidence_after_m).
+  virtual std::optional<double> Agreement(const Particle& /*state*/, const Observation& /*observation*/,
+                                          bool /*count_unmapped*/) const {
     return std::nullopt;
   }
   // True when Agreement is this model's health test even on frames where it returns nullopt (the

@@ -64,6 +64,7 @@ absl::Status ValidateFilterOptions(const FilterOptions& o) {
   }
   if (o.lost_after_updates < 1) return OutOfRange("lost_after_updates", o.lost_after_updates, ">= 1");
   if (o.confirm_agreements < 1) return OutOfRange("confirm_agreements", o.confirm_agreements, ">= 1");
+  if (!(o.unmapped_evidence_after_m >= 0)) return OutOfRange("unmapped_evidence_after_m", o.unmapped_evidence_after_m, ">= 0");
   if (!(o.lost_agreement_threshold >= 0 && o.lost_agreement_threshold <= 1)) {
     return OutOfRange("lost_agreement_threshold", o.lost_agreement_threshold, "in [0, 1]");
   }
@@ -110,6 +111,7 @@ ParticleFilter::ParticleFilter(FilterOptions options, std::unique_ptr<Observatio
       rng_(random::SplitMix64(options_.seed)) {}
 
 void ParticleFilter::ResetAfterInit() {
+  since_explained_m_ = 0;
   for (Particle& p : particles_) p.weight = 1.0 / particles_.size();
   initialized_ = true;
   updates_ = 0;
@@ -167,6 +169,7 @@ absl::Status ParticleFilter::InitializeAround(const geo::Pose2& pose, const Eige
 absl::Status ParticleFilter::Predict(const geo::Pose2& odometry_delta) {
   if (!odometry_delta.IsFinite()) return absl::InvalidArgumentError("Predict: odometry delta is NaN or infinite");
   if (!initialized_) return absl::FailedPreconditionError("Predict: the filter is not initialized");
+  since_explained_m_ += odometry_delta.translation().norm();
   for (Particle& p : particles_) {
     const geo::Pose2 q = SampleMotion(p.pose(), odometry_delta, options_.motion, rng_, &p.scale);
     p.x = q.x(), p.y = q.y(), p.theta = q.theta();
@@ -223,7 +226,9 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
     double scale = 0;
     for (const Particle& p : particles_) scale += p.weight * p.scale;
     const Particle mean{m.mean.x(), m.mean.y(), m.mean.theta(), 1.0, scale};
-    const std::optional<double> agreement = model_->Agreement(mean, *observation);
+    const bool count_unmapped = since_explained_m_ > options_.unmapped_evidence_after_m;
+    const std::optional<double> agreement = model_->Agreement(mean, *observation, count_unmapped);
+    if (agreement.has_value() && *agreement > 0) since_explained_m_ = 0;
     agreement_ = agreement.value_or(std::nan(""));
     if (agreement.has_value() || model_->judges_by_agreement()) {
       unlikely = false;

@@ -48,6 +48,10 @@ struct FilterOptions {
   // LOST; LOCALIZED needs the confirmation. One was not enough: a look-alike corner of the demo
   // town confirmed a set 173 m off after relocalizing, and the car planned from there.
   int confirm_agreements = 3;
+  // A detected object the map has no landmark of its kind for in view is evidence against the
+  // pose only after this far (m) without any explained detection: a landmark missing from the map
+  // must not make a localized car LOST, a kidnapped car must still find out.
+  double unmapped_evidence_after_m = 60;
   double alpha_slow = 0.001;  // α_slow of Table 8.3: w_slow += α_slow (w_avg − w_slow)
   double alpha_fast = 0.1;    // α_fast of Table 8.3 (0 < α_slow < α_fast ≤ 1)
   // While LOST, each update replaces max(recovery_fraction, 1 − w_fast/w_slow) of the set (at most
@@ -139,6 +143,7 @@ class ParticleFilter {
   double agreement_ = std::nan("");
   bool confirmed_ = false;  // agreeing evidence since the last global start or LOST
   int agreeing_streak_ = 0;
+  double since_explained_m_ = 0;  // driven since a detection was last explained
 };
 
 }  // namespace altpilot::localization
