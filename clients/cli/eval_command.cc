@@ -88,8 +88,10 @@ absl::Status Run(const EvalFlags& f) {
   auto plan = eval::PlanEvaluation(o);
   if (!plan.ok()) return plan.status();
   for (const std::string& n : plan->notes) std::cerr << "note: " << n << "\n";
-  std::cerr << plan->runs.size() << " runs on " << o.maps.size() << " map(s), " << (o.via_grpc ? "through gRPC" : "in-process")
-            << (o.closed_loop ? ", closed-loop runs through gRPC" : "") << "\n";
+  std::cerr << plan->runs.size() << " runs on " << o.maps.size() << " map(s)";
+  if (o.open_loop_runs || o.global) std::cerr << ", open-loop runs " << (o.via_grpc ? "through gRPC" : "in-process");
+  if (o.closed_loop) std::cerr << ", closed-loop runs through gRPC";
+  std::cerr << "\n";
   const bool tty = isatty(fileno(stderr));
   const auto t0 = std::chrono::steady_clock::now();
   int failed = 0;
