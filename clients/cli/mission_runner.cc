@@ -26,10 +26,6 @@ using std::chrono::milliseconds;
 
 constexpr double kMaxSnapM = 30.0;
 
-absl::Status Call(const grpc::Status& st, const std::string& what) {
-  return st.ok() ? absl::OkStatus() : rpc::FromGrpcStatus(st, what);
-}
-
 // A pose on the road near `p`, heading in a legal direction (the first one).
 absl::StatusOr<geo::Pose2> OnRoad(const map::RoadMap& m, const Eigen::Vector2d& p, const char* what) {
   auto rp = m.index().Nearest(p);
@@ -154,7 +150,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   reset.set_given_map_dir(dir);
   v1::ResetResponse world;
   auto ctx = rpc::MakeClientContext(milliseconds(120000));
-  if (auto s = Call(sim_rpc->Reset(ctx.get(), reset, &world), "sim service"); !s.ok()) return s;
+  if (auto s = rpc::FromGrpcStatus(sim_rpc->Reset(ctx.get(), reset, &world), "sim service"); !s.ok()) return s;
   log << "sim      world with " << world.landmark_objects() << " landmark objects (" << world.build_ms()
       << " ms); the car's map: " << world.given_osm_path() << "\n";
 
@@ -163,7 +159,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   load.set_path(world.given_osm_path());
   v1::MapInfo info;
   ctx = rpc::MakeClientContext(milliseconds(120000));
-  if (auto s = Call(map_rpc->LoadMap(ctx.get(), load, &info), "map service"); !s.ok()) return s;
+  if (auto s = rpc::FromGrpcStatus(map_rpc->LoadMap(ctx.get(), load, &info), "map service"); !s.ok()) return s;
   std::ifstream in(world.given_landmarks_path());
   std::stringstream geojson;
   geojson << in.rdbuf();
@@ -171,7 +167,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   import.set_geojson(geojson.str());
   v1::ImportGeoJsonResponse imported;
   ctx = rpc::MakeClientContext(milliseconds(60000));
-  if (auto s = Call(map_rpc->ImportGeoJson(ctx.get(), import, &imported), "map service"); !s.ok()) return s;
+  if (auto s = rpc::FromGrpcStatus(map_rpc->ImportGeoJson(ctx.get(), import, &imported), "map service"); !s.ok()) return s;
   log << "map      " << info.road_km() << " km of road, " << imported.created() + imported.updated()
       << " landmarks\n";
 
@@ -205,7 +201,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   auto reader = pilot_rpc->Watch(&watch_ctx, v1::WatchMissionRequest());
   v1::MissionStatus started;
   ctx = rpc::MakeClientContext(milliseconds(10000));
-  if (auto s = Call(pilot_rpc->StartMission(ctx.get(), mission, &started), "pilot service"); !s.ok()) {
+  if (auto s = rpc::FromGrpcStatus(pilot_rpc->StartMission(ctx.get(), mission, &started), "pilot service"); !s.ok()) {
     watch_ctx.TryCancel();
     (void)reader->Finish();
     return s;

@@ -120,41 +120,37 @@ class GrpcBackend final : public RunBackend {
 
   absl::Status Reset(const v1::ResetRequest& request, v1::ResetResponse* response) override {
     auto ctx = rpc::MakeClientContext(milliseconds(180000));
-    return Check(sim_->Reset(ctx.get(), request, response), "sim service");
+    return rpc::FromGrpcStatus(sim_->Reset(ctx.get(), request, response), "sim service");
   }
   absl::Status Step(const v1::StepRequest& request, v1::SensorFrame* frame) override {
     auto ctx = rpc::MakeClientContext(milliseconds(30000));
-    return Check(sim_->Step(ctx.get(), request, frame), "sim service");
+    return rpc::FromGrpcStatus(sim_->Step(ctx.get(), request, frame), "sim service");
   }
   absl::Status GetTruth(v1::Truth* truth) override {
     auto ctx = rpc::MakeClientContext(milliseconds(30000));
-    return Check(sim_->GetTruth(ctx.get(), v1::GetTruthRequest(), truth), "sim service");
+    return rpc::FromGrpcStatus(sim_->GetTruth(ctx.get(), v1::GetTruthRequest(), truth), "sim service");
   }
   absl::Status Process(const v1::ProcessRequest& request, v1::PerceptionResult* result) override {
     auto ctx = rpc::MakeClientContext(milliseconds(30000));
-    return Check(perception_->Process(ctx.get(), request, result), "perception service");
+    return rpc::FromGrpcStatus(perception_->Process(ctx.get(), request, result), "perception service");
   }
   absl::Status LoadMap(const std::string& osm_path) override {
     v1::LoadMapRequest req;
     req.set_path(osm_path);
     v1::MapInfo info;
     auto ctx = rpc::MakeClientContext(milliseconds(180000));
-    return Check(map_->LoadMap(ctx.get(), req, &info), "map service");
+    return rpc::FromGrpcStatus(map_->LoadMap(ctx.get(), req, &info), "map service");
   }
   absl::Status Initialize(const v1::InitializeRequest& request, v1::PoseEstimate* estimate) override {
     auto ctx = rpc::MakeClientContext(milliseconds(120000));
-    return Check(localization_->Initialize(ctx.get(), request, estimate), "localization service");
+    return rpc::FromGrpcStatus(localization_->Initialize(ctx.get(), request, estimate), "localization service");
   }
   absl::Status Update(const v1::UpdateRequest& request, v1::PoseEstimate* estimate) override {
     auto ctx = rpc::MakeClientContext(milliseconds(30000));
-    return Check(localization_->Update(ctx.get(), request, estimate), "localization service");
+    return rpc::FromGrpcStatus(localization_->Update(ctx.get(), request, estimate), "localization service");
   }
 
  private:
-  static absl::Status Check(const grpc::Status& st, const char* what) {
-    return st.ok() ? absl::OkStatus() : rpc::FromGrpcStatus(st, what);
-  }
-
   std::unique_ptr<cli::Stack> stack_;
   std::unique_ptr<v1::SimService::Stub> sim_;
   std::unique_ptr<v1::PerceptionService::Stub> perception_;

@@ -223,9 +223,7 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   // global start locked onto a look-alike street) and must go LOST to be recovered.
   if (std::isfinite(log_avg)) {
     const internal::Moments m = internal::ComputeMoments(particles_);
-    double scale = 0;
-    for (const Particle& p : particles_) scale += p.weight * p.scale;
-    const Particle mean{m.mean.x(), m.mean.y(), m.mean.theta(), 1.0, scale};
+    const Particle mean{m.mean.x(), m.mean.y(), m.mean.theta(), 1.0, m.scale};
     const bool count_unmapped = since_explained_m_ > options_.unmapped_evidence_after_m;
     const std::optional<double> agreement = model_->Agreement(mean, *observation, count_unmapped);
     if (agreement.has_value() && *agreement > 0) since_explained_m_ = 0;
@@ -315,7 +313,7 @@ Estimate ParticleFilter::estimate() const {
   e.covariance = m.covariance;
   e.position_variance_m2 = m.position_variance_m2;
   e.heading_sd_rad = m.heading_sd_rad;
-  for (const Particle& p : particles_) e.odometry_scale += p.weight * p.scale;
+  e.odometry_scale = m.scale;
   e.ess = ess_;
   e.health = health_;
   e.recovering = recovering_;

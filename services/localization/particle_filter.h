@@ -76,7 +76,7 @@ struct Estimate {
   double ess = 0;                   // effective sample size after the last update (before resampling)
   double position_variance_m2 = 0;  // covariance(0,0) + covariance(1,1)
   double heading_sd_rad = 0;        // circular standard deviation of θ
-  double odometry_scale = 0;        // weighted mean of the particles' map-per-odometry scale
+  double odometry_scale = 1;        // weighted mean of the particles' map-per-odometry scale
   Health health = Health::kLocalizing;
   bool recovering = false;   // particles from the global distribution were injected in this update
   bool motion_only = false;  // no observation was used in this update

@@ -7,8 +7,9 @@ namespace altpilot::localization::internal {
 
 Moments ComputeMoments(const std::vector<Particle>& particles) {
   Moments m;
-  double sx = 0, sy = 0, ss = 0, sc = 0, sw = 0;
+  double sx = 0, sy = 0, ss = 0, sc = 0, sw = 0, sk = 0;
   for (const Particle& p : particles) {
+    sk += p.weight * p.scale;
     sx += p.weight * p.x;
     sy += p.weight * p.y;
     ss += p.weight * std::sin(p.theta);
@@ -17,6 +18,7 @@ Moments ComputeMoments(const std::vector<Particle>& particles) {
   }
   if (sw <= 0) return m;
   sx /= sw, sy /= sw, ss /= sw, sc /= sw;
+  m.scale = sk / sw;
   m.mean = geo::Pose2(sx, sy, std::atan2(ss, sc));
   for (const Particle& p : particles) {
     const Eigen::Vector3d d(p.x - sx, p.y - sy, geo::WrapAngle(p.theta - m.mean.theta()));

@@ -16,6 +16,7 @@ struct Moments {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // (x, y, θ), θ differences wrapped to [-π, π)
   double position_variance_m2 = 0;                      // trace of the (x, y) block
   double heading_sd_rad = 0;                            // circular sd sqrt(−2 ln R̄), R̄ the mean resultant length
+  double scale = 1;                                     // weighted mean odometry-to-map scale
 };
 Moments ComputeMoments(const std::vector<Particle>& particles);
 
