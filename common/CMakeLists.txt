@@ -20,3 +20,8 @@ add_subdirectory(text)
 
 altpilot_test(common_test SRCS geo/geodesy_test.cc geo/se2_test.cc config_test.cc rpc/bounded_executor_test.cc
   DEPS altpilot_geo altpilot_config altpilot_rpc)
+
+altpilot_library(altpilot_auth SRCS auth/token_auth.cc
+  DEPS absl::status absl::statusor absl::synchronization absl::time
+  PRIVATE_DEPS yaml-cpp absl::strings)
+altpilot_test(auth_test SRCS auth/token_auth_test.cc DEPS altpilot_auth)

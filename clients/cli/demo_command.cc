@@ -1,8 +1,10 @@
 // `altpilot demo`: the built-in main job. Generates a town, starts every service on free ports
-// (real gRPC over loopback), and drives one mission from a seeded start at least 300 m of route
-// away, from a global start (the car does not know where it is: the filter starts uniform over the
-// town; --known-start tells it the start with a small covariance), to a goal away from any
-// intersection; prints what happened and where it went.
+// (real gRPC over loopback), and a rider asks for a place in words ("take me somewhere I can
+// sit"): the sentence goes to the goal gateway, which resolves it to the nearest matching landmark
+// by route from the rider's phone position and starts the mission on the pilot. The car starts
+// globally (it does not know where it is: the filter starts uniform over the town; --known-start
+// tells it the start with a small covariance). With --ask "" the goal is a road point away from
+// any intersection instead. Prints what happened and where it went.
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -10,8 +12,13 @@
 #include <iostream>
 
 #include "absl/strings/str_cat.h"
+#include "altpilot/v1/goal.grpc.pb.h"
 #include "clients/cli/commands.h"
+#include "clients/cli/map_catalog.h"
 #include "clients/cli/mission_runner.h"
+#include "common/rpc/client.h"
+#include "common/rpc/status.h"
+#include "services/goal_gateway/goal_resolver.h"
 #include "clients/cli/stack.h"
 #include "services/map/road_map.h"
 #include "services/map/town_generator.h"
@@ -25,6 +32,8 @@ struct DemoFlags {
   std::string dir;
   std::string method = "altpilot";
   bool known_start = false;
+  std::string ask = "take me somewhere I can sit";
+  double min_route_m = 300;
 };
 
 // A goal on a road at least 30 m from every intersection (the paper's "not near" goals), seeded.
@@ -36,6 +45,66 @@ absl::StatusOr<Eigen::Vector2d> GoalAwayFromIntersections(const map::RoadMap& m,
     if (hit && hit->distance_m >= 30.0) return rp->point;
   }
   return absl::NotFoundError("no road point of the town is 30 m from every intersection");
+}
+
+// A rider position (a road pose) from which the place `ask` resolves to is at least `min_route_m`
+// of route away, so the drive is worth watching; resolved here on the true town only to choose
+// the start (the mission's goal is resolved by the gateway, on the car's map).
+absl::StatusOr<geo::Pose2> RiderStart(const std::shared_ptr<const map::RoadMap>& m, const std::string& ask,
+                                      double min_route_m, uint64_t seed, std::ostream& log) {
+  auto catalog = OpenSearchCatalog(*m, "", "wordnet");
+  if (!catalog.ok()) return catalog.status();
+  auto parser = goal_gateway::GoalTextParser::Create({}, std::nullopt);
+  if (!parser.ok()) return parser.status();
+  goal_gateway::InProcessGoalWorld world(m, catalog->get());
+  auto resolver = goal_gateway::GoalResolver::Create(&world, parser->get(), {});
+  if (!resolver.ok()) return resolver.status();
+  std::optional<geo::Pose2> best;
+  double best_route = -1;
+  for (const geo::Pose2& p : m->SamplePoses(60, seed * 17 + 3, false)) {
+    goal_gateway::GoalRequest q;
+    q.text = ask;
+    q.from = m->projection().ToLatLon(p.translation());
+    auto r = resolver->get()->Resolve(q);
+    if (!r.ok()) return r.status();  // nothing matches the sentence anywhere: say so now
+    if (r->landmark && r->landmark->route_m > best_route) {
+      best_route = r->landmark->route_m;
+      best = p;
+    }
+    if (best_route >= min_route_m) break;
+  }
+  if (!best) return absl::NotFoundError(absl::StrCat("no road position of the town has a route to '", ask, "'"));
+  if (best_route < min_route_m) log << "note     the farthest '" << ask << "' found is " << best_route << " m away\n";
+  auto rp = m->index().Nearest(best->translation());
+  const map::RoadEdge& e = m->graph().edges[rp->edge];
+  return geo::Pose2(rp->point, e.forward ? rp->heading : rp->heading + M_PI);
+}
+
+// Submits the sentence to the gateway over gRPC with the mission options RunMission prepared (an
+// operator may set them), from the rider's phone position; returns the pilot's first status.
+absl::StatusOr<v1::MissionStatus> SubmitThroughGateway(Stack& stack, const std::string& ask,
+                                                       const geo::LatLon& rider,
+                                                       const v1::StartMissionRequest& prepared, std::ostream& log) {
+  auto gateway = v1::GoalService::NewStub(rpc::MakeChannel(stack.goal_gateway()));  // generated gRPC client
+  v1::GoalRequest q;
+  q.set_text(ask);
+  q.set_from_lat(rider.lat);
+  q.set_from_lon(rider.lon);
+  q.set_accept_ambiguous(true);
+  *q.mutable_options() = prepared.options();
+  v1::GoalRecord record;
+  auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(30000));
+  ctx->AddMetadata("authorization", "Bearer " + stack.operator_token());
+  if (auto s = rpc::FromGrpcStatus(gateway->Submit(ctx.get(), q, &record), "goal gateway"); !s.ok()) return s;
+  const v1::GoalResolution& r = record.resolution();
+  log << "goal     \"" << ask << "\" -> goal(\"" << r.description() << "\") by " << r.backend() << " -> '"
+      << r.landmark().landmark().tag() << "' " << r.landmark().landmark().id() << " (score " << r.landmark().score()
+      << ", " << r.landmark().route_m() << " m by road); goal " << record.id() << (r.ambiguous() ? " [ambiguous: " : "")
+      << (r.ambiguous() ? r.note() + "]" : "") << "\n";
+  for (int i = 1; i < r.candidates_size() && i < 4; ++i) {
+    log << "         also '" << r.candidates(i).landmark().tag() << "' (" << r.candidates(i).score() << ")\n";
+  }
+  return record.mission();
 }
 
 absl::Status RunDemo(const DemoFlags& f) {
@@ -56,18 +125,33 @@ absl::Status RunDemo(const DemoFlags& f) {
             << " buildings -> " << osm << "\n";
   auto m = map::RoadMap::Load(osm);
   if (!m.ok()) return m.status();
-  auto goal = GoalAwayFromIntersections(**m, f.seed);
-  if (!goal.ok()) return goal.status();
+  MissionSpec spec;
+  if (f.ask.empty()) {
+    auto goal = GoalAwayFromIntersections(**m, f.seed);
+    if (!goal.ok()) return goal.status();
+    spec.goal_xy = *goal;
+  } else {
+    auto start = RiderStart(*m, f.ask, f.min_route_m, f.seed, std::cout);
+    if (!start.ok()) return start.status();
+    spec.start_pose = *start;
+  }
 
   StackOptions so;
   so.store_path = dir + "/landmarks.db";
+  so.goals_store_path = dir + "/goals.db";
   auto stack = Stack::Start(so);
   if (!stack.ok()) return stack.status();
   for (const std::string& line : (*stack)->Describe()) std::cout << "service  " << line << "\n";
 
-  MissionSpec spec;
+  if (!f.ask.empty()) {
+    Stack* st = stack->get();
+    const geo::LatLon rider = (*m)->projection().ToLatLon(spec.start_pose->translation());
+    const std::string ask = f.ask;
+    spec.start_mission = [st, ask, rider](const v1::StartMissionRequest& prepared) {
+      return SubmitThroughGateway(*st, ask, rider, prepared, std::cout);
+    };
+  }
   spec.map_path = osm;
-  spec.goal_xy = *goal;
   spec.global_start = !f.known_start;
   spec.seed = f.seed;
   spec.method = f.method;
@@ -102,6 +186,10 @@ void RegisterDemoCommand(CLI::App& app) {
       ->check(CLI::IsMember({"altpilot", "altpilot-l", "maplite", "deadreck"}));
   cmd->add_flag("--known-start", flags->known_start,
                  "Start the filter around the true start (±1 m) instead of uniform over the town");
+  cmd->add_option("--ask", flags->ask,
+                  "What the rider asks for, resolved by the goal gateway (\"\" = a road point away from intersections)");
+  cmd->add_option("--min-route", flags->min_route_m, "Start at least this far by road from what is asked for (m)")
+      ->check(CLI::Range(0.0, 100000.0));
   cmd->add_option("--dir", flags->dir, "Where to write the town, the landmark store and the result (default: a temp dir)");
   cmd->callback([flags] { Exit(RunDemo(*flags)); });
 }

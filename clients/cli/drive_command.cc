@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "clients/cli/commands.h"
+#include "clients/cli/flag_parsing.h"
 #include "clients/cli/mission_runner.h"
 #include "clients/cli/stack.h"
 
@@ -18,16 +19,6 @@ struct DriveFlags {
   int particles = 0;
   bool global_start = false, json = false;
 };
-
-absl::StatusOr<std::pair<double, double>> ParsePair(const std::string& text, const char* flag) {
-  std::vector<std::string> parts = absl::StrSplit(text, ',');
-  try {
-    if (parts.size() != 2) throw std::invalid_argument(text);
-    return std::make_pair(std::stod(parts[0]), std::stod(parts[1]));
-  } catch (const std::exception&) {
-    return absl::InvalidArgumentError(absl::StrCat(flag, " '", text, "' is not two numbers A,B"));
-  }
-}
 
 absl::Status Run(const DriveFlags& f) {
   MissionSpec spec;
@@ -61,6 +52,7 @@ absl::Status Run(const DriveFlags& f) {
   spec.work_dir = f.work_dir;
   StackOptions so;
   so.store_path = ":memory:";
+  so.services.erase("goal_gateway");  // a mission to a point: no goals to resolve
   auto stack = Stack::Start(so);
   if (!stack.ok()) return stack.status();
   std::ostream& log = f.json ? std::cerr : std::cout;

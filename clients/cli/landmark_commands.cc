@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "clients/cli/commands.h"
+#include "clients/cli/map_catalog.h"
 #include "services/map/geojson.h"
 #include "services/map/landmark_catalog.h"
 #include "services/map/road_map.h"
@@ -21,17 +22,6 @@ struct Common {
   std::string store;
   std::string encoder = "wordnet";
 };
-
-absl::StatusOr<std::unique_ptr<map::LandmarkCatalog>> OpenCatalog(const std::string& store_path,
-                                                                  const std::string& encoder_kind) {
-  auto store = map::SqliteLandmarkStore::Open(store_path);
-  if (!store.ok()) return store.status();
-  text::TextEncoderOptions o;
-  o.kind = encoder_kind;
-  auto enc = text::MakeTextEncoder(o);
-  if (!enc.ok()) return enc.status();
-  return map::LandmarkCatalog::Create(std::move(*store), std::shared_ptr<const text::TextEncoder>(std::move(*enc)));
-}
 
 json ToJson(const map::Landmark& lm) {
   json j = {{"id", lm.id},
@@ -97,21 +87,8 @@ void RegisterLandmarkCommands(CLI::App& app) {
       auto m = map::RoadMap::Load(*map_file);
       Exit(m.status());
       // An in-memory catalog over the map's OSM landmarks plus the store's: searching never writes.
-      auto catalog = OpenCatalog(":memory:", common->encoder);
+      auto catalog = OpenSearchCatalog(**m, common->store, common->encoder);
       Exit(catalog.status());
-      std::vector<map::Landmark> all = (*m)->osm_landmarks();
-      for (auto& l : all) l.id = l.osm_ref;  // stable, meaningful ids for OSM nodes
-      if (!common->store.empty()) {
-        auto store = map::SqliteLandmarkStore::Open(common->store);
-        Exit(store.status());
-        auto stored = (*store)->List(std::nullopt, 0);
-        Exit(stored.status());
-        for (auto& l : *stored) {
-          if (!l.osm_ref.empty()) l.osm_ref.clear();  // the store's copy of an OSM node is its own entry
-          all.push_back(l);
-        }
-      }
-      Exit((*catalog)->Import(all).status());
       auto results = (*catalog)->Search(*phrase, *k);
       Exit(results.status());
       json out = json::array();

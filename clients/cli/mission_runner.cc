@@ -80,41 +80,47 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   MissionResult r;
 
   // The goal and the start, on the true map.
-  Eigen::Vector2d goal;
+  std::optional<Eigen::Vector2d> goal;
   if (spec.goal_xy) {
     goal = *spec.goal_xy;
   } else if (spec.goal_latlon) {
     auto xy = m.projection().ToMapChecked(*spec.goal_latlon);
     if (!xy.ok()) return xy.status();
     goal = *xy;
-  } else {
+  } else if (!spec.start_mission) {
     return absl::InvalidArgumentError("give a goal: --goal-latlon LAT,LON or --goal-xy X,Y");
+  } else if (!spec.start_pose && !spec.start_latlon) {
+    return absl::InvalidArgumentError("a mission whose goal is chosen when it starts needs a start");
   }
-  if (auto g = OnRoad(m, goal, "the goal"); !g.ok()) return g.status();
+  if (goal) {
+    if (auto g = OnRoad(m, *goal, "the goal"); !g.ok()) return g.status();
+  }
   planner::RoutePlannerOptions route_options;
   route_options.uturn_at_dead_ends = false;  // as the planner service: the car drives forward only
   auto routes = planner::RoutePlanner::Create(*loaded, route_options);
   if (!routes.ok()) return routes.status();
+  const auto reachable = [&](const geo::Pose2& from) -> absl::Status {
+    if (goal && !routes->PlanRoute(from, *goal).ok()) {
+      return absl::InvalidArgumentError("the goal cannot be reached from the start on this road network");
+    }
+    return absl::OkStatus();
+  };
   geo::Pose2 start;
   if (spec.start_pose) {
     start = *spec.start_pose;
-    if (!routes->PlanRoute(start, goal).ok()) {
-      return absl::InvalidArgumentError("the goal cannot be reached from the start on this road network");
-    }
+    if (auto s = reachable(start); !s.ok()) return s;
   } else if (spec.start_latlon) {
     auto xy = m.projection().ToMapChecked(*spec.start_latlon);
     if (!xy.ok()) return xy.status();
     auto s = OnRoad(m, *xy, "the start");
     if (!s.ok()) return s.status();
     start = *s;
-    if (!routes->PlanRoute(start, goal).ok()) {
-      return absl::InvalidArgumentError("the goal cannot be reached from the start on this road network");
-    }
+    if (auto st = reachable(start); !st.ok()) return st;
   } else {
     // A seeded road pose with at least min_route_m of route to the goal (else the longest found).
     double best = -1;
     for (const geo::Pose2& p : m.SamplePoses(200, spec.seed, false)) {
-      auto route = routes->PlanRoute(p, goal);
+      auto route = routes->PlanRoute(p, *goal);
       if (!route.ok() || route->length_m <= best) continue;
       best = route->length_m;
       start = p;
@@ -175,11 +181,13 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   const Eigen::Vector2d center(world.corruption_center().x(), world.corruption_center().y());
   const double scale = world.corruption_scale() > 0 ? world.corruption_scale() : 1.0;
   const auto given = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d { return center + scale * (p - center); };
-  const Eigen::Vector2d goal_given = given(goal);
-  r.goal = goal_given;
   v1::StartMissionRequest mission;
-  mission.mutable_goal()->mutable_xy()->set_x(goal_given.x());
-  mission.mutable_goal()->mutable_xy()->set_y(goal_given.y());
+  if (goal) {
+    const Eigen::Vector2d goal_given = given(*goal);
+    r.goal = goal_given;
+    mission.mutable_goal()->mutable_xy()->set_x(goal_given.x());
+    mission.mutable_goal()->mutable_xy()->set_y(goal_given.y());
+  }
   v1::MissionOptions* o = mission.mutable_options();
   o->set_method(spec.method);
   o->set_global_start(spec.global_start);
@@ -200,14 +208,23 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   watch_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(static_cast<int>(spec.max_sim_s * 20 + 600)));
   auto reader = pilot_rpc->Watch(&watch_ctx, v1::WatchMissionRequest());
   v1::MissionStatus started;
-  ctx = rpc::MakeClientContext(milliseconds(10000));
-  if (auto s = rpc::FromGrpcStatus(pilot_rpc->StartMission(ctx.get(), mission, &started), "pilot service"); !s.ok()) {
+  absl::Status start_status;
+  if (spec.start_mission) {
+    auto first = spec.start_mission(mission);
+    start_status = first.status();
+    if (first.ok()) started = std::move(*first);
+  } else {
+    ctx = rpc::MakeClientContext(milliseconds(10000));
+    start_status = rpc::FromGrpcStatus(pilot_rpc->StartMission(ctx.get(), mission, &started), "pilot service");
+  }
+  if (!start_status.ok()) {
     watch_ctx.TryCancel();
     (void)reader->Finish();
-    return s;
+    return start_status;
   }
+  if (!goal && started.has_goal_on_road()) r.goal = Eigen::Vector2d(started.goal_on_road().x(), started.goal_on_road().y());
   log << "mission  " << started.mission_id() << ": " << (spec.global_start ? "global start" : "known start") << ", "
-      << spec.method << ", goal (" << goal_given.x() << ", " << goal_given.y() << ")\n";
+      << spec.method << ", goal (" << r.goal.x() << ", " << r.goal.y() << ")\n";
 
   v1::MissionStatus st;
   double ape_sum = 0;
@@ -269,7 +286,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   r.route_length_m = st.route_length_m();
   r.ape_mean_m = ape_n > 0 ? ape_sum / ape_n : 0;
   const Eigen::Vector2d target = st.has_goal_on_road() ? Eigen::Vector2d(st.goal_on_road().x(), st.goal_on_road().y())
-                                                        : goal_given;
+                                                        : r.goal;
   r.final_goal_error_m = (Eigen::Vector2d(st.truth_pose().x(), st.truth_pose().y()) - target).norm();
   r.reached = st.state() == v1::MISSION_STATE_ARRIVED && r.final_goal_error_m <= spec.reach_radius_m;
   for (const auto& [stage, v] : lat) {

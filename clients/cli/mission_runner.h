@@ -2,6 +2,7 @@
 #define ALTPILOT_CLIENTS_CLI_MISSION_RUNNER_H_
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -9,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "absl/status/statusor.h"
+#include "altpilot/v1/pilot.pb.h"
 #include "clients/cli/stack.h"
 #include "common/geo/geodesy.h"
 #include "common/geo/se2.h"
@@ -36,6 +38,10 @@ struct MissionSpec {
   double max_sim_s = 600;
   double reach_radius_m = 2.0;                 // `reached`: ARRIVED and the truth this close to the goal
   std::string work_dir;                        // the given map goes here (default: a temp dir)
+  // Starts the mission instead of the pilot's StartMission (the demo submits a sentence to the
+  // goal gateway): gets the request RunMission prepared (options set; the goal set when the spec
+  // has one) and returns the pilot's first status. With it the spec needs a start but no goal.
+  std::function<absl::StatusOr<v1::MissionStatus>(const v1::StartMissionRequest&)> start_mission;
 };
 
 struct MissionResult {

@@ -168,6 +168,27 @@ void RegisterServeCommands(CLI::App& app) {
     Exit(server.status());
     ServeUntilSignal("pilot", **server, pc->server.metrics_address, &signals);
   });
+
+  auto* gateway_cmd = serve->add_subcommand(
+      "goal_gateway", "Goal gateway: language / GPS / map-click goals to missions, gRPC and REST/JSON for apps");
+  AddServeFlags(gateway_cmd, *flags);
+  gateway_cmd->callback([flags] {
+    auto config = LoadConfig(*flags);
+    Exit(config.status());
+    auto gc = goal_gateway::server::GoalGatewayServerConfigFrom(*config);
+    Exit(gc.status());
+    ApplyPorts(*flags, &gc->server);
+    sigset_t signals;
+    BlockTerminationSignals(&signals);
+    auto server = goal_gateway::server::GoalGatewayServer::Start(*gc);
+    Exit(server.status());
+    if (!(*server)->rest_url().empty()) std::cout << "rest: " << (*server)->rest_url() << "\n";
+    if (!(*server)->gateway().run_rider_token().empty()) {
+      std::cout << "token rider: " << (*server)->gateway().run_rider_token() << "\n"
+                << "token operator: " << (*server)->gateway().run_operator_token() << "\n";
+    }
+    ServeUntilSignal("goal_gateway", **server, gc->server.metrics_address, &signals);
+  });
 }
 
 void RegisterUpCommand(CLI::App& app) {
@@ -175,7 +196,8 @@ void RegisterUpCommand(CLI::App& app) {
   auto flags = std::make_shared<ServeFlags>();
   auto osm = std::make_shared<std::string>();
   up->add_option("--config", flags->config,
-                 "YAML with one section per service: map, sim, perception, localization, planner, pilot "
+                 "YAML with one section per service: map, sim, perception, localization, planner, pilot, "
+                 "goal_gateway "
                  "(deploy/config/altpilot.yaml)");
   up->add_option("--set", flags->overrides, "Config override key.path=value (repeatable), e.g. --set map.map.osm=town.osm");
   up->add_option("--map", *osm, "OSM file the map service loads at start");

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "clients/cli/commands.h"
+#include "clients/cli/flag_parsing.h"
 #include "clients/cli/sensor_files.h"
 #include "common/logging.h"
 #include "services/sim/server/sim_server.h"
@@ -25,21 +26,8 @@ struct RenderFlags {
   uint64_t seed = 1;
 };
 
-absl::StatusOr<geo::LatLon> ParseLatLon(const std::string& text) {
-  std::vector<std::string> parts = absl::StrSplit(text, ',');
-  geo::LatLon ll;
-  try {
-    if (parts.size() != 2) throw std::invalid_argument(text);
-    ll = {std::stod(parts[0]), std::stod(parts[1])};
-  } catch (const std::exception&) {
-    return absl::InvalidArgumentError(absl::StrCat("--at '", text, "' is not LAT,LON"));
-  }
-  if (auto s = geo::ValidateLatLon(ll, "--at"); !s.ok()) return s;
-  return ll;
-}
-
 absl::Status Render(const RenderFlags& f) {
-  auto at = ParseLatLon(f.at);
+  auto at = ParseLatLon(f.at, "--at");
   if (!at.ok()) return at.status();
   sim::Scenario scenario;
   scenario.map_path = f.map;

@@ -102,6 +102,33 @@ absl::StatusOr<std::unique_ptr<Stack>> Stack::Start(const StackOptions& options)
     s->pilot_address_ = s->pilot_->address();
     s->describe_.push_back(Line("pilot", *s->pilot_));
   }
+
+  auto gc = goal_gateway::server::GoalGatewayServerConfigFrom(c.Section("goal_gateway"));
+  if (!gc.ok()) return gc.status();
+  if (options.free_ports) {
+    Free(&gc->server);
+    gc->rest.address = "127.0.0.1:0";
+    gc->gateway.store_path = ":memory:";
+  }
+  if (!options.goals_store_path.empty()) gc->gateway.store_path = options.goals_store_path;
+  gc->gateway.map_service = s->map_address_;
+  if (!c.Has("goal_gateway.vehicles")) {
+    gc->gateway.vehicles = {{gc->gateway.default_vehicle, s->pilot_address_}};
+  }
+  s->goal_gateway_address_ = gc->server.address;
+  if (runs("goal_gateway")) {
+    auto m = goal_gateway::server::GoalGatewayServer::Start(*gc);
+    if (!m.ok()) return m.status();
+    s->goal_gateway_ = std::move(*m);
+    s->goal_gateway_address_ = s->goal_gateway_->address();
+    s->rest_url_ = s->goal_gateway_->rest_url();
+    s->describe_.push_back(Line("goal_gateway", *s->goal_gateway_));
+    if (!s->rest_url_.empty()) s->describe_.push_back("rest: " + s->rest_url_);
+    if (!s->rider_token().empty()) {
+      s->describe_.push_back("token rider: " + s->rider_token());
+      s->describe_.push_back("token operator: " + s->operator_token());
+    }
+  }
   return s;
 }
 
@@ -126,8 +153,15 @@ absl::Status Stack::RestartPerception() {
 
 std::vector<std::string> Stack::Describe() const { return describe_; }
 
+std::string Stack::rider_token() const { return goal_gateway_ ? goal_gateway_->gateway().run_rider_token() : ""; }
+std::string Stack::operator_token() const {
+  return goal_gateway_ ? goal_gateway_->gateway().run_operator_token() : "";
+}
+
 void Stack::Shutdown() {
-  // The pilot first (its loop calls the others), the map service last (the others mirror it).
+  // The gateway and the pilot first (they call the others), the map service last (the others
+  // mirror it).
+  goal_gateway_.reset();
   pilot_.reset();
   planner_.reset();
   localization_.reset();

@@ -8,6 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "common/config.h"
+#include "services/goal_gateway/server/goal_gateway_server.h"
 #include "services/localization/server/localization_server.h"
 #include "services/map/server/map_server.h"
 #include "services/perception/server/perception_server.h"
@@ -22,18 +23,20 @@ namespace altpilot::cli {
 
 struct StackOptions {
   // One section per service, each as that service's own config file: map:, sim:, perception:,
-  // localization:, planner:, pilot: (deploy/config/altpilot.yaml). Empty: all defaults.
+  // localization:, planner:, pilot:, goal_gateway: (deploy/config/altpilot.yaml). Empty: all defaults.
   Config config;
   // Every server on a free port of 127.0.0.1, metrics off (drive, demo, tests), instead of the
   // configured addresses (up).
   bool free_ports = true;
   // Services to run here (default all); the others are reached at their configured addresses.
-  std::set<std::string> services = {"map", "sim", "perception", "localization", "planner", "pilot"};
+  std::set<std::string> services = {"map", "sim", "perception", "localization", "planner", "pilot", "goal_gateway"};
   // Overrides of the map section: the OSM file loaded at start, whether to import its landmarks,
   // and the landmark store.
   std::string map_osm;
   bool import_landmarks = true;
   std::string store_path;
+  // The goal gateway's goal records (default: the config's; ":memory:" with free_ports).
+  std::string goals_store_path;
 };
 
 class Stack {
@@ -48,6 +51,12 @@ class Stack {
   const std::string& localization() const { return localization_address_; }
   const std::string& planner() const { return planner_address_; }
   const std::string& pilot() const { return pilot_address_; }
+  const std::string& goal_gateway() const { return goal_gateway_address_; }
+  // "http://host:port/v1/" of the gateway's REST API (empty when it does not run here).
+  const std::string& rest_url() const { return rest_url_; }
+  // The gateway's tokens for this run when no tokens file is configured (else empty).
+  std::string rider_token() const;
+  std::string operator_token() const;
   // "name: host:port" lines (and metrics), in start order.
   std::vector<std::string> Describe() const;
 
@@ -64,7 +73,7 @@ class Stack {
 
   StackOptions options_;
   std::string map_address_, sim_address_, perception_address_, localization_address_, planner_address_,
-      pilot_address_;
+      pilot_address_, goal_gateway_address_, rest_url_;
   std::vector<std::string> describe_;
   std::unique_ptr<map::server::MapServer> map_;
   std::unique_ptr<sim::server::SimServer> sim_;
@@ -72,6 +81,7 @@ class Stack {
   std::unique_ptr<localization::server::LocalizationServer> localization_;
   std::unique_ptr<planner::server::PlannerServer> planner_;
   std::unique_ptr<pilot::server::PilotServer> pilot_;
+  std::unique_ptr<goal_gateway::server::GoalGatewayServer> goal_gateway_;
 };
 
 }  // namespace altpilot::cli

@@ -12,6 +12,7 @@ absl::StatusOr<RunRecord> RunClosedLoop(const RunSpec& spec, const Scenario& sce
   cli::StackOptions so;
   so.store_path = ":memory:";
   so.import_landmarks = false;
+  so.services.erase("goal_gateway");  // missions to points: no goals to resolve
   auto stack = cli::Stack::Start(so);
   if (!stack.ok()) return stack.status();
   cli::MissionSpec m;

@@ -1,7 +1,7 @@
 # `altpilot up --config deploy/config/altpilot.yaml`: every service in one process, each with the
 # section it would read from its own file (deploy/config/<service>.yaml documents every key).
 # The services reach each other at the addresses they actually bind, so ports may change freely.
-services: [map, sim, perception, localization, planner, pilot]   # run a subset for a split deployment
+services: [map, sim, perception, localization, planner, pilot, goal_gateway]   # run a subset for a split deployment
 map:
   server: {address: 127.0.0.1:50051, metrics_address: 127.0.0.1:9151}
   landmarks: {store: altpilot-landmarks.db}
@@ -16,3 +16,7 @@ planner:
   server: {address: 127.0.0.1:50054, metrics_address: 127.0.0.1:9154}
 pilot:
   server: {address: 127.0.0.1:50057, metrics_address: 127.0.0.1:9157}
+goal_gateway:
+  server: {address: 127.0.0.1:50058, metrics_address: 127.0.0.1:9158}
+  rest: {address: 127.0.0.1:8080}
+  goals: {store: altpilot-goals.db}

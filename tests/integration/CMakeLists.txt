@@ -26,3 +26,6 @@ altpilot_test(eval_test SRCS eval_test.cc
 if(TARGET eval_test)
   add_dependencies(eval_test altpilot)
 endif()
+altpilot_test(goal_gateway_test SRCS goal_gateway_test.cc
+  DEPS altpilot_stack altpilot_goal_proto altpilot_map_test_fixtures PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  LABELS integration)

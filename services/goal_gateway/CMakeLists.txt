@@ -1,0 +1,16 @@
+# The goal gateway: language requests (offline parser or an LLM) → a landmark or a point → a pilot
+# mission; gRPC and REST/JSON for apps and the dashboard.
+add_subdirectory(language)  # the offline parser
+add_subdirectory(llm)       # the OpenAI-compatible LLM backend
+
+# Domain logic: no gRPC, no HTTP.
+altpilot_library(altpilot_goal_gateway
+  SRCS goal_text_parser.cc goal_resolver.cc goal_store.cc
+  DEPS altpilot_goal_language altpilot_goal_llm altpilot_map altpilot_planner altpilot_geo Eigen3::Eigen
+       absl::status absl::statusor absl::synchronization
+  PRIVATE_DEPS altpilot_logging SQLite::SQLite3 absl::strings absl::str_format)
+
+altpilot_test(goal_resolver_test SRCS goal_resolver_test.cc goal_store_test.cc
+  DEPS altpilot_goal_gateway altpilot_map altpilot_map_test_fixtures)
+
+add_subdirectory(server)

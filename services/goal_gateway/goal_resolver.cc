@@ -1,0 +1,241 @@
+#include "services/goal_gateway/goal_resolver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+
+namespace altpilot::goal_gateway {
+namespace {
+
+bool Finite(const geo::LatLon& ll) { return std::isfinite(ll.lat) && std::isfinite(ll.lon); }
+
+absl::Status CheckLatLon(const geo::LatLon& ll, const char* what) {
+  if (!Finite(ll) || std::abs(ll.lat) > 90 || std::abs(ll.lon) > 180) {
+    return absl::InvalidArgumentError(absl::StrFormat("%s (%g, %g) is not a latitude/longitude in degrees", what,
+                                                      ll.lat, ll.lon));
+  }
+  return absl::OkStatus();
+}
+
+std::string Describe(const std::vector<Candidate>& c, size_t n) {
+  std::vector<std::string> parts;
+  for (size_t i = 0; i < std::min(n, c.size()); ++i) {
+    parts.push_back(absl::StrFormat("'%s' (%.2f)", c[i].landmark.tag, c[i].score));
+  }
+  return parts.empty() ? "none" : absl::StrJoin(parts, ", ");
+}
+
+// Candidates for the answer: one per kind of place first (best score, then shortest route), then
+// the rest, so five benches do not hide the picnic table an app should offer.
+// `seen`: kinds already offered (the chosen landmark's).
+std::vector<Candidate> Diverse(std::vector<Candidate> all, size_t n, std::set<std::string> seen = {}) {
+  std::stable_sort(all.begin(), all.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.score != b.score) return a.score > b.score;
+    const double ra = a.route_m < 0 ? 1e18 : a.route_m, rb = b.route_m < 0 ? 1e18 : b.route_m;
+    return ra < rb;
+  });
+  std::vector<Candidate> out, rest;
+  for (auto& c : all) (seen.insert(c.landmark.tag).second ? out : rest).push_back(std::move(c));
+  for (auto& c : rest) out.push_back(std::move(c));
+  if (out.size() > n) out.resize(n);
+  return out;
+}
+
+}  // namespace
+
+absl::Status ValidateResolverOptions(const ResolverOptions& o) {
+  if (o.search_k <= 0 || o.search_k > 10000) return absl::InvalidArgumentError("search_k must be in [1, 10000]");
+  if (!(o.min_score >= 0 && o.min_score <= 1)) return absl::InvalidArgumentError("min_score must be in [0, 1]");
+  if (!(o.tie_margin >= 0 && o.tie_margin <= 1)) return absl::InvalidArgumentError("tie_margin must be in [0, 1]");
+  if (!(o.ambiguity_margin >= 0 && o.ambiguity_margin <= 1)) {
+    return absl::InvalidArgumentError("ambiguity_margin must be in [0, 1]");
+  }
+  if (o.max_candidates <= 0 || o.max_route_checks <= 0) {
+    return absl::InvalidArgumentError("max_candidates and max_route_checks must be > 0");
+  }
+  if (!(o.max_snap_m > 0)) return absl::InvalidArgumentError("max_snap_m must be > 0");
+  if (o.max_text_chars == 0) return absl::InvalidArgumentError("max_text_chars must be > 0");
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::unique_ptr<GoalResolver>> GoalResolver::Create(GoalWorld* world, const GoalTextParser* parser,
+                                                                   const ResolverOptions& options) {
+  if (world == nullptr || parser == nullptr) return absl::InvalidArgumentError("GoalResolver needs a world and a parser");
+  if (auto s = ValidateResolverOptions(options); !s.ok()) return s;
+  return std::unique_ptr<GoalResolver>(new GoalResolver(world, parser, options));
+}
+
+absl::StatusOr<std::shared_ptr<const planner::RoutePlanner>> GoalResolver::Planner(
+    const std::shared_ptr<const map::RoadMap>& m) const {
+  absl::MutexLock lock(&mu_);
+  if (planned_map_ != m) {
+    planner::RoutePlannerOptions o;
+    o.uturn_at_dead_ends = false;  // as the planner service: the car drives forward only
+    auto p = planner::RoutePlanner::Create(m, o);
+    if (!p.ok()) return p.status();
+    planner_ = std::make_shared<const planner::RoutePlanner>(std::move(*p));
+    planned_map_ = m;
+  }
+  return planner_;
+}
+
+double GoalResolver::RouteLength(const planner::RoutePlanner& planner, const map::RoadMap& m,
+                                 const Eigen::Vector2d& from, const Eigen::Vector2d& to) const {
+  const auto rp = m.index().Nearest(from, options_.max_snap_m);
+  if (!rp) return -1;
+  double best = -1;
+  // The rider's heading is unknown: either way along the road.
+  for (double heading : {rp->heading, rp->heading + M_PI}) {
+    auto route = planner.PlanRoute(geo::Pose2(rp->point, heading), to);
+    if (route.ok() && (best < 0 || route->length_m < best)) best = route->length_m;
+  }
+  return best;
+}
+
+absl::StatusOr<Resolution> GoalResolver::ResolvePoint(const Eigen::Vector2d& xy, const map::RoadMap& m,
+                                                      Resolution r) const {
+  if (!xy.allFinite()) return absl::InvalidArgumentError("the goal point is not finite");
+  const auto rp = m.index().Nearest(xy);
+  if (!rp) return absl::FailedPreconditionError("the loaded map has no roads");
+  if (rp->distance_m > options_.max_snap_m) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "the goal is %.0f m from the nearest road (at most %.0f m): pick a point on or next to a road", rp->distance_m,
+        options_.max_snap_m));
+  }
+  r.goal_xy = xy;
+  r.goal_on_road = rp->point;
+  r.goal_snap_m = rp->distance_m;
+  r.goal_latlon = m.projection().ToLatLon(xy);
+  return r;
+}
+
+absl::StatusOr<Resolution> GoalResolver::Resolve(const GoalRequest& q) const {
+  const int kinds = (q.text.empty() ? 0 : 1) + (q.latlon ? 1 : 0) + (q.xy ? 1 : 0);
+  if (q.landmark_id.empty() ? kinds != 1 : (q.latlon || q.xy)) {
+    return absl::InvalidArgumentError(
+        "give exactly one goal: text, lat+lon, x+y (a map click), or landmark_id (optionally with its text)");
+  }
+  if (q.from) {
+    if (auto s = CheckLatLon(*q.from, "from"); !s.ok()) return s;
+  }
+  auto m = world_->Map();
+  if (!m.ok()) return m.status();
+  const map::RoadMap& road = **m;
+  Resolution r;
+  if (q.latlon) {
+    if (auto s = CheckLatLon(*q.latlon, "the goal"); !s.ok()) return s;
+    const auto& box = road.stats().bbox;
+    if (q.latlon->lat < box.min.lat - 0.01 || q.latlon->lat > box.max.lat + 0.01 || q.latlon->lon < box.min.lon - 0.01 ||
+        q.latlon->lon > box.max.lon + 0.01) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "the goal (%.6f, %.6f) is off the loaded map (%s: lat %.4f..%.4f, lon %.4f..%.4f)", q.latlon->lat,
+          q.latlon->lon, road.path(), box.min.lat, box.max.lat, box.min.lon, box.max.lon));
+    }
+    r.kind = GoalKind::kLatLon;
+    r.backend = "latlon";
+    return ResolvePoint(road.projection().ToMap(*q.latlon), road, std::move(r));
+  }
+  if (q.xy) {
+    r.kind = GoalKind::kXy;
+    r.backend = "xy";
+    return ResolvePoint(*q.xy, road, std::move(r));
+  }
+  return ResolveText(q, *m);
+}
+
+absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
+                                                     const std::shared_ptr<const map::RoadMap>& m) const {
+  const map::RoadMap& road = *m;
+  Resolution r;
+  r.kind = GoalKind::kLandmark;
+  std::vector<Candidate> pool;
+  if (!q.landmark_id.empty()) {
+    auto l = world_->Get(q.landmark_id);
+    if (!l.ok()) return l.status();
+    r.description = q.text.empty() ? l->tag : q.text;
+    r.backend = "landmark_id";
+    pool.push_back(Candidate{*l, road.projection().ToMap(l->position), 1.0f, -1.0});
+  } else {
+    if (q.text.size() > options_.max_text_chars) {
+      return absl::InvalidArgumentError(absl::StrCat("the request is ", q.text.size(), " characters; at most ",
+                                                     options_.max_text_chars, " are accepted"));
+    }
+    auto parsed = parser_->Parse(q.text);
+    if (!parsed.ok()) return parsed.status();
+    r.description = parsed->description;
+    r.backend = parsed->backend;
+    r.rule = parsed->rule;
+    auto hits = world_->Search(r.description, options_.search_k);
+    if (!hits.ok()) return hits.status();
+    for (const auto& h : *hits) pool.push_back(Candidate{h.landmark, road.projection().ToMap(h.landmark.position), h.score, -1.0});
+    if (pool.empty() || pool.front().score < options_.min_score) {
+      return absl::NotFoundError(absl::StrFormat(
+          "no landmark matches '%s' (asked: '%s'); the closest are %s, all below the match threshold %.2f",
+          r.description, q.text, Describe(Diverse(pool, 3), 3), options_.min_score));
+    }
+  }
+
+  // Landmarks too far from any road cannot be goals.
+  std::vector<Candidate> reachable;
+  for (auto& c : pool) {
+    const auto rp = road.index().Nearest(c.xy);
+    if (rp && rp->distance_m <= options_.max_snap_m) reachable.push_back(std::move(c));
+  }
+  if (reachable.empty()) {
+    return absl::NotFoundError(absl::StrFormat("every landmark matching '%s' is more than %.0f m from a road",
+                                               r.description, options_.max_snap_m));
+  }
+
+  // Near-ties compete on route distance from the rider.
+  const float best = reachable.front().score;
+  size_t chosen = 0;
+  if (q.from) {
+    auto planner = Planner(m);
+    if (!planner.ok()) return planner.status();
+    const Eigen::Vector2d from = road.projection().ToMap(*q.from);
+    double best_route = -1;
+    int checks = 0;
+    for (size_t i = 0; i < reachable.size() && checks < options_.max_route_checks; ++i) {
+      if (reachable[i].score < best - options_.tie_margin) break;
+      ++checks;
+      reachable[i].route_m = RouteLength(**planner, road, from, reachable[i].xy);
+      if (reachable[i].route_m >= 0 && (best_route < 0 || reachable[i].route_m < best_route)) {
+        best_route = reachable[i].route_m;
+        chosen = i;
+      }
+    }
+    r.note = best_route < 0 ? "no route from the rider's position to any of the best matches: chose the best score"
+                            : absl::StrFormat("the nearest by route of %d equally good matches (%.0f m)", checks, best_route);
+  }
+  r.landmark = reachable[chosen];
+
+  // Ambiguity: the best other kind of place scores about as well as the chosen one.
+  for (const auto& c : reachable) {
+    if (c.landmark.tag == r.landmark->landmark.tag) continue;
+    if (c.score >= r.landmark->score - options_.ambiguity_margin) {
+      r.ambiguous = true;
+      r.note = absl::StrFormat("'%s' (%.2f) and '%s' (%.2f) are too close to call: ask the rider which one",
+                               r.landmark->landmark.tag, r.landmark->score, c.landmark.tag, c.score);
+    }
+    break;
+  }
+  std::vector<Candidate> others;
+  for (size_t i = 0; i < reachable.size(); ++i) {
+    if (i != chosen) others.push_back(reachable[i]);
+  }
+  r.candidates.push_back(*r.landmark);
+  for (auto& c : Diverse(std::move(others), static_cast<size_t>(options_.max_candidates - 1), {r.landmark->landmark.tag})) {
+    r.candidates.push_back(std::move(c));
+  }
+  auto point = ResolvePoint(r.landmark->xy, road, std::move(r));
+  if (!point.ok()) return point.status();
+  point->goal_latlon = point->landmark->landmark.position;
+  return point;
+}
+
+}  // namespace altpilot::goal_gateway

@@ -1,0 +1,70 @@
+#ifndef ALTPILOT_SERVICES_GOAL_GATEWAY_GOAL_RESOLVER_H_
+#define ALTPILOT_SERVICES_GOAL_GATEWAY_GOAL_RESOLVER_H_
+
+#include <memory>
+
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "services/goal_gateway/goal_text_parser.h"
+#include "services/goal_gateway/goal_types.h"
+#include "services/goal_gateway/goal_world.h"
+#include "services/planner/route_planner.h"
+
+namespace altpilot::goal_gateway {
+
+struct ResolverOptions {
+  // How many landmarks the semantic search returns before ranking (> 0).
+  int search_k = 64;
+  // Below this cosine similarity nothing matches: NOT_FOUND with the closest candidates, never a
+  // goal the rider did not ask for. In [0, 1].
+  float min_score = 0.2f;
+  // Landmarks within this much of the best score are near-ties, decided by route distance from the
+  // rider when `from` is given (in [0, 1]).
+  float tie_margin = 0.02f;
+  // The best landmark of another kind of place within this much of the chosen one: ambiguous.
+  float ambiguity_margin = 0.05f;
+  // Candidates returned (> 0), and routes planned at most per request (> 0).
+  int max_candidates = 5;
+  int max_route_checks = 16;
+  // A goal point (or a landmark) farther than this from any road cannot be driven to (m, > 0).
+  double max_snap_m = 30.0;
+  // Text longer than this is refused before parsing (characters, > 0).
+  size_t max_text_chars = 500;
+};
+
+absl::Status ValidateResolverOptions(const ResolverOptions& options);
+
+// A request → the place the car will go. Text: parser → description → semantic search → near-ties
+// by route distance → ambiguity check. Points: projected, checked against the map, snapped to the
+// road. Thread-safe (routes are planned on a planner cached per loaded map).
+class GoalResolver {
+ public:
+  static absl::StatusOr<std::unique_ptr<GoalResolver>> Create(GoalWorld* world, const GoalTextParser* parser,
+                                                              const ResolverOptions& options);
+
+  // INVALID_ARGUMENT for a request that is not exactly one goal, empty or oversized text, NaN or
+  // out-of-range coordinates, a point off the map or too far from a road; NOT_FOUND when no
+  // landmark matches the text (the message names the closest ones) or for an unknown landmark_id.
+  absl::StatusOr<Resolution> Resolve(const GoalRequest& request) const;
+
+ private:
+  GoalResolver(GoalWorld* world, const GoalTextParser* parser, const ResolverOptions& options)
+      : world_(world), parser_(parser), options_(options) {}
+  absl::StatusOr<std::shared_ptr<const planner::RoutePlanner>> Planner(const std::shared_ptr<const map::RoadMap>& m) const;
+  absl::StatusOr<Resolution> ResolveText(const GoalRequest& request, const std::shared_ptr<const map::RoadMap>& m) const;
+  absl::StatusOr<Resolution> ResolvePoint(const Eigen::Vector2d& xy, const map::RoadMap& m, Resolution r) const;
+  // Route length from `from` (any direction the road allows) to `to`, or -1 when there is none.
+  double RouteLength(const planner::RoutePlanner& planner, const map::RoadMap& m, const Eigen::Vector2d& from,
+                     const Eigen::Vector2d& to) const;
+
+  GoalWorld* world_;
+  const GoalTextParser* parser_;
+  const ResolverOptions options_;
+  mutable absl::Mutex mu_;
+  mutable std::shared_ptr<const map::RoadMap> planned_map_ ABSL_GUARDED_BY(mu_);
+  mutable std::shared_ptr<const planner::RoutePlanner> planner_ ABSL_GUARDED_BY(mu_);
+};
+
+}  // namespace altpilot::goal_gateway
+
+#endif  // ALTPILOT_SERVICES_GOAL_GATEWAY_GOAL_RESOLVER_H_

@@ -1,0 +1,209 @@
+#include "services/goal_gateway/goal_resolver.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "services/map/testing/osm_fixtures.h"
+
+namespace altpilot::goal_gateway {
+namespace {
+
+using map::testing::OsmFixture;
+
+// A road map from a fixture, and landmark search answers set by each test (the ranking logic is
+// what is tested here; the search itself is the map service's, tested there).
+class FakeWorld final : public GoalWorld {
+ public:
+  explicit FakeWorld(std::shared_ptr<const map::RoadMap> m) : map_(std::move(m)) {}
+  absl::StatusOr<std::shared_ptr<const map::RoadMap>> Map() override { return map_; }
+  absl::StatusOr<std::vector<map::ScoredLandmark>> Search(std::string_view description, int) override {
+    last_query = std::string(description);
+    return hits;
+  }
+  absl::StatusOr<map::Landmark> Get(const std::string& id) override {
+    for (const auto& h : hits) {
+      if (h.landmark.id == id) return h.landmark;
+    }
+    return absl::NotFoundError("unknown landmark " + id);
+  }
+  // A landmark `east`, `north` meters from the fixture's base point.
+  void Add(const std::string& id, const std::string& tag, double east, double north, float score) {
+    map::Landmark l;
+    l.id = id;
+    l.tag = tag;
+    l.position = At(east, north);
+    hits.push_back({l, score});
+  }
+  // As the fixture places its nodes (equirectangular from the base point).
+  geo::LatLon At(double east, double north) const {
+    return {base.lat + north / 111320.0, base.lon + east / (111320.0 * std::cos(base.lat * M_PI / 180.0))};
+  }
+
+  std::vector<map::ScoredLandmark> hits;
+  std::string last_query;
+  geo::LatLon base{48.2, 16.37};
+
+ private:
+  std::shared_ptr<const map::RoadMap> map_;
+};
+
+class ResolverTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // An L of two-way streets: (0,0)-(400,0) and (400,0)-(400,300).
+    // Roads() makes new nodes per road: a short way joins them at the corner.
+    const std::string path = map::testing::TempPath("resolver.osm");
+    OsmFixture joined;
+    auto a = joined.Road(0, 0, 400, 0, {{"highway", "residential"}});
+    auto b = joined.Road(400, 20, 400, 300, {{"highway", "residential"}});
+    joined.Way({a.back(), b.front()}, {{"highway", "residential"}});
+    ASSERT_TRUE(joined.Write(path).ok());
+    auto m = map::RoadMap::Load(path);
+    ASSERT_TRUE(m.ok()) << m.status();
+    world_ = std::make_unique<FakeWorld>(*m);
+    world_->base = geo::LatLon{joined.base_lat(), joined.base_lon()};
+    auto parser = GoalTextParser::Create({}, std::nullopt);
+    ASSERT_TRUE(parser.ok()) << parser.status();
+    parser_ = std::move(*parser);
+    auto r = GoalResolver::Create(world_.get(), parser_.get(), {});
+    ASSERT_TRUE(r.ok()) << r.status();
+    resolver_ = std::move(*r);
+  }
+  GoalRequest Text(const std::string& t) {
+    GoalRequest q;
+    q.text = t;
+    return q;
+  }
+
+  std::unique_ptr<FakeWorld> world_;
+  std::unique_ptr<GoalTextParser> parser_;
+  std::unique_ptr<GoalResolver> resolver_;
+};
+
+TEST_F(ResolverTest, NearTiesGoToTheNearestByRoute) {
+  world_->Add("far", "bench", 400, 280, 0.90f);   // ~680 m of road from the rider
+  world_->Add("near", "bench", 60, 4, 0.895f);    // ~40 m
+  world_->Add("atm", "atm", 200, 4, 0.30f);
+  GoalRequest q = Text("take me somewhere I can sit");
+  q.from = world_->At(20, 0);
+  auto r = resolver_->Resolve(q);
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_TRUE(r->landmark);
+  EXPECT_EQ(r->landmark->landmark.id, "near");
+  EXPECT_NEAR(r->landmark->route_m, 40, 5);
+  EXPECT_FALSE(r->ambiguous);
+  ASSERT_GE(r->candidates.size(), 3u);
+  EXPECT_EQ(r->candidates[0].landmark.id, "near");
+  // One of each kind first: the atm is offered before the second bench.
+  EXPECT_EQ(r->candidates[1].landmark.id, "atm");
+  EXPECT_NEAR(r->goal_on_road.x(), r->landmark->xy.x(), 1.0);  // the road point beside the bench
+  EXPECT_LT(r->goal_snap_m, 5);
+  EXPECT_EQ(r->backend, "offline");
+  EXPECT_FALSE(world_->last_query.empty());
+}
+
+TEST_F(ResolverTest, WithoutARiderPositionTheBestScoreWins) {
+  world_->Add("far", "bench", 400, 280, 0.90f);
+  world_->Add("near", "bench", 60, 4, 0.895f);
+  auto r = resolver_->Resolve(Text("bench"));
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->landmark->landmark.id, "far");
+  EXPECT_LT(r->landmark->route_m, 0);
+}
+
+TEST_F(ResolverTest, TwoKindsTooCloseToCallAreAmbiguous) {
+  world_->Add("b", "bench", 60, 4, 0.62f);
+  world_->Add("p", "picnic table", 100, 4, 0.60f);
+  auto r = resolver_->Resolve(Text("somewhere to sit"));
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_TRUE(r->ambiguous);
+  EXPECT_NE(r->note.find("picnic table"), std::string::npos) << r->note;
+  ASSERT_EQ(r->candidates.size(), 2u);
+
+  world_->hits.clear();
+  world_->Add("b", "bench", 60, 4, 0.62f);
+  world_->Add("p", "picnic table", 100, 4, 0.40f);
+  r = resolver_->Resolve(Text("somewhere to sit"));
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r->ambiguous);
+}
+
+TEST_F(ResolverTest, NothingMatchingIsNotFoundWithTheClosest) {
+  world_->Add("t", "tree", 60, 4, 0.12f);
+  world_->Add("l", "street lamp", 80, 4, 0.10f);
+  auto r = resolver_->Resolve(Text("take me to the moon"));
+  ASSERT_EQ(r.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_NE(r.status().message().find("no landmark matches"), std::string::npos);
+  EXPECT_NE(r.status().message().find("'tree' (0.12)"), std::string::npos) << r.status();
+  world_->hits.clear();
+  EXPECT_EQ(resolver_->Resolve(Text("bench")).status().code(), absl::StatusCode::kNotFound);
+}
+
+TEST_F(ResolverTest, LandmarksFarFromAnyRoadAreSkipped) {
+  world_->Add("in-a-field", "bench", 200, 150, 0.95f);  // 150 m from the nearest road
+  world_->Add("roadside", "bench", 60, 4, 0.93f);
+  auto r = resolver_->Resolve(Text("bench"));
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->landmark->landmark.id, "roadside");
+}
+
+TEST_F(ResolverTest, PointsAreSnappedAndCheckedAgainstTheMap) {
+  GoalRequest q;
+  q.latlon = world_->At(150, 6);
+  auto r = resolver_->Resolve(q);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->kind, GoalKind::kLatLon);
+  EXPECT_NEAR(r->goal_on_road.y() - r->goal_xy.y(), -6, 0.5);
+  EXPECT_NEAR(r->goal_snap_m, 6, 0.5);
+
+  q.latlon = geo::LatLon{10.0, 10.0};
+  auto off = resolver_->Resolve(q);
+  ASSERT_EQ(off.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(off.status().message().find("off the loaded map"), std::string::npos) << off.status();
+
+  q.latlon = world_->At(150, 200);
+  auto far = resolver_->Resolve(q);
+  ASSERT_EQ(far.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(far.status().message().find("from the nearest road"), std::string::npos) << far.status();
+
+  q.latlon = geo::LatLon{std::nan(""), 16.0};
+  EXPECT_EQ(resolver_->Resolve(q).status().code(), absl::StatusCode::kInvalidArgument);
+
+  GoalRequest click;
+  auto m = world_->Map();
+  click.xy = (*m)->projection().ToMap(world_->At(300, -3));
+  r = resolver_->Resolve(click);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->kind, GoalKind::kXy);
+  EXPECT_NEAR(r->goal_snap_m, 3, 0.5);
+}
+
+TEST_F(ResolverTest, RequestsMustBeExactlyOneGoal) {
+  EXPECT_EQ(resolver_->Resolve(GoalRequest{}).status().code(), absl::StatusCode::kInvalidArgument);
+  GoalRequest two = Text("bench");
+  two.latlon = world_->At(10, 0);
+  EXPECT_EQ(resolver_->Resolve(two).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(resolver_->Resolve(Text(std::string(5000, 'a'))).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(resolver_->Resolve(Text("   ")).status().code(), absl::StatusCode::kInvalidArgument);
+  GoalRequest bad_from = Text("bench");
+  bad_from.from = geo::LatLon{95, 0};
+  EXPECT_EQ(resolver_->Resolve(bad_from).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST_F(ResolverTest, AChosenLandmarkIdIsTheGoal) {
+  world_->Add("b", "bench", 60, 4, 0.62f);
+  world_->Add("p", "picnic table", 100, 4, 0.60f);
+  GoalRequest q;
+  q.landmark_id = "p";
+  q.text = "somewhere to sit";
+  auto r = resolver_->Resolve(q);
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->landmark->landmark.id, "p");
+  EXPECT_FALSE(r->ambiguous);
+  q.landmark_id = "nope";
+  EXPECT_EQ(resolver_->Resolve(q).status().code(), absl::StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace altpilot::goal_gateway

@@ -1,0 +1,206 @@
+#include "services/goal_gateway/language/internal/request.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/strings/str_split.h"
+#include "common/text/internal/tokenizer.h"
+#include "services/goal_gateway/language/internal/intent_table.h"
+
+namespace altpilot::goal_gateway::internal {
+namespace {
+
+using text::internal::Pos;
+using text::internal::Relation;
+using text::internal::SynsetId;
+using text::internal::WordNetLexicon;
+
+// No English word is longer; longer tokens are not looked up in WordNet.
+constexpr size_t kMaxLookupBytes = 40;
+// Hypernym chains in WordNet 3.0 are at most ~20 synsets long.
+constexpr int kMaxHypernymDepth = 24;
+
+// ASCII spellings of U+00C0..U+00FF; "" for the two signs (x, /), which separate words.
+constexpr const char* kLatin1Letters[64] = {
+    "a", "a", "a", "a", "a", "a", "ae", "c", "e", "e", "e", "e", "i", "i", "i",  "i",
+    "d", "n", "o", "o", "o", "o", "o",  "",  "o", "u", "u", "u", "u", "y", "th", "ss",
+    "a", "a", "a", "a", "a", "a", "ae", "c", "e", "e", "e", "e", "i", "i", "i",  "i",
+    "d", "n", "o", "o", "o", "o", "o",  "",  "o", "u", "u", "u", "u", "y", "th", "y"};
+
+// Debian's abseil has its own string_view.
+absl::string_view View(std::string_view s) { return absl::string_view(s.data(), s.size()); }
+
+bool IsAscii(std::string_view s) {
+  return std::all_of(s.begin(), s.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+}
+
+bool SurfacesAt(const std::vector<RequestToken>& tokens, size_t i, const std::vector<std::string>& words) {
+  if (i + words.size() > tokens.size()) return false;
+  for (size_t k = 0; k < words.size(); ++k) {
+    if (tokens[i + k].surface != words[k]) return false;
+  }
+  return true;
+}
+
+struct Phrase {
+  std::vector<std::string> words;
+  bool destination = false;
+};
+
+const std::vector<Phrase>& FramingPhrases() {
+  static const std::vector<Phrase>* const phrases = [] {
+    auto* out = new std::vector<Phrase>();
+    for (const FramingEntry& f : FramingTable()) {
+      out->push_back({std::vector<std::string>(absl::StrSplit(View(f.phrase), ' ')), f.destination});
+    }
+    return out;
+  }();
+  return *phrases;
+}
+
+const std::vector<Phrase>& Locatives() {
+  static const std::vector<Phrase>* const phrases = [] {
+    auto* out = new std::vector<Phrase>();
+    for (std::string_view l : LocativePhrases()) {
+      out->push_back({std::vector<std::string>(absl::StrSplit(View(l), ' ')), false});
+    }
+    return out;
+  }();
+  return *phrases;
+}
+
+// Marks framing, longest phrase first at each position, and the token after a destination.
+void MarkFraming(std::vector<RequestToken>& tokens) {
+  for (size_t i = 0; i < tokens.size();) {
+    const Phrase* best = nullptr;
+    for (const Phrase& p : FramingPhrases()) {
+      if ((best == nullptr || p.words.size() > best->words.size()) && SurfacesAt(tokens, i, p.words)) best = &p;
+    }
+    if (best == nullptr) {
+      ++i;
+      continue;
+    }
+    for (size_t k = 0; k < best->words.size(); ++k) tokens[i + k].framing = true;
+    i += best->words.size();
+    if (best->destination && i < tokens.size()) tokens[i].after_destination = true;
+  }
+}
+
+// Drops a location qualifier that follows the first content word: "a cafe near the station".
+void CutLocative(std::vector<RequestToken>& tokens) {
+  bool named = false;
+  for (size_t i = 0; i < tokens.size(); ++i) {
+    if (named && !tokens[i].framing) {
+      for (const Phrase& p : Locatives()) {
+        if (SurfacesAt(tokens, i, p.words)) {
+          tokens.resize(i);
+          return;
+        }
+      }
+    }
+    named = named || tokens[i].content;
+  }
+}
+
+// First noun senses of `lemmas` and all their hypernyms, sorted.
+std::vector<SynsetId> Ancestors(WordNetLexicon& lexicon, const std::vector<std::string>& lemmas) {
+  std::vector<SynsetId> frontier, seen;
+  for (const std::string& lemma : lemmas) {
+    const auto senses = lexicon.Senses(lemma, Pos::kNoun);
+    if (!senses.empty()) frontier.push_back(senses[0].synset);
+  }
+  for (int depth = 0; depth < kMaxHypernymDepth && !frontier.empty(); ++depth) {
+    std::vector<SynsetId> next;
+    for (const SynsetId& id : frontier) {
+      if (std::find(seen.begin(), seen.end(), id) != seen.end()) continue;
+      seen.push_back(id);
+      for (const auto& link : lexicon.Synset(id)->links) {
+        if (link.relation == Relation::kHypernym) next.push_back(link.target);
+      }
+    }
+    frontier = std::move(next);
+  }
+  std::sort(seen.begin(), seen.end());
+  return seen;
+}
+
+}  // namespace
+
+std::optional<NormalizedText> NormalizeText(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  size_t chars = 0;
+  for (size_t i = 0; i < text.size(); ++chars) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    const size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (len == 0 || i + len > text.size()) return std::nullopt;
+    char32_t cp = len == 1 ? c : len == 2 ? (c & 0x1F) : len == 3 ? (c & 0x0F) : (c & 0x07);
+    for (size_t k = 1; k < len; ++k) {
+      const unsigned char cc = static_cast<unsigned char>(text[i + k]);
+      if ((cc >> 6) != 0x2) return std::nullopt;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    constexpr char32_t kMinForLength[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < kMinForLength[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return std::nullopt;
+    const bool invisible = (cp >= 0x80 && cp <= 0x9F) || (cp >= 0x200B && cp <= 0x200F) ||
+                           (cp >= 0x2028 && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069) ||
+                           cp == 0xFEFF;
+    if (invisible) {
+      out.push_back(' ');
+    } else if (cp >= 0xC0 && cp <= 0xFF) {
+      const std::string_view ascii = kLatin1Letters[cp - 0xC0];
+      out.append(ascii.empty() ? std::string_view(" ") : ascii);
+    } else if (cp == 0x152 || cp == 0x153) {
+      out.append("oe");
+    } else {
+      out.append(text.substr(i, len));
+    }
+    i += len;
+  }
+  return NormalizedText{.text = std::move(out), .chars = chars};
+}
+
+std::vector<RequestToken> AnalyzeRequest(std::string_view normalized, WordNetLexicon& lexicon) {
+  std::vector<RequestToken> tokens;
+  for (std::string& surface : text::internal::Tokenize(normalized)) {
+    RequestToken t;
+    t.surface = std::move(surface);
+    tokens.push_back(std::move(t));
+  }
+  MarkFraming(tokens);
+  for (RequestToken& t : tokens) {
+    t.content = !t.framing && !text::internal::IsStopWord(t.surface) && !IsExtraStopWord(t.surface);
+  }
+  CutLocative(tokens);
+  for (RequestToken& t : tokens) {
+    t.lemmas = {t.surface};
+    if (!t.content || t.surface.size() > kMaxLookupBytes || !IsAscii(t.surface)) continue;
+    for (std::string& lemma : lexicon.BaseForms(t.surface)) {
+      if (lemma != t.surface) t.lemmas.push_back(std::move(lemma));
+    }
+    t.noun_lemmas = lexicon.IndexLemmas(t.surface, Pos::kNoun);
+    t.ancestors = Ancestors(lexicon, t.noun_lemmas);
+  }
+  for (size_t i = 0; i + 1 < tokens.size(); ++i) {
+    RequestToken &a = tokens[i], &b = tokens[i + 1];
+    if (!a.content || !b.content || !IsAscii(a.surface) || !IsAscii(b.surface) ||
+        a.surface.size() + b.surface.size() > kMaxLookupBytes) {
+      continue;
+    }
+    if (!lexicon.IndexLemmas(a.surface + "_" + b.surface, Pos::kNoun).empty()) {
+      a.in_compound = b.in_compound = true;
+    }
+  }
+  return tokens;
+}
+
+std::vector<std::string> PhraseWords(const std::vector<RequestToken>& tokens) {
+  std::vector<std::string> words;
+  for (const RequestToken& t : tokens) {
+    if (!words.empty() && !t.framing && IsPhraseEnd(t.surface)) break;
+    if (t.content) words.push_back(t.surface);
+  }
+  return words;
+}
+
+}  // namespace altpilot::goal_gateway::internal

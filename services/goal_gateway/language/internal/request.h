@@ -1,0 +1,40 @@
+#ifndef ALTPILOT_SERVICES_GOAL_GATEWAY_LANGUAGE_INTERNAL_REQUEST_H_
+#define ALTPILOT_SERVICES_GOAL_GATEWAY_LANGUAGE_INTERNAL_REQUEST_H_
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/text/internal/wordnet_lexicon.h"
+#include "services/goal_gateway/language/internal/cue.h"
+
+// A rider's request turned into the tokens the cue matcher reads.
+namespace altpilot::goal_gateway::internal {
+
+struct NormalizedText {
+  std::string text;
+  size_t chars = 0;  // code points of the original text
+};
+
+// nullopt when `text` is not valid UTF-8. Latin-1 letters lose their accents ("Café" -> "Cafe":
+// WordNet and the map's tags are ASCII); invisible and direction-changing code points (C1
+// controls, zero-width and bidi formatting, line and paragraph separators) become spaces, so no
+// description carries them.
+std::optional<NormalizedText> NormalizeText(std::string_view text);
+
+// Tokens of normalized text (common/text/internal/tokenizer.h) with request framing marked
+// (FramingTable), cut before a location qualifier that follows the first content word ("a cafe |
+// near the station"), and, for content tokens, WordNet base forms, ancestors and compounds.
+// Tokens longer than any English word or not ASCII are not looked up. Thread-safe.
+std::vector<RequestToken> AnalyzeRequest(std::string_view normalized,
+                                         text::internal::WordNetLexicon& lexicon);
+
+// The content words of a phrase description: those before a preposition that follows the first
+// of them ("lighthouse | on the hill", "statue | in the park").
+std::vector<std::string> PhraseWords(const std::vector<RequestToken>& tokens);
+
+}  // namespace altpilot::goal_gateway::internal
+
+#endif  // ALTPILOT_SERVICES_GOAL_GATEWAY_LANGUAGE_INTERNAL_REQUEST_H_

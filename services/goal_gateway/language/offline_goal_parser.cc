@@ -1,0 +1,103 @@
+#include "services/goal_gateway/language/offline_goal_parser.h"
+
+#include <algorithm>
+#include <optional>
+#include <utility>
+
+#include "absl/status/status.h"
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "common/text/internal/wordnet_lexicon.h"
+#include "services/goal_gateway/language/internal/cue.h"
+#include "services/goal_gateway/language/internal/intent_table.h"
+#include "services/goal_gateway/language/internal/request.h"
+
+namespace altpilot::goal_gateway {
+namespace {
+
+using text::internal::WordNetLexicon;
+
+constexpr size_t kMaxDescriptionBytes = 64;
+
+// Debian's abseil has its own string_view.
+absl::string_view View(std::string_view s) { return absl::string_view(s.data(), s.size()); }
+
+// Keeps the last `max_words` words and at most kMaxDescriptionBytes, cut on a UTF-8 boundary.
+std::string PhraseDescription(std::vector<std::string> words, size_t max_words) {
+  if (words.size() > max_words) words.erase(words.begin(), words.end() - static_cast<ptrdiff_t>(max_words));
+  std::string joined = absl::StrJoin(words, " ");
+  while (joined.size() > kMaxDescriptionBytes && words.size() > 1) {
+    words.erase(words.begin());
+    joined = absl::StrJoin(words, " ");
+  }
+  if (joined.size() > kMaxDescriptionBytes) {
+    size_t cut = kMaxDescriptionBytes;
+    while (cut > 0 && (static_cast<unsigned char>(joined[cut]) & 0xC0) == 0x80) --cut;
+    joined.resize(cut);
+  }
+  return joined;
+}
+
+}  // namespace
+
+OfflineGoalParser::OfflineGoalParser(const OfflineParserOptions& options, WordNetLexicon* lexicon,
+                                     std::vector<internal::Cue> cues)
+    : options_(options), lexicon_(lexicon), cues_(std::move(cues)) {}
+
+OfflineGoalParser::~OfflineGoalParser() = default;
+
+absl::StatusOr<std::unique_ptr<OfflineGoalParser>> OfflineGoalParser::Create(
+    const OfflineParserOptions& options) {
+  if (options.max_text_chars < 1) return absl::InvalidArgumentError("max_text_chars must be >= 1");
+  if (options.max_phrase_words < 1) return absl::InvalidArgumentError("max_phrase_words must be >= 1");
+  absl::StatusOr<WordNetLexicon*> lexicon = WordNetLexicon::Get();
+  if (!lexicon.ok()) return lexicon.status();
+  std::vector<internal::Cue> cues;
+  const auto table = internal::IntentTable();
+  for (size_t e = 0; e < table.size(); ++e) {
+    for (const std::string& text : std::vector<std::string>(absl::StrSplit(View(table[e].cues), '|'))) {
+      absl::StatusOr<internal::Cue> cue = internal::CompileCue(
+          std::string(absl::StripAsciiWhitespace(text)), e, **lexicon, options.expand_synonyms);
+      if (!cue.ok()) return cue.status();
+      cues.push_back(*std::move(cue));
+    }
+  }
+  return std::unique_ptr<OfflineGoalParser>(new OfflineGoalParser(options, *lexicon, std::move(cues)));
+}
+
+absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const {
+  const std::optional<internal::NormalizedText> clean = internal::NormalizeText(text);
+  if (!clean) return absl::InvalidArgumentError("the request is not valid UTF-8 text: send it UTF-8 encoded");
+  if (clean->chars > options_.max_text_chars) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "the request is ", clean->chars, " characters long and at most ", options_.max_text_chars,
+        " are accepted: say just the place or the need, e.g. \"a quiet cafe\" or \"I need cash\""));
+  }
+  if (absl::StripAsciiWhitespace(clean->text).empty()) {
+    return absl::InvalidArgumentError(
+        "the request is empty: say where to go or what you need, e.g. \"take me to a cafe\" or "
+        "\"I need cash\"");
+  }
+  const std::vector<internal::RequestToken> tokens = internal::AnalyzeRequest(clean->text, *lexicon_);
+  if (std::none_of(tokens.begin(), tokens.end(), [](const auto& t) { return t.content; })) {
+    return absl::InvalidArgumentError(
+        "the request names no place or need: say what to look for, e.g. \"a bench\", \"the "
+        "station\" or \"I need cash\"");
+  }
+  std::optional<internal::CueMatch> best;
+  for (const internal::Cue& cue : cues_) {
+    const std::optional<internal::CueMatch> m = internal::MatchCue(cue, tokens);
+    if (m && (!best || internal::MoreSpecific(*m, *best))) best = m;
+  }
+  if (best) {
+    const internal::IntentEntry& entry = internal::IntentTable()[best->entry];
+    return ParsedGoal{.description = std::string(entry.description),
+                      .rule = absl::StrCat("intent:", View(entry.intent))};
+  }
+  return ParsedGoal{.description = PhraseDescription(internal::PhraseWords(tokens), options_.max_phrase_words),
+                    .rule = "phrase"};
+}
+
+}  // namespace altpilot::goal_gateway

@@ -1,0 +1,219 @@
+#include "services/goal_gateway/server/goal_gateway.h"
+
+#include <google/protobuf/util/time_util.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "absl/time/clock.h"
+#include "common/logging.h"
+#include "common/rpc/client.h"
+#include "common/rpc/status.h"
+#include "services/goal_gateway/server/serialization.h"
+
+namespace altpilot::goal_gateway::server {
+namespace {
+
+constexpr uint32_t kMaxSearchK = 100;
+constexpr uint32_t kMaxListLimit = 10000;
+
+template <typename Response, typename Call>
+absl::StatusOr<Response> CallMap(Call call, std::chrono::milliseconds deadline, const std::string& address) {
+  Response resp;
+  auto ctx = rpc::MakeClientContext(deadline);
+  if (auto s = rpc::FromGrpcStatus(call(ctx.get(), &resp), "map service " + address); !s.ok()) return s;
+  return resp;
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<GoalGateway>> GoalGateway::Create(const GatewayOptions& options) {
+  std::unique_ptr<GoalGateway> g(new GoalGateway());
+  g->options_ = options;
+  if (options.vehicles.empty()) return absl::InvalidArgumentError("goal_gateway.vehicles is empty: give at least one");
+  if (!options.vehicles.count(options.default_vehicle)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("goal_gateway.default_vehicle '", options.default_vehicle, "' is not among the vehicles"));
+  }
+  if (options.tokens_file.empty()) {
+    g->auth_ = auth::TokenAuthenticator::Ephemeral(options.auth, &g->run_rider_token_, &g->run_operator_token_);
+  } else {
+    auto a = auth::TokenAuthenticator::FromFile(options.tokens_file, options.auth);
+    if (!a.ok()) return a.status();
+    g->auth_ = std::move(*a);
+  }
+  auto store = GoalStore::Open(options.store_path);
+  if (!store.ok()) return store.status();
+  g->store_ = std::move(*store);
+  auto parser = GoalTextParser::Create(options.offline, options.llm);
+  if (!parser.ok()) return parser.status();
+  g->parser_ = std::move(*parser);
+  g->world_ = std::make_unique<MapServiceGoalWorld>(options.map_service, options.deadline);
+  auto resolver = GoalResolver::Create(g->world_.get(), g->parser_.get(), options.resolver);
+  if (!resolver.ok()) return resolver.status();
+  g->resolver_ = std::move(*resolver);
+  g->map_rpc_ = v1::MapService::NewStub(rpc::MakeChannel(options.map_service));  // generated gRPC client
+  for (const auto& [id, address] : options.vehicles) {
+    g->pilots_[id] = v1::PilotService::NewStub(rpc::MakeChannel(address));  // generated gRPC client
+  }
+  return g;
+}
+
+absl::StatusOr<v1::PilotService::Stub*> GoalGateway::PilotOf(const std::string& vehicle_id) {
+  const std::string id = vehicle_id.empty() ? options_.default_vehicle : vehicle_id;
+  auto it = pilots_.find(id);
+  if (it == pilots_.end()) {
+    std::vector<std::string> known;
+    for (const auto& [k, v] : pilots_) known.push_back(k);
+    return absl::NotFoundError(absl::StrCat("unknown vehicle '", id, "' (known: ", absl::StrJoin(known, ", "), ")"));
+  }
+  return it->second.get();
+}
+
+absl::StatusOr<v1::GoalResolution> GoalGateway::ResolveAuthorized(const v1::GoalRequest& request) {
+  auto q = FromProto(request);
+  if (!q.ok()) return q.status();
+  auto m = world_->Map();
+  if (!m.ok()) return m.status();
+  auto r = resolver_->Resolve(*q);
+  if (!r.ok()) return r.status();
+  return ToProto(*r, (*m)->projection());
+}
+
+absl::StatusOr<v1::GoalResolution> GoalGateway::Resolve(std::string_view authorization, const v1::GoalRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
+  return ResolveAuthorized(request);
+}
+
+absl::StatusOr<v1::GoalRecord> GoalGateway::Submit(std::string_view authorization, const v1::GoalRequest& request) {
+  auto principal = auth_->Authorize(authorization, auth::Role::kRider);
+  if (!principal.ok()) return principal.status();
+  if (request.has_options() && principal->role != auth::Role::kOperator) {
+    return absl::PermissionDeniedError("only operator tokens may set mission options; riders get the gateway's");
+  }
+  auto pilot = PilotOf(request.vehicle_id());
+  if (!pilot.ok()) return pilot.status();
+  auto resolution = ResolveAuthorized(request);
+  if (!resolution.ok()) return resolution.status();
+
+  v1::GoalRecord record;
+  record.set_id(GoalStore::NewId());
+  record.set_vehicle_id(request.vehicle_id().empty() ? options_.default_vehicle : request.vehicle_id());
+  *record.mutable_request() = request;
+  *record.mutable_resolution() = *resolution;
+  *record.mutable_created() = google::protobuf::util::TimeUtil::GetCurrentTime();
+  if (resolution->ambiguous() && !request.accept_ambiguous() && request.landmark_id().empty()) {
+    record.set_state(v1::GOAL_STATE_NEEDS_CHOICE);
+  } else {
+    v1::StartMissionRequest start;
+    *start.mutable_goal()->mutable_xy() = resolution->goal_xy();
+    start.mutable_goal()->set_description(resolution->description());
+    start.mutable_goal()->set_landmark_id(resolution->landmark().landmark().id());
+    *start.mutable_options() = request.has_options() ? request.options() : options_.mission;
+    v1::MissionStatus status;
+    auto ctx = rpc::MakeClientContext(options_.deadline);
+    if (auto s = rpc::FromGrpcStatus((*pilot)->StartMission(ctx.get(), start, &status),
+                                     "pilot of " + record.vehicle_id());
+        !s.ok()) {
+      return s;
+    }
+    status.mutable_estimate()->clear_particles();
+    record.set_mission_id(status.mission_id());
+    record.set_state(v1::GOAL_STATE_SUBMITTED);
+    *record.mutable_mission() = std::move(status);
+  }
+  const StoredGoal row{record.id(), record.vehicle_id(), record.mission_id(), record.state(),
+                       absl::ToUnixMillis(absl::Now()), record.SerializeAsString()};
+  if (auto s = store_->Put(row); !s.ok()) {
+    // Not acknowledged, so not left running.
+    if (!record.mission_id().empty()) {
+      v1::CancelMissionRequest cancel;
+      cancel.set_mission_id(record.mission_id());
+      v1::MissionStatus ignored;
+      auto ctx = rpc::MakeClientContext(options_.deadline);
+      (void)(*pilot)->CancelMission(ctx.get(), cancel, &ignored);
+    }
+    return s;
+  }
+  ALTPILOT_LOG(INFO) << "goal " << record.id() << " by " << principal->name << ": '" << resolution->description()
+                     << "' -> " << v1::GoalState_Name(record.state()) << " " << record.mission_id();
+  return record;
+}
+
+absl::StatusOr<v1::GoalRecord> GoalGateway::Get(std::string_view authorization, const v1::GetGoalRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
+  if (request.id().empty()) return absl::InvalidArgumentError("give the goal id that Submit returned");
+  auto row = store_->Get(request.id());
+  if (!row.ok()) return row.status();
+  v1::GoalRecord record;
+  if (!record.ParseFromString(row->payload)) {
+    return absl::DataLossError(absl::StrCat("the stored goal ", request.id(), " cannot be read"));
+  }
+  if (record.mission_id().empty()) return record;
+  auto pilot = PilotOf(record.vehicle_id());
+  if (!pilot.ok()) {
+    record.set_mission_error(std::string(pilot.status().message()));
+    return record;
+  }
+  v1::GetMissionRequest get;
+  get.set_mission_id(record.mission_id());
+  v1::MissionStatus status;
+  auto ctx = rpc::MakeClientContext(options_.deadline);
+  if (auto s = rpc::FromGrpcStatus((*pilot)->GetMission(ctx.get(), get, &status), "pilot of " + record.vehicle_id());
+      !s.ok()) {
+    record.set_mission_error(std::string(s.message()));  // the stored record still answers
+    return record;
+  }
+  status.mutable_estimate()->clear_particles();
+  *record.mutable_mission() = std::move(status);
+  return record;
+}
+
+absl::StatusOr<v1::ListLandmarksResponse> GoalGateway::ListLandmarks(std::string_view authorization,
+                                                                     const v1::ListLandmarksRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
+  v1::ListLandmarksRequest req = request;
+  if (req.limit() == 0 || req.limit() > kMaxListLimit) req.set_limit(kMaxListLimit);
+  return CallMap<v1::ListLandmarksResponse>(
+      [&](grpc::ClientContext* c, v1::ListLandmarksResponse* r) { return map_rpc_->ListLandmarks(c, req, r); },
+      options_.deadline, options_.map_service);
+}
+
+absl::StatusOr<v1::SearchLandmarksResponse> GoalGateway::SearchLandmarks(std::string_view authorization,
+                                                                         const v1::SearchLandmarksRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
+  if (request.k() > kMaxSearchK) return absl::InvalidArgumentError(absl::StrCat("k must be at most ", kMaxSearchK));
+  if (request.query().size() > options_.resolver.max_text_chars) {
+    return absl::InvalidArgumentError(absl::StrCat("the query is ", request.query().size(), " characters; at most ",
+                                                   options_.resolver.max_text_chars));
+  }
+  return CallMap<v1::SearchLandmarksResponse>(
+      [&](grpc::ClientContext* c, v1::SearchLandmarksResponse* r) { return map_rpc_->SearchLandmarks(c, request, r); },
+      options_.deadline, options_.map_service);
+}
+
+absl::StatusOr<v1::Landmark> GoalGateway::CreateLandmark(std::string_view authorization,
+                                                         const v1::CreateLandmarkRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kOperator); !p.ok()) return p.status();
+  v1::CreateLandmarkRequest req = request;
+  if (req.source() == v1::LANDMARK_SOURCE_UNSPECIFIED) req.set_source(v1::LANDMARK_SOURCE_USER);
+  return CallMap<v1::Landmark>([&](grpc::ClientContext* c, v1::Landmark* r) { return map_rpc_->CreateLandmark(c, req, r); },
+                               options_.deadline, options_.map_service);
+}
+
+absl::StatusOr<v1::Landmark> GoalGateway::UpdateLandmark(std::string_view authorization,
+                                                         const v1::UpdateLandmarkRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kOperator); !p.ok()) return p.status();
+  return CallMap<v1::Landmark>(
+      [&](grpc::ClientContext* c, v1::Landmark* r) { return map_rpc_->UpdateLandmark(c, request, r); },
+      options_.deadline, options_.map_service);
+}
+
+absl::StatusOr<v1::DeleteLandmarkResponse> GoalGateway::DeleteLandmark(std::string_view authorization,
+                                                                       const v1::DeleteLandmarkRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kOperator); !p.ok()) return p.status();
+  return CallMap<v1::DeleteLandmarkResponse>(
+      [&](grpc::ClientContext* c, v1::DeleteLandmarkResponse* r) { return map_rpc_->DeleteLandmark(c, request, r); },
+      options_.deadline, options_.map_service);
+}
+
+}  // namespace altpilot::goal_gateway::server

@@ -1,0 +1,82 @@
+#ifndef ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_GOAL_GATEWAY_H_
+#define ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_GOAL_GATEWAY_H_
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "absl/status/statusor.h"
+#include "altpilot/v1/goal.pb.h"
+#include "altpilot/v1/map.grpc.pb.h"
+#include "altpilot/v1/pilot.grpc.pb.h"
+#include "common/auth/token_auth.h"
+#include "services/goal_gateway/goal_resolver.h"
+#include "services/goal_gateway/goal_store.h"
+#include "services/goal_gateway/goal_text_parser.h"
+#include "services/goal_gateway/server/map_service_goal_world.h"
+
+namespace altpilot::goal_gateway::server {
+
+// What the gateway reads from the goal_gateway config section (deploy/config/goal_gateway.yaml).
+struct GatewayOptions {
+  std::string map_service = "127.0.0.1:50051";
+  // vehicle id -> its pilot service.
+  std::map<std::string, std::string> vehicles = {{"car-1", "127.0.0.1:50057"}};
+  std::string default_vehicle = "car-1";
+  // YAML with tokens and roles (common/auth/token_auth.h); empty: a rider and an operator token
+  // are made for this run and printed.
+  std::string tokens_file;
+  auth::TokenAuthOptions auth;
+  std::string store_path = "altpilot-goals.db";
+  ResolverOptions resolver;
+  OfflineParserOptions offline;
+  std::optional<LlmOptions> llm;
+  // Mission options for riders' goals (operators may send their own).
+  v1::MissionOptions mission;
+  std::chrono::milliseconds deadline{5000};  // per call to the map service or a pilot
+};
+
+// The gateway's operations, shared by the gRPC service and the REST server: each authorizes the
+// caller's "Bearer <token>" for its role, then does the work. Thread-safe.
+class GoalGateway {
+ public:
+  static absl::StatusOr<std::unique_ptr<GoalGateway>> Create(const GatewayOptions& options);
+
+  absl::StatusOr<v1::GoalResolution> Resolve(std::string_view authorization, const v1::GoalRequest& request);
+  absl::StatusOr<v1::GoalRecord> Submit(std::string_view authorization, const v1::GoalRequest& request);
+  absl::StatusOr<v1::GoalRecord> Get(std::string_view authorization, const v1::GetGoalRequest& request);
+  absl::StatusOr<v1::ListLandmarksResponse> ListLandmarks(std::string_view authorization,
+                                                          const v1::ListLandmarksRequest& request);
+  absl::StatusOr<v1::SearchLandmarksResponse> SearchLandmarks(std::string_view authorization,
+                                                              const v1::SearchLandmarksRequest& request);
+  absl::StatusOr<v1::Landmark> CreateLandmark(std::string_view authorization, const v1::CreateLandmarkRequest& request);
+  absl::StatusOr<v1::Landmark> UpdateLandmark(std::string_view authorization, const v1::UpdateLandmarkRequest& request);
+  absl::StatusOr<v1::DeleteLandmarkResponse> DeleteLandmark(std::string_view authorization,
+                                                            const v1::DeleteLandmarkRequest& request);
+
+  // The tokens made for this run when no tokens file is configured (else empty).
+  const std::string& run_rider_token() const { return run_rider_token_; }
+  const std::string& run_operator_token() const { return run_operator_token_; }
+
+ private:
+  GoalGateway() = default;
+  absl::StatusOr<v1::GoalResolution> ResolveAuthorized(const v1::GoalRequest& request);
+  absl::StatusOr<v1::PilotService::Stub*> PilotOf(const std::string& vehicle_id);
+
+  GatewayOptions options_;
+  std::unique_ptr<auth::TokenAuthenticator> auth_;
+  std::string run_rider_token_, run_operator_token_;
+  std::unique_ptr<MapServiceGoalWorld> world_;
+  std::unique_ptr<GoalTextParser> parser_;
+  std::unique_ptr<GoalResolver> resolver_;
+  std::unique_ptr<GoalStore> store_;
+  std::unique_ptr<v1::MapService::Stub> map_rpc_;
+  std::map<std::string, std::unique_ptr<v1::PilotService::Stub>> pilots_;
+};
+
+}  // namespace altpilot::goal_gateway::server
+
+#endif  // ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_GOAL_GATEWAY_H_

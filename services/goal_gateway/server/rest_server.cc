@@ -1,0 +1,222 @@
+#include "services/goal_gateway/server/rest_server.h"
+
+#include <chrono>
+
+#include <google/protobuf/util/json_util.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
+#include "common/logging.h"
+#include "common/rpc/server_runner.h"
+
+namespace altpilot::goal_gateway::server {
+namespace {
+
+using google::protobuf::Message;
+
+int HttpCode(absl::StatusCode code) {
+  switch (code) {
+    case absl::StatusCode::kOk: return 200;
+    case absl::StatusCode::kInvalidArgument:
+    case absl::StatusCode::kOutOfRange: return 400;
+    case absl::StatusCode::kUnauthenticated: return 401;
+    case absl::StatusCode::kPermissionDenied: return 403;
+    case absl::StatusCode::kNotFound: return 404;
+    case absl::StatusCode::kAlreadyExists:
+    case absl::StatusCode::kAborted:
+    case absl::StatusCode::kFailedPrecondition: return 409;
+    case absl::StatusCode::kResourceExhausted: return 429;
+    case absl::StatusCode::kCancelled: return 499;
+    case absl::StatusCode::kUnimplemented: return 501;
+    case absl::StatusCode::kUnavailable: return 503;
+    case absl::StatusCode::kDeadlineExceeded: return 504;
+    default: return 500;
+  }
+}
+
+std::string CodeName(absl::StatusCode code) {
+  std::string s = absl::StatusCodeToString(code);  // "INVALID_ARGUMENT"-style, as gRPC names them
+  for (char& c : s) c = c == ' ' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+void Error(httplib::Response& res, const absl::Status& s) {
+  res.status = HttpCode(s.code());
+  if (s.code() == absl::StatusCode::kUnauthenticated) res.set_header("WWW-Authenticate", "Bearer");
+  const nlohmann::json body = {
+      {"error", {{"code", res.status}, {"status", CodeName(s.code())}, {"message", std::string(s.message())}}}};
+  res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", "application/json");
+}
+
+void Reply(httplib::Response& res, const Message& m) {
+  google::protobuf::util::JsonPrintOptions o;
+  o.always_print_primitive_fields = true;
+  std::string body;
+  if (auto s = google::protobuf::util::MessageToJsonString(m, &body, o); !s.ok()) {
+    Error(res, absl::InternalError(absl::StrCat("cannot write the answer as JSON: ", s.message().ToString())));
+    return;
+  }
+  res.status = 200;
+  res.set_content(body + "\n", "application/json");
+}
+
+// The JSON body into `m`; false (and `res` set) when it is not JSON for that message.
+bool ParseBody(const httplib::Request& req, httplib::Response& res, Message* m) {
+  const std::string type = req.get_header_value("Content-Type");
+  if (!type.empty() && type.find("application/json") == std::string::npos) {
+    res.status = 415;
+    Error(res, absl::InvalidArgumentError(absl::StrCat("send JSON (Content-Type: application/json), not ", type)));
+    res.status = 415;
+    return false;
+  }
+  google::protobuf::util::JsonParseOptions o;
+  o.ignore_unknown_fields = false;  // a misspelled field is an error, not a silent default
+  if (auto s = google::protobuf::util::JsonStringToMessage(req.body, m, o); !s.ok()) {
+    Error(res, absl::InvalidArgumentError(
+                   absl::StrCat("the body is not a valid ", m->GetDescriptor()->name(), ": ", s.message().ToString())));
+    return false;
+  }
+  return true;
+}
+
+template <typename Resp>
+void Answer(httplib::Response& res, const absl::StatusOr<Resp>& r) {
+  if (!r.ok()) {
+    Error(res, r.status());
+  } else {
+    Reply(res, *r);
+  }
+}
+
+absl::Status ParseBbox(const std::string& text, v1::LatLonBox* box) {
+  std::vector<std::string> parts = absl::StrSplit(text, ',');
+  double v[4];
+  if (parts.size() != 4 || !absl::SimpleAtod(parts[0], &v[0]) || !absl::SimpleAtod(parts[1], &v[1]) ||
+      !absl::SimpleAtod(parts[2], &v[2]) || !absl::SimpleAtod(parts[3], &v[3])) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("bbox must be min_lat,min_lon,max_lat,max_lon in degrees, got '", text, "'"));
+  }
+  box->mutable_min()->set_lat(v[0]);
+  box->mutable_min()->set_lon(v[1]);
+  box->mutable_max()->set_lat(v[2]);
+  box->mutable_max()->set_lon(v[3]);
+  return absl::OkStatus();
+}
+
+absl::Status ParseCount(const httplib::Request& req, const char* name, uint32_t* out) {
+  if (!req.has_param(name)) return absl::OkStatus();
+  if (!absl::SimpleAtoi(req.get_param_value(name), out)) {
+    return absl::InvalidArgumentError(absl::StrCat(name, " must be a non-negative integer"));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions& options, GoalGateway* gateway) {
+  auto hp = rpc::ParseHostPort(options.address);
+  if (!hp.ok()) return hp.status();
+  std::unique_ptr<RestServer> s(new RestServer());
+  s->options_ = options;
+  s->gateway_ = gateway;
+  s->host_ = hp->first;
+  s->http_ = std::make_unique<httplib::Server>();
+  s->http_->set_payload_max_length(options.max_body_bytes);
+  s->http_->set_read_timeout(10, 0);
+  s->http_->set_write_timeout(10, 0);
+  s->Routes();
+  if (hp->second == 0) {
+    s->port_ = s->http_->bind_to_any_port(s->host_);
+  } else if (s->http_->bind_to_port(s->host_, hp->second)) {
+    s->port_ = hp->second;
+  } else {
+    s->port_ = -1;
+  }
+  if (s->port_ <= 0) {
+    return absl::UnavailableError(absl::StrCat("the REST server cannot listen on ", options.address,
+                                               " (in use, or not an address of this machine)"));
+  }
+  httplib::Server* http = s->http_.get();
+  s->thread_ = std::thread([http] { http->listen_after_bind(); });
+  for (int i = 0; i < 500 && !http->is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ALTPILOT_LOG(INFO) << "goal gateway REST on " << s->base_url();
+  return s;
+}
+
+std::string RestServer::base_url() const { return absl::StrCat("http://", host_, ":", port_, "/v1/"); }
+
+void RestServer::Shutdown() {
+  if (http_) http_->stop();
+  if (thread_.joinable()) thread_.join();
+}
+
+RestServer::~RestServer() { Shutdown(); }
+
+void RestServer::Routes() {
+  GoalGateway* g = gateway_;
+  httplib::Server& h = *http_;
+  const auto auth = [](const httplib::Request& req) { return req.get_header_value("Authorization"); };
+
+  h.Get("/v1/healthz", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content("{\"status\":\"SERVING\"}\n", "application/json");
+  });
+  h.Post("/v1/goals", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    v1::GoalRequest q;
+    if (ParseBody(req, res, &q)) Answer(res, g->Submit(auth(req), q));
+  });
+  h.Post("/v1/goals:resolve", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    v1::GoalRequest q;
+    if (ParseBody(req, res, &q)) Answer(res, g->Resolve(auth(req), q));
+  });
+  h.Get(R"(/v1/goals/([A-Za-z0-9_\-]{1,64}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    v1::GetGoalRequest q;
+    q.set_id(req.matches[1]);
+    Answer(res, g->Get(auth(req), q));
+  });
+  h.Get("/v1/landmarks", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    v1::ListLandmarksRequest q;
+    uint32_t limit = 0;
+    absl::Status s = ParseCount(req, "limit", &limit);
+    if (s.ok() && req.has_param("bbox")) s = ParseBbox(req.get_param_value("bbox"), q.mutable_box());
+    if (!s.ok()) return Error(res, s);
+    q.set_limit(limit);
+    Answer(res, g->ListLandmarks(auth(req), q));
+  });
+  h.Get("/v1/landmarks:search", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    v1::SearchLandmarksRequest q;
+    q.set_query(req.get_param_value("q"));
+    uint32_t k = 10;
+    if (auto s = ParseCount(req, "k", &k); !s.ok()) return Error(res, s);
+    q.set_k(k);
+    Answer(res, g->SearchLandmarks(auth(req), q));
+  });
+  h.Post("/v1/landmarks", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    v1::CreateLandmarkRequest q;
+    if (ParseBody(req, res, &q)) Answer(res, g->CreateLandmark(auth(req), q));
+  });
+  h.Patch(R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    v1::UpdateLandmarkRequest q;
+    if (!ParseBody(req, res, &q)) return;
+    q.set_id(req.matches[1]);
+    Answer(res, g->UpdateLandmark(auth(req), q));
+  });
+  h.Delete(R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    v1::DeleteLandmarkRequest q;
+    q.set_id(req.matches[1]);
+    Answer(res, g->DeleteLandmark(auth(req), q));
+  });
+  h.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;  // a handler already wrote the error
+    if (res.status == 413) {
+      Error(res, absl::InvalidArgumentError("the request body is too large"));
+      res.status = 413;
+    } else if (res.status == 404) {
+      Error(res, absl::NotFoundError(absl::StrCat("no route ", req.method, " ", req.path, " (see docs/goal_gateway.md)")));
+    }
+  });
+}
+
+}  // namespace altpilot::goal_gateway::server

@@ -1,0 +1,60 @@
+#ifndef ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_REST_SERVER_H_
+#define ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_REST_SERVER_H_
+
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "absl/status/statusor.h"
+#include "services/goal_gateway/server/goal_gateway.h"
+
+namespace httplib {
+class Server;
+}
+
+namespace altpilot::goal_gateway::server {
+
+struct RestOptions {
+  // "host:port"; port 0 picks a free one.
+  std::string address = "127.0.0.1:8080";
+  // Larger request bodies are refused with 413.
+  size_t max_body_bytes = 64 * 1024;
+};
+
+// REST/JSON for the mobile app and the dashboard: the GoalService's messages in protobuf's JSON
+// mapping, over HTTP/1.1 (cpp-httplib). Routes (docs/goal_gateway.md):
+//   POST   /v1/goals               Submit      GET /v1/goals/{id}           Get
+//   POST   /v1/goals:resolve       Resolve
+//   GET    /v1/landmarks?bbox=min_lat,min_lon,max_lat,max_lon&limit=N    ListLandmarks
+//   GET    /v1/landmarks:search?q=TEXT&k=N                               SearchLandmarks
+//   POST   /v1/landmarks           CreateLandmark (operator)
+//   PATCH  /v1/landmarks/{id}      UpdateLandmark (operator)
+//   DELETE /v1/landmarks/{id}      DeleteLandmark (operator)
+//   GET    /v1/healthz             no token needed
+// Errors: the gRPC code mapped to HTTP (400, 401, 403, 404, 409, 413, 415, 429, 503, 504) with
+// {"error": {"code", "status", "message"}}.
+class RestServer {
+ public:
+  static absl::StatusOr<std::unique_ptr<RestServer>> Start(const RestOptions& options, GoalGateway* gateway);
+  ~RestServer();
+
+  int port() const { return port_; }
+  // "http://host:port/v1/"
+  std::string base_url() const;
+  void Shutdown();
+
+ private:
+  RestServer() = default;
+  void Routes();
+
+  RestOptions options_;
+  GoalGateway* gateway_ = nullptr;
+  std::unique_ptr<httplib::Server> http_;
+  std::thread thread_;
+  std::string host_;
+  int port_ = 0;
+};
+
+}  // namespace altpilot::goal_gateway::server
+
+#endif  // ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_REST_SERVER_H_

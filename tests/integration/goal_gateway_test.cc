@@ -1,0 +1,312 @@
+// The goal gateway over real sockets: REST/JSON with cpp-httplib's client and gRPC with the
+// generated stub, against a map service loaded with an OSM fixture this test writes, and a pilot
+// that accepts the missions. Every endpoint, every auth case, the bad inputs, and that an
+// acknowledged goal survives a restart of the gateway.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "altpilot/v1/goal.grpc.pb.h"
+#include "clients/cli/stack.h"
+#include "common/rpc/client.h"
+#include "services/map/testing/osm_fixtures.h"
+
+// After Eigen (through stack.h): httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen's
+// headers included after it.
+#include <httplib.h>
+
+namespace altpilot {
+namespace {
+
+using nlohmann::json;
+
+constexpr char kRider[] = "Bearer rider-token-for-the-test";
+constexpr char kOperator[] = "Bearer operator-token-for-the-test";
+
+class GoalGatewayTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    map::testing::OsmFixture f;
+    auto a = f.Road(0, 0, 600, 0, {{"highway", "residential"}});
+    auto b = f.Road(600, 20, 600, 400, {{"highway", "residential"}});
+    f.Way({a.back(), b.front()}, {{"highway", "residential"}});
+    f.Node(80, 6, {{"amenity", "bench"}});
+    f.Node(590, 300, {{"amenity", "bench"}});
+    f.Node(300, -6, {{"amenity", "atm"}});
+    f.Node(450, 6, {{"amenity", "cafe"}});
+    f.Node(200, 6, {{"amenity", "restaurant"}});
+    f.Node(120, -6, {{"natural", "tree"}});
+    f.Node(250, 6, {{"highway", "street_lamp"}});
+    osm_ = new std::string(map::testing::TempPath("gateway.osm"));
+    ASSERT_TRUE(f.Write(*osm_).ok());
+    base_ = new geo::LatLon{f.base_lat(), f.base_lon()};
+    tokens_ = new std::string(map::testing::TempPath("tokens.yaml"));
+    std::ofstream(*tokens_) << "tokens:\n"
+                               "  - {token: rider-token-for-the-test, role: rider, name: app}\n"
+                               "  - {token: operator-token-for-the-test, role: operator, name: ops}\n"
+                               "  - {token: expired-token-for-the-test, role: operator, name: old, "
+                               "expires: \"2021-01-01T00:00:00Z\"}\n";
+    goals_ = new std::string(map::testing::TempPath("goals.db"));
+    std::remove(goals_->c_str());
+  }
+  static void TearDownTestSuite() {
+    for (std::string* p : {osm_, tokens_, goals_}) {
+      std::remove(p->c_str());
+      delete p;
+    }
+    delete base_;
+  }
+
+  void SetUp() override { Start(); }
+
+  // `auth_extra`: more keys of the auth section (", rate_per_s: 1").
+  void Start(const std::string& auth_extra = "") {
+    auto config = Config::FromYaml("goal_gateway:\n  auth: {tokens_file: " + *tokens_ + auth_extra + "}\n");
+    ASSERT_TRUE(config.ok()) << config.status();
+    cli::StackOptions so;
+    so.config = *config;
+    so.map_osm = *osm_;
+    so.store_path = ":memory:";
+    so.goals_store_path = *goals_;
+    so.services = {"map", "sim", "perception", "localization", "planner", "pilot", "goal_gateway"};
+    auto s = cli::Stack::Start(so);
+    ASSERT_TRUE(s.ok()) << s.status();
+    stack_ = std::move(*s);
+    ASSERT_FALSE(stack_->rest_url().empty());
+    const std::string url = stack_->rest_url();  // http://127.0.0.1:PORT/v1/
+    const auto colon = url.rfind(':');
+    port_ = std::stoi(url.substr(colon + 1));
+    http_ = std::make_unique<httplib::Client>("127.0.0.1", port_);
+    http_->set_read_timeout(30, 0);
+  }
+
+  // lat/lon of a point `east`, `north` meters from the fixture's base (equirectangular, as the fixture).
+  static std::pair<double, double> At(double east, double north) {
+    return {base_->lat + north / 111320.0, base_->lon + east / (111320.0 * std::cos(base_->lat * M_PI / 180))};
+  }
+
+  httplib::Result Post(const std::string& path, const std::string& body, const char* token,
+                       const char* type = "application/json") {
+    httplib::Headers h;
+    if (token) h.emplace("Authorization", token);
+    return http_->Post(path.c_str(), h, body, type);
+  }
+  httplib::Result Get(const std::string& path, const char* token) {
+    httplib::Headers h;
+    if (token) h.emplace("Authorization", token);
+    return http_->Get(path.c_str(), h);
+  }
+  static json Body(const httplib::Result& r) { return json::parse(r->body); }
+
+  static std::string* osm_;
+  static std::string* tokens_;
+  static std::string* goals_;
+  static geo::LatLon* base_;
+  std::unique_ptr<cli::Stack> stack_;
+  std::unique_ptr<httplib::Client> http_;
+  int port_ = 0;
+};
+
+std::string* GoalGatewayTest::osm_ = nullptr;
+std::string* GoalGatewayTest::tokens_ = nullptr;
+std::string* GoalGatewayTest::goals_ = nullptr;
+geo::LatLon* GoalGatewayTest::base_ = nullptr;
+
+TEST_F(GoalGatewayTest, ResolvesSentencesToLandmarksWithTheNearestByRoute) {
+  auto health = Get("/v1/healthz", nullptr);
+  ASSERT_TRUE(health);
+  EXPECT_EQ(health->status, 200);
+
+  auto r = Post("/v1/goals:resolve", R"({"text": "I need to take out some cash"})", kRider);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  json j = Body(r);
+  EXPECT_EQ(j["landmark"]["landmark"]["tag"], "atm") << r->body;
+  EXPECT_EQ(j["backend"], "offline");
+  EXPECT_FALSE(j["ambiguous"].get<bool>());
+  EXPECT_GE(j["candidates"].size(), 2u);
+
+  // Two benches: the one nearer by road to the rider wins.
+  const auto [lat, lon] = At(560, 0);
+  r = Post("/v1/goals:resolve",
+           json({{"text", "take me somewhere I can sit"}, {"fromLat", lat}, {"fromLon", lon}}).dump(), kRider);
+  ASSERT_EQ(r->status, 200) << r->body;
+  j = Body(r);
+  EXPECT_EQ(j["landmark"]["landmark"]["tag"], "bench") << r->body;
+  const double route = j["landmark"]["routeM"].get<double>();
+  EXPECT_GT(route, 200);  // the bench up the side street (~340 m), not the one 480 m back
+  EXPECT_LT(route, 420);
+
+  // A GPS point and a map click.
+  const auto [glat, glon] = At(400, 8);
+  r = Post("/v1/goals:resolve", json({{"lat", glat}, {"lon", glon}}).dump(), kRider);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_NEAR(Body(r)["goalSnapM"].get<double>(), 8, 1.5);
+  const json on_road = Body(r)["goalOnRoad"];
+  const double x = on_road["x"].get<double>(), y = on_road["y"].get<double>() + 3.0;
+  r = Post("/v1/goals:resolve", json({{"x", x}, {"y", y}}).dump(), kRider);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_NEAR(Body(r)["goalSnapM"].get<double>(), 3, 0.5);
+}
+
+TEST_F(GoalGatewayTest, AuthRolesOverRestAndGrpc) {
+  auto r = Post("/v1/goals:resolve", R"({"text": "bench"})", nullptr);
+  EXPECT_EQ(r->status, 401);
+  EXPECT_EQ(r->get_header_value("WWW-Authenticate"), "Bearer");
+  EXPECT_EQ(Body(r)["error"]["status"], "UNAUTHENTICATED");
+  EXPECT_EQ(Post("/v1/goals:resolve", R"({"text": "bench"})", "Bearer not-a-token-at-all")->status, 401);
+  auto expired = Post("/v1/goals:resolve", R"({"text": "bench"})", "Bearer expired-token-for-the-test");
+  EXPECT_EQ(expired->status, 401);
+  EXPECT_NE(expired->body.find("expired"), std::string::npos);
+
+  const auto [lat, lon] = At(100, 8);
+  const std::string lm = json({{"position", {{"lat", lat}, {"lon", lon}}}, {"tag", "fountain"}}).dump();
+  auto denied = Post("/v1/landmarks", lm, kRider);
+  EXPECT_EQ(denied->status, 403);
+  EXPECT_EQ(Body(denied)["error"]["status"], "PERMISSION_DENIED");
+
+  // gRPC: the same rules, as gRPC statuses.
+  auto stub = v1::GoalService::NewStub(rpc::MakeChannel(stack_->goal_gateway()));  // generated gRPC client
+  v1::GoalRequest q;
+  q.set_text("I need cash");
+  v1::GoalResolution res;
+  auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(10000));
+  EXPECT_EQ(stub->Resolve(ctx.get(), q, &res).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  ctx = rpc::MakeClientContext(std::chrono::milliseconds(10000));
+  ctx->AddMetadata("authorization", kRider);
+  ASSERT_TRUE(stub->Resolve(ctx.get(), q, &res).ok());
+  EXPECT_EQ(res.landmark().landmark().tag(), "atm");
+  v1::CreateLandmarkRequest create;
+  create.mutable_position()->set_lat(lat);
+  create.mutable_position()->set_lon(lon);
+  create.set_tag("fountain");
+  v1::Landmark created;
+  ctx = rpc::MakeClientContext(std::chrono::milliseconds(10000));
+  ctx->AddMetadata("authorization", kRider);
+  EXPECT_EQ(stub->CreateLandmark(ctx.get(), create, &created).error_code(), grpc::StatusCode::PERMISSION_DENIED);
+  ctx = rpc::MakeClientContext(std::chrono::milliseconds(10000));
+  ctx->AddMetadata("authorization", kOperator);
+  ASSERT_TRUE(stub->CreateLandmark(ctx.get(), create, &created).ok());
+  EXPECT_EQ(created.tag(), "fountain");
+}
+
+TEST_F(GoalGatewayTest, OperatorsAnnotateTheMap) {
+  const auto [lat, lon] = At(330, 7);
+  auto r = Post("/v1/landmarks", json({{"position", {{"lat", lat}, {"lon", lon}}}, {"tag", "statue"}}).dump(), kOperator);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const std::string id = Body(r)["id"];
+  ASSERT_FALSE(id.empty());
+
+  // Listed in a box around it, found by meaning, and a goal at once.
+  const auto [lo_lat, lo_lon] = At(300, -20);
+  const auto [hi_lat, hi_lon] = At(360, 20);
+  auto list = Get("/v1/landmarks?bbox=" + std::to_string(lo_lat) + "," + std::to_string(lo_lon) + "," +
+                      std::to_string(hi_lat) + "," + std::to_string(hi_lon),
+                  kRider);
+  ASSERT_EQ(list->status, 200) << list->body;
+  bool found = false;
+  const json listed = Body(list);
+  for (const auto& l : listed["landmarks"]) found |= l["id"].get<std::string>() == id;
+  EXPECT_TRUE(found) << id << " not in " << list->body;
+  auto search = Get("/v1/landmarks:search?q=sculpture&k=3", kRider);
+  ASSERT_EQ(search->status, 200) << search->body;
+  EXPECT_EQ(Body(search)["results"][0]["landmark"]["tag"], "statue") << search->body;
+  auto goal = Post("/v1/goals:resolve", R"({"text": "take me to the statue"})", kRider);
+  ASSERT_EQ(goal->status, 200) << goal->body;
+  EXPECT_EQ(Body(goal)["landmark"]["landmark"]["id"], id);
+
+  // Edit and delete.
+  httplib::Headers op{{"Authorization", kOperator}};
+  auto patched = http_->Patch(("/v1/landmarks/" + id).c_str(), op, R"({"tag": "sculpture", "updateMask": ["tag"]})",
+                              "application/json");
+  ASSERT_EQ(patched->status, 200) << patched->body;
+  EXPECT_EQ(Body(patched)["tag"], "sculpture");
+  httplib::Headers rider{{"Authorization", kRider}};
+  EXPECT_EQ(http_->Delete(("/v1/landmarks/" + id).c_str(), rider)->status, 403);
+  auto deleted = http_->Delete(("/v1/landmarks/" + id).c_str(), op);
+  EXPECT_EQ(deleted->status, 200) << deleted->body;
+  EXPECT_EQ(http_->Delete(("/v1/landmarks/" + id).c_str(), op)->status, 404);
+  auto empty_tag = Post("/v1/landmarks", json({{"position", {{"lat", lat}, {"lon", lon}}}, {"tag", ""}}).dump(), kOperator);
+  EXPECT_EQ(empty_tag->status, 400) << empty_tag->body;
+}
+
+TEST_F(GoalGatewayTest, BadInputGetsAClearStatus) {
+  struct Case {
+    std::string body;
+    int status;
+    std::string says;
+  };
+  const auto [far_lat, far_lon] = At(300, 300);
+  const std::vector<Case> cases = {
+      {"{not json", 400, "not a valid GoalRequest"},
+      {R"({"txt": "bench"})", 400, "txt"},
+      {R"({"text": ""})", 400, "exactly one goal"},
+      {R"({"text": "   "})", 400, ""},
+      {json({{"text", std::string(2000, 'a')}}).dump(), 400, "at most"},
+      {R"({"lat": 48.2})", 400, "both lat and lon"},
+      {R"({"lat": 10.0, "lon": 10.0})", 400, "off the loaded map"},
+      {json({{"lat", far_lat}, {"lon", far_lon}}).dump(), 400, "from the nearest road"},
+      {R"({"text": "bench", "lat": 48.2, "lon": 16.37})", 400, "exactly one goal"},
+      {R"({"text": "take me to the moon"})", 404, "no landmark matches"},
+      {R"({"landmarkId": "lm_nope"})", 404, ""},
+  };
+  for (const Case& c : cases) {
+    auto r = Post("/v1/goals:resolve", c.body, kRider);
+    ASSERT_TRUE(r) << c.body;
+    EXPECT_EQ(r->status, c.status) << c.body << " -> " << r->body;
+    EXPECT_NE(r->body.find(c.says), std::string::npos) << c.body << " -> " << r->body;
+    EXPECT_NO_THROW((void)Body(r)["error"]["message"].get<std::string>()) << r->body;
+  }
+  EXPECT_EQ(Post("/v1/goals:resolve", std::string(200 * 1024, ' '), kRider)->status, 413);
+  EXPECT_EQ(Post("/v1/goals:resolve", "text=bench", kRider, "text/plain")->status, 415);
+  EXPECT_EQ(Get("/v1/goals/g_0000000000000000", kRider)->status, 404);
+  EXPECT_EQ(Get("/v1/landmarks?bbox=1,2,3", kRider)->status, 400);
+  EXPECT_EQ(Get("/v1/landmarks:search?q=bench&k=100000", kRider)->status, 400);
+  EXPECT_EQ(Get("/v1/nothing-here", kRider)->status, 404);
+  auto unknown_vehicle = Post("/v1/goals", R"({"text": "I need cash", "vehicleId": "car-99"})", kRider);
+  EXPECT_EQ(unknown_vehicle->status, 404);
+  EXPECT_NE(unknown_vehicle->body.find("car-1"), std::string::npos);
+  auto rider_options = Post("/v1/goals", R"({"text": "I need cash", "options": {"method": "deadreck"}})", kRider);
+  EXPECT_EQ(rider_options->status, 403) << rider_options->body;
+}
+
+TEST_F(GoalGatewayTest, SubmittedGoalsBecomeMissionsAndSurviveARestart) {
+  auto r = Post("/v1/goals", R"({"text": "somewhere to eat", "vehicleId": "car-1"})", kRider);
+  ASSERT_EQ(r->status, 200) << r->body;
+  json j = Body(r);
+  EXPECT_EQ(j["state"], "GOAL_STATE_SUBMITTED");
+  const std::string id = j["id"], mission = j["missionId"];
+  EXPECT_FALSE(mission.empty());
+  EXPECT_EQ(j["resolution"]["landmark"]["landmark"]["tag"], "restaurant") << r->body;
+  EXPECT_EQ(j["mission"]["goal"]["description"], j["resolution"]["description"]);
+  auto got = Get("/v1/goals/" + id, kRider);
+  ASSERT_EQ(got->status, 200) << got->body;
+  EXPECT_EQ(Body(got)["missionId"], mission);
+  EXPECT_FALSE(Body(got)["mission"]["state"].get<std::string>().empty());
+
+  // The gateway (and the rest) go away; the acknowledged goal is still there afterwards.
+  stack_.reset();
+  Start();
+  got = Get("/v1/goals/" + id, kRider);
+  ASSERT_EQ(got->status, 200) << got->body;
+  EXPECT_EQ(Body(got)["resolution"]["landmark"]["landmark"]["tag"], "restaurant");
+  EXPECT_EQ(Body(got)["missionId"], mission);
+  // A new pilot does not know the old mission: said, not hidden.
+  EXPECT_FALSE(Body(got)["missionError"].get<std::string>().empty()) << got->body;
+}
+
+TEST_F(GoalGatewayTest, EachTokenHasItsRate) {
+  stack_.reset();
+  Start(", rate_per_s: 0.01, burst: 3");
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(Get("/v1/landmarks:search?q=bench", kRider)->status, 200);
+  auto limited = Get("/v1/landmarks:search?q=bench", kRider);
+  EXPECT_EQ(limited->status, 429);
+  EXPECT_NE(limited->body.find("retry later"), std::string::npos);
+  EXPECT_EQ(Get("/v1/landmarks:search?q=bench", kOperator)->status, 200);
+}
+
+}  // namespace
+}  // namespace altpilot
