@@ -19,6 +19,7 @@
 #include "common/rpc/client.h"
 #include "common/rpc/status.h"
 #include "services/goal_gateway/goal_resolver.h"
+#include "services/planner/route_planner.h"
 #include "clients/cli/stack.h"
 #include "services/map/road_map.h"
 #include "services/map/town_generator.h"
@@ -59,25 +60,38 @@ absl::StatusOr<geo::Pose2> RiderStart(const std::shared_ptr<const map::RoadMap>&
   goal_gateway::InProcessGoalWorld world(m, catalog->get());
   auto resolver = goal_gateway::GoalResolver::Create(&world, parser->get(), {});
   if (!resolver.ok()) return resolver.status();
+  planner::RoutePlannerOptions route_options;
+  route_options.uturn_at_dead_ends = false;  // as the planner service
+  auto routes = planner::RoutePlanner::Create(m, route_options);
+  if (!routes.ok()) return routes.status();
   std::optional<geo::Pose2> best;
   double best_route = -1;
   for (const geo::Pose2& p : m->SamplePoses(60, seed * 17 + 3, false)) {
+    auto rp = m->index().Nearest(p.translation());
+    if (!rp) continue;
     goal_gateway::GoalRequest q;
     q.text = ask;
-    q.from = m->projection().ToLatLon(p.translation());
+    q.from = m->projection().ToLatLon(rp->point);
     auto r = resolver->get()->Resolve(q);
     if (!r.ok()) return r.status();  // nothing matches the sentence anywhere: say so now
-    if (r->landmark && r->landmark->route_m > best_route) {
+    if (!r->landmark || r->landmark->route_m <= best_route) continue;
+    // The gateway measures from the rider's position either way along the road; the car must be
+    // able to drive there facing the way it starts (it does not reverse).
+    const map::RoadEdge& e = m->graph().edges[rp->edge];
+    for (double heading : {rp->heading, rp->heading + M_PI}) {
+      if (heading != rp->heading && !e.backward) continue;
+      if (heading == rp->heading && !e.forward) continue;
+      const geo::Pose2 start(rp->point, heading);
+      if (!routes->PlanRoute(start, r->goal_on_road).ok()) continue;
       best_route = r->landmark->route_m;
-      best = p;
+      best = start;
+      break;
     }
     if (best_route >= min_route_m) break;
   }
   if (!best) return absl::NotFoundError(absl::StrCat("no road position of the town has a route to '", ask, "'"));
   if (best_route < min_route_m) log << "note     the farthest '" << ask << "' found is " << best_route << " m away\n";
-  auto rp = m->index().Nearest(best->translation());
-  const map::RoadEdge& e = m->graph().edges[rp->edge];
-  return geo::Pose2(rp->point, e.forward ? rp->heading : rp->heading + M_PI);
+  return *best;
 }
 
 // Submits the sentence to the gateway over gRPC with the mission options RunMission prepared (an
@@ -172,6 +186,10 @@ absl::Status RunDemo(const DemoFlags& f) {
   std::cout << "done     in " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
             << " s\n";
   if (r->state != "ARRIVED") return absl::AbortedError(absl::StrCat("the mission ended ", r->state, ": ", r->reason));
+  if (!r->reached) {
+    return absl::AbortedError(absl::StrCat("the car stopped where it believed the goal was, but the truth is ",
+                                           r->final_goal_error_m, " m away: localization converged on the wrong place"));
+  }
   return absl::OkStatus();
 }
 

@@ -222,7 +222,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
     (void)reader->Finish();
     return start_status;
   }
-  if (!goal && started.has_goal_on_road()) r.goal = Eigen::Vector2d(started.goal_on_road().x(), started.goal_on_road().y());
+  if (!goal && started.goal().has_xy()) r.goal = Eigen::Vector2d(started.goal().xy().x(), started.goal().xy().y());
   log << "mission  " << started.mission_id() << ": " << (spec.global_start ? "global start" : "known start") << ", "
       << spec.method << ", goal (" << r.goal.x() << ", " << r.goal.y() << ")\n";
 
@@ -261,8 +261,10 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
       lat["planner"].push_back(st.latency().planner_ms());
       lat["tick"].push_back(st.latency().tick_ms());
     }
+    // A line per state change, and per new reason (the planner's "creeping" and back again toggle
+    // from tick to tick: the return to no reason is not news).
     const std::string state = StateName(st.state());
-    if (state != last_state || st.reason() != last_reason) {
+    if (state != last_state || (!st.reason().empty() && st.reason() != last_reason)) {
       last_reason = st.reason();
       const auto& e = st.estimate().pose().pose();
       log << "state    " << state << " at " << st.time_s() << " s, " << st.distance_m() << " m";

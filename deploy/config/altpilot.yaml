@@ -17,6 +17,6 @@ planner:
 pilot:
   server: {address: 127.0.0.1:50057, metrics_address: 127.0.0.1:9157}
 goal_gateway:
-  server: {address: 127.0.0.1:50058, metrics_address: 127.0.0.1:9158}
+  server: {address: 127.0.0.1:50055, metrics_address: 127.0.0.1:9155}
   rest: {address: 127.0.0.1:8080}
   goals: {store: altpilot-goals.db}

@@ -1,7 +1,7 @@
 # Configuration of `altpilot serve goal_gateway --config deploy/config/goal_gateway.yaml`.
 server:
-  address: 127.0.0.1:50058          # gRPC GoalService; port 0 = pick a free port
-  metrics_address: 127.0.0.1:9158   # Prometheus /metrics; "" disables
+  address: 127.0.0.1:50055          # gRPC GoalService; port 0 = pick a free port
+  metrics_address: 127.0.0.1:9155   # Prometheus /metrics; "" disables
   workers: 4                        # threads answering (calls block on the map service, a pilot, an LLM)
 rest:
   address: 127.0.0.1:8080           # REST/JSON for apps and the dashboard ("" disables); printed as "rest: http://…/v1/"

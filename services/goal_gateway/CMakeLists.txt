@@ -12,5 +12,7 @@ altpilot_library(altpilot_goal_gateway
 
 altpilot_test(goal_resolver_test SRCS goal_resolver_test.cc goal_store_test.cc
   DEPS altpilot_goal_gateway altpilot_map altpilot_map_test_fixtures)
+# The LLM-or-offline chain against a scripted OpenAI-compatible server on loopback.
+altpilot_test(goal_text_parser_test SRCS goal_text_parser_test.cc DEPS altpilot_goal_gateway altpilot_goal_llm_testing)
 
 add_subdirectory(server)

@@ -27,5 +27,6 @@ if(TARGET eval_test)
   add_dependencies(eval_test altpilot)
 endif()
 altpilot_test(goal_gateway_test SRCS goal_gateway_test.cc
-  DEPS altpilot_stack altpilot_goal_proto altpilot_map_test_fixtures PkgConfig::HTTPLIB nlohmann_json::nlohmann_json
+  DEPS altpilot_stack altpilot_goal_proto altpilot_goal_llm_testing altpilot_map_test_fixtures PkgConfig::HTTPLIB
+       nlohmann_json::nlohmann_json
   LABELS integration)

@@ -18,6 +18,8 @@
 // headers included after it.
 #include <httplib.h>
 
+#include "services/goal_gateway/llm/testing/fake_chat_server.h"
+
 namespace altpilot {
 namespace {
 
@@ -62,9 +64,11 @@ class GoalGatewayTest : public ::testing::Test {
 
   void SetUp() override { Start(); }
 
-  // `auth_extra`: more keys of the auth section (", rate_per_s: 1").
-  void Start(const std::string& auth_extra = "") {
-    auto config = Config::FromYaml("goal_gateway:\n  auth: {tokens_file: " + *tokens_ + auth_extra + "}\n");
+  // `auth_extra`: more keys of the auth section (", rate_per_s: 1"); `sections`: more of the
+  // gateway's config ("  llm: {url: …}\n").
+  void Start(const std::string& auth_extra = "", const std::string& sections = "") {
+    auto config =
+        Config::FromYaml("goal_gateway:\n  auth: {tokens_file: " + *tokens_ + auth_extra + "}\n" + sections);
     ASSERT_TRUE(config.ok()) << config.status();
     cli::StackOptions so;
     so.config = *config;
@@ -306,6 +310,28 @@ TEST_F(GoalGatewayTest, EachTokenHasItsRate) {
   EXPECT_EQ(limited->status, 429);
   EXPECT_NE(limited->body.find("retry later"), std::string::npos);
   EXPECT_EQ(Get("/v1/landmarks:search?q=bench", kOperator)->status, 200);
+}
+
+TEST_F(GoalGatewayTest, TheLlmOnlySaysWhatToLookFor) {
+  goal_gateway::testing::FakeChatServer llm;
+  ASSERT_TRUE(llm.Start());
+  stack_.reset();
+  Start("", "  llm: {url: \"" + llm.base_url() + "\", model: fake, deadline_ms: 1000}\n");
+  llm.set_reply({200, goal_gateway::testing::ToolCallCompletion("goal", R"({"description": "bench"})")});
+  auto r = Post("/v1/goals:resolve", R"({"text": "my feet hurt"})", kRider);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(Body(r)["backend"], "llm:fake");
+  EXPECT_EQ(Body(r)["landmark"]["landmark"]["tag"], "bench");
+
+  // A model that tries to delete a landmark is ignored: the offline parser answers, the map is intact.
+  auto before = Get("/v1/landmarks", kRider);
+  llm.set_reply({200, goal_gateway::testing::ToolCallCompletion("delete_landmark", R"({"id": "node/1"})")});
+  r = Post("/v1/goals:resolve", R"({"text": "I need to take out some cash"})", kRider);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(Body(r)["landmark"]["landmark"]["tag"], "atm");
+  EXPECT_NE(Body(r)["backend"].get<std::string>().find("rejected"), std::string::npos) << r->body;
+  EXPECT_EQ(Get("/v1/landmarks", kRider)->body, before->body);
+  llm.Stop();
 }
 
 }  // namespace

@@ -13,8 +13,8 @@
 
 namespace altpilot::goal_gateway::server {
 
-inline constexpr int kDefaultGoalGatewayPort = 50058;
-inline constexpr int kDefaultGoalGatewayMetricsPort = 9158;
+inline constexpr int kDefaultGoalGatewayPort = 50055;
+inline constexpr int kDefaultGoalGatewayMetricsPort = 9155;
 inline constexpr int kDefaultRestPort = 8080;
 
 // `altpilot serve goal_gateway` config (deploy/config/goal_gateway.yaml documents every key):
