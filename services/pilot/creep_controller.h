@@ -12,12 +12,23 @@ struct CreepOptions {
   double wheelbase_m = 2.7;
   double max_steer_rad = 0.5;
   double speed_gain = 0.5;   // throttle (or brake) per m/s of speed error
+  // The road middle ahead must be at least this far from the road's edge (m); else the road ends
+  // ahead (a T-junction, a bend, a dead end) and a fan of rays looks for where it goes on.
+  double clearance_m = 1.0;
+  double fan_half_angle_rad = 1.57;  // rays from straight ahead to this far left and right
+  double fan_step_rad = 0.13;
+  double fan_range_m = 12.0;         // a ray free this far (or free up to the grid's edge) is open
+  double min_free_m = 4.5;           // with no open ray, the longest is taken if at least this long
 };
 
 // Moves the car slowly along the road it is on, from perception alone (no map, no pose): steers
 // by pure pursuit at the grid cell of greatest ESDF (the road's middle, farthest from its edges)
-// on the row `lookahead_m` ahead, nearest the car's axis on ties. Used while localizing, when the
-// car does not know where it is. No road in the row (or no grid): a stop.
+// on the row `lookahead_m` ahead, nearest the car's axis on ties. Where the road ends ahead (no
+// cell of that row is clearance_m inside the road), it turns to where the road goes on: the open
+// ray (free of the road's edges for fan_range_m, or up to the grid's edge) nearest straight
+// ahead, slowing in the turn — the way out of a T-junction or round a sharp bend. Used while
+// localizing, when the car does not know where it is (a turn also tells the filter a lot). No
+// way on (a dead end) or no grid: a stop.
 planner::Command CreepCommand(const perception::Grid* esdf, double speed_m_s, const CreepOptions& options);
 
 }  // namespace altpilot::pilot

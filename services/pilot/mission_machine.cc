@@ -39,6 +39,7 @@ absl::Status ValidateMissionConfig(const MissionConfig& c) {
     return absl::InvalidArgumentError(absl::StrCat("creep_speed_m_s ", c.creep_speed_m_s, " is not in (0, 5]"));
   }
   if (!(c.max_localizing_m > 0)) return absl::InvalidArgumentError("max_localizing_m must be > 0");
+  if (!(c.max_creep_standing_s > 0)) return absl::InvalidArgumentError("max_creep_standing_s must be > 0");
   if (!(c.max_sim_s > 0 && c.max_sim_s <= 86400)) {
     return absl::InvalidArgumentError(absl::StrCat("max_sim_s ", c.max_sim_s, " is not in (0, 86400]"));
   }
@@ -100,6 +101,19 @@ TickDecision MissionMachine::Step(const TickInput& in) {
       // Creep only from (near) standstill or creep speed; slow down first otherwise.
       const bool slow = in.speed_m_s <= config_.creep_speed_m_s + 0.5;
       d.drive = config_.wait_while_localizing || !slow ? DriveMode::kStop : DriveMode::kCreep;
+      if (d.drive == DriveMode::kCreep && standing) {
+        if (creep_standing_since_s_ < 0) creep_standing_since_s_ = in.time_s;
+        if (in.time_s - creep_standing_since_s_ > config_.max_creep_standing_s) {
+          state_ = MissionState::kFailed;
+          d.state = state_;
+          d.drive = DriveMode::kStop;
+          d.reason = absl::StrCat("stuck while localizing: no drivable road ahead for ", config_.max_creep_standing_s,
+                                  " s (a dead end, or the car left the road)");
+          return d;
+        }
+      } else {
+        creep_standing_since_s_ = -1;
+      }
       if (d.reason.empty()) d.reason = "localizing";
       return d;
     }

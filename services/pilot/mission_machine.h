@@ -33,6 +33,9 @@ struct MissionConfig {
   // FAILED when localizing (creeping) has not succeeded within this much driving (m): a car that
   // does not know where it is should not wander the town.
   double max_localizing_m = 400.0;
+  // FAILED when creeping to localize has left the car standing this long (s): no drivable road
+  // ahead (a dead end the creep cannot turn out of) must end the mission, not hold it forever.
+  double max_creep_standing_s = 30.0;
 };
 
 absl::Status ValidateMissionConfig(const MissionConfig& config);
@@ -85,6 +88,7 @@ class MissionMachine {
   const MissionConfig config_;
   MissionState state_ = MissionState::kIdle;
   double localizing_since_m_ = 0;  // odometry distance when LOCALIZING began
+  double creep_standing_since_s_ = -1;  // mission time the creeping car stopped moving; -1: moving
 };
 
 }  // namespace altpilot::pilot

@@ -1,5 +1,7 @@
 #include "services/pilot/mission_machine.h"
 
+#include <array>
+
 #include <gtest/gtest.h>
 
 #include "services/pilot/creep_controller.h"
@@ -133,6 +135,66 @@ TEST(CreepController, SteersTowardTheRoadMiddleAndStopsWithoutRoad) {
   std::fill(g.data.begin(), g.data.end(), -1.0f);
   EXPECT_GT(CreepCommand(&g, 1.0, o).brake, 0.0);
   EXPECT_GT(CreepCommand(nullptr, 1.0, o).brake, 0.0);
+}
+
+// A BEV ESDF like perception's (30 m x 15 m, car at the origin facing +x) whose cells hold the
+// signed distance to the nearest edge of the roads given as boxes [x0, x1] x [y0, y1].
+perception::Grid Roads(const std::vector<std::array<double, 4>>& boxes) {
+  perception::Grid g;
+  g.x_min = -10;
+  g.y_min = -7.5;
+  g.resolution_m = 0.25;
+  g.rows = 120;
+  g.cols = 60;
+  g.data.assign(g.rows * g.cols, -1.0f);
+  for (int r = 0; r < g.rows; ++r) {
+    for (int c = 0; c < g.cols; ++c) {
+      const Eigen::Vector2d p = g.CellCenter(r, c);
+      float best = -1.0f;
+      for (const auto& b : boxes) {
+        const double inside = std::min({p.x() - b[0], b[1] - p.x(), p.y() - b[2], b[3] - p.y()});
+        best = std::max(best, static_cast<float>(inside));
+      }
+      g.at(r, c) = best;
+    }
+  }
+  return g;
+}
+
+TEST(CreepController, TurnsWhereTheRoadGoesOnAndStopsAtADeadEnd) {
+  CreepOptions o;
+  // A T-junction: the car (at the origin) has reached the end of its street (5 m ahead), where a
+  // street runs off to the left only (x -2..5).
+  const perception::Grid t = Roads({{-10, 5, -3.5, 3.5}, {-2, 5, -3.5, 7.5}});
+  planner::Command c = CreepCommand(&t, 1.0, o);
+  EXPECT_GT(c.steer, 0.1) << "turns left into the side street";
+  EXPECT_GT(c.throttle, 0.0);
+  // The same to the right.
+  const perception::Grid right = Roads({{-10, 5, -3.5, 3.5}, {-2, 5, -7.5, 3.5}});
+  EXPECT_LT(CreepCommand(&right, 1.0, o).steer, -0.1);
+  // A straight street still goes straight.
+  const perception::Grid straight = Roads({{-10, 20, -3.5, 3.5}});
+  EXPECT_NEAR(CreepCommand(&straight, 1.0, o).steer, 0.0, 0.02);
+  // A dead end 3 m ahead: no way on, a stop.
+  const perception::Grid dead_end = Roads({{-10, 3, -3.5, 3.5}});
+  const planner::Command stop = CreepCommand(&dead_end, 1.0, o);
+  EXPECT_GT(stop.brake, 0.0);
+  EXPECT_EQ(stop.throttle, 0.0);
+}
+
+TEST(MissionMachine, ACreepThatStandsTooLongFails) {
+  MissionConfig cfg;
+  cfg.max_creep_standing_s = 10;
+  MissionMachine m(cfg);
+  m.Start();
+  EXPECT_EQ(m.Step(Tick(0, 1.0, Health::kLocalizing)).drive, DriveMode::kCreep);
+  EXPECT_EQ(m.Step(Tick(5, 0.0, Health::kLocalizing)).state, MissionState::kLocalizing);
+  EXPECT_EQ(m.Step(Tick(14, 0.0, Health::kLocalizing)).state, MissionState::kLocalizing);
+  EXPECT_EQ(m.Step(Tick(15, 1.0, Health::kLocalizing)).state, MissionState::kLocalizing);  // moving again: reset
+  EXPECT_EQ(m.Step(Tick(20, 0.0, Health::kLocalizing)).state, MissionState::kLocalizing);
+  const TickDecision d = m.Step(Tick(31, 0.0, Health::kLocalizing));
+  EXPECT_EQ(d.state, MissionState::kFailed);
+  EXPECT_NE(d.reason.find("stuck while localizing"), std::string::npos) << d.reason;
 }
 
 }  // namespace
