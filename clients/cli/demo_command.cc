@@ -5,13 +5,18 @@
 // globally (it does not know where it is: the filter starts uniform over the town; --known-start
 // tells it the start with a small covariance). With --ask "" the goal is a road point away from
 // any intersection instead. Prints what happened and where it went.
+#include <atomic>
 #include <chrono>
+#include <csignal>
+#include <thread>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
+#include "altpilot/v1/pilot.grpc.pb.h"
 #include "altpilot/v1/goal.grpc.pb.h"
 #include "clients/cli/commands.h"
 #include "clients/cli/map_catalog.h"
@@ -35,7 +40,64 @@ struct DemoFlags {
   bool known_start = false;
   std::string ask = "take me somewhere I can sit";
   double min_route_m = 300;
+  bool dashboard = false;       // keep serving the dashboard after the mission, until Ctrl-C
+  bool wait_for_goal = false;   // the goal comes from the dashboard (or any gateway client)
 };
+
+// Ctrl-C while the demo runs: cancels the mission (so the summary still prints) and ends the wait
+// for the dashboard. Signals are blocked in every thread and taken by one.
+class Interrupts {
+ public:
+  Interrupts() {
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+    std::thread([this, set] {
+      int sig = 0;
+      sigwait(&set, &sig);
+      interrupted_.store(true);
+      const std::string pilot = pilot_address();
+      if (pilot.empty()) std::_Exit(128 + sig);  // nothing started yet
+      auto rpc = v1::PilotService::NewStub(rpc::MakeChannel(pilot));  // generated gRPC client
+      v1::CancelMissionRequest cancel;
+      v1::MissionStatus ignored;
+      auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(2000));
+      (void)rpc->CancelMission(ctx.get(), cancel, &ignored);
+    }).detach();
+  }
+  void set_pilot(const std::string& address) {
+    absl::MutexLock lock(&mu_);
+    pilot_ = address;
+  }
+  bool interrupted() const { return interrupted_.load(); }
+
+ private:
+  std::string pilot_address() {
+    absl::MutexLock lock(&mu_);
+    return pilot_;
+  }
+  std::atomic<bool> interrupted_{false};
+  absl::Mutex mu_;
+  std::string pilot_;
+};
+
+// Waits until someone (the dashboard, an app) has started a mission on the pilot; its first status.
+absl::StatusOr<v1::MissionStatus> WaitForMission(Stack& stack, const Interrupts& interrupts) {
+  auto pilot = v1::PilotService::NewStub(rpc::MakeChannel(stack.pilot()));  // generated gRPC client
+  while (!interrupts.interrupted()) {
+    v1::GetMissionRequest get;
+    v1::MissionStatus status;
+    auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(2000));
+    if (pilot->GetMission(ctx.get(), get, &status).ok() && !status.mission_id().empty() &&
+        status.state() != v1::MISSION_STATE_IDLE) {
+      return status;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return absl::CancelledError("interrupted while waiting for a goal");
+}
 
 // A goal on a road at least 30 m from every intersection (the paper's "not near" goals), seeded.
 absl::StatusOr<Eigen::Vector2d> GoalAwayFromIntersections(const map::RoadMap& m, uint64_t seed) {
@@ -123,6 +185,7 @@ absl::StatusOr<v1::MissionStatus> SubmitThroughGateway(Stack& stack, const std::
 
 absl::Status RunDemo(const DemoFlags& f) {
   const auto t0 = std::chrono::steady_clock::now();
+  Interrupts interrupts;
   std::string dir = f.dir;
   if (dir.empty()) dir = (std::filesystem::temp_directory_path() / absl::StrCat("altpilot-demo-", getpid())).string();
   std::error_code ec;
@@ -156,8 +219,17 @@ absl::Status RunDemo(const DemoFlags& f) {
   auto stack = Stack::Start(so);
   if (!stack.ok()) return stack.status();
   for (const std::string& line : (*stack)->Describe()) std::cout << "service  " << line << "\n";
+  interrupts.set_pilot((*stack)->pilot());
 
-  if (!f.ask.empty()) {
+  if (f.wait_for_goal) {
+    Stack* st = stack->get();
+    const std::string open = (*stack)->dashboard_url().empty() ? (*stack)->rest_url() : (*stack)->dashboard_url();
+    spec.start_mission = [st, open, &interrupts](const v1::StartMissionRequest&) {
+      std::cout << "waiting  for a goal from the dashboard or any gateway client: " << open
+                << "?token=" << st->rider_token() << std::endl;
+      return WaitForMission(*st, interrupts);
+    };
+  } else if (!f.ask.empty()) {
     Stack* st = stack->get();
     const geo::LatLon rider = (*m)->projection().ToLatLon(spec.start_pose->translation());
     const std::string ask = f.ask;
@@ -184,7 +256,13 @@ absl::Status RunDemo(const DemoFlags& f) {
   std::cout << "outputs  " << result_path << " (the run as JSON), " << osm << " (the town), " << dir
             << "/given.osm (the car's map)\n";
   std::cout << "done     in " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()
-            << " s\n";
+            << " s" << std::endl;
+  if (f.dashboard) {
+    std::cout << "serving  " << ((*stack)->dashboard_url().empty() ? "(dashboard not built) " + (*stack)->rest_url()
+                                                                 : (*stack)->dashboard_url())
+              << " until Ctrl-C" << std::endl;
+    while (!interrupts.interrupted()) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
   if (r->state != "ARRIVED") return absl::AbortedError(absl::StrCat("the mission ended ", r->state, ": ", r->reason));
   if (!r->reached) {
     return absl::AbortedError(absl::StrCat("the car stopped where it believed the goal was, but the truth is ",
@@ -208,6 +286,9 @@ void RegisterDemoCommand(CLI::App& app) {
                   "What the rider asks for, resolved by the goal gateway (\"\" = a road point away from intersections)");
   cmd->add_option("--min-route", flags->min_route_m, "Start at least this far by road from what is asked for (m)")
       ->check(CLI::Range(0.0, 100000.0));
+  cmd->add_flag("--dashboard", flags->dashboard, "Keep serving the dashboard after the mission, until Ctrl-C");
+  cmd->add_flag("--wait-for-goal", flags->wait_for_goal,
+                "Prepare the world, then wait for a goal from the dashboard (or any gateway client)");
   cmd->add_option("--dir", flags->dir, "Where to write the town, the landmark store and the result (default: a temp dir)");
   cmd->callback([flags] { Exit(RunDemo(*flags)); });
 }

@@ -183,6 +183,7 @@ void RegisterServeCommands(CLI::App& app) {
     auto server = goal_gateway::server::GoalGatewayServer::Start(*gc);
     Exit(server.status());
     if (!(*server)->rest_url().empty()) std::cout << "rest: " << (*server)->rest_url() << "\n";
+    if (!(*server)->dashboard_url().empty()) std::cout << "dashboard: " << (*server)->dashboard_url() << "\n";
     if (!(*server)->gateway().run_rider_token().empty()) {
       std::cout << "token rider: " << (*server)->gateway().run_rider_token() << "\n"
                 << "token operator: " << (*server)->gateway().run_operator_token() << "\n";

@@ -124,6 +124,8 @@ absl::StatusOr<std::unique_ptr<Stack>> Stack::Start(const StackOptions& options)
     s->rest_url_ = s->goal_gateway_->rest_url();
     s->describe_.push_back(Line("goal_gateway", *s->goal_gateway_));
     if (!s->rest_url_.empty()) s->describe_.push_back("rest: " + s->rest_url_);
+    s->dashboard_url_ = s->goal_gateway_->dashboard_url();
+    if (!s->dashboard_url_.empty()) s->describe_.push_back("dashboard: " + s->dashboard_url_);
     if (!s->rider_token().empty()) {
       s->describe_.push_back("token rider: " + s->rider_token());
       s->describe_.push_back("token operator: " + s->operator_token());

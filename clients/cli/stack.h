@@ -54,6 +54,8 @@ class Stack {
   const std::string& goal_gateway() const { return goal_gateway_address_; }
   // "http://host:port/v1/" of the gateway's REST API (empty when it does not run here).
   const std::string& rest_url() const { return rest_url_; }
+  // "http://host:port/" of the dashboard (empty when it is not built or the gateway runs elsewhere).
+  const std::string& dashboard_url() const { return dashboard_url_; }
   // The gateway's tokens for this run when no tokens file is configured (else empty).
   std::string rider_token() const;
   std::string operator_token() const;
@@ -73,7 +75,7 @@ class Stack {
 
   StackOptions options_;
   std::string map_address_, sim_address_, perception_address_, localization_address_, planner_address_,
-      pilot_address_, goal_gateway_address_, rest_url_;
+      pilot_address_, goal_gateway_address_, rest_url_, dashboard_url_;
   std::vector<std::string> describe_;
   std::unique_ptr<map::server::MapServer> map_;
   std::unique_ptr<sim::server::SimServer> sim_;

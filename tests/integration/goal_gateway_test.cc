@@ -312,6 +312,50 @@ TEST_F(GoalGatewayTest, EachTokenHasItsRate) {
   EXPECT_EQ(Get("/v1/landmarks:search?q=bench", kOperator)->status, 200);
 }
 
+TEST_F(GoalGatewayTest, TheDashboardsFeedsMapRoadsVehiclesAndLiveStatus) {
+  auto info = Get("/v1/map", kRider);
+  ASSERT_EQ(info->status, 200) << info->body;
+  EXPECT_EQ(Body(info)["edges"], 3);
+  auto roads = Get("/v1/map/roads", kRider);
+  ASSERT_EQ(roads->status, 200);
+  EXPECT_EQ(Body(roads)["edges"].size(), 3u);
+  EXPECT_GT(Body(roads)["edges"][0]["polyline"].size(), 2u);
+  auto vehicles = Get("/v1/vehicles", kRider);
+  ASSERT_EQ(vehicles->status, 200);
+  EXPECT_EQ(Body(vehicles)["vehicles"][0]["id"], "car-1");
+  EXPECT_EQ(Get("/v1/map/roads", nullptr)->status, 401);
+
+  // Server-sent events, with the token in the query (EventSource sends no headers): the pilot's
+  // status arrives as `event: status` with the MissionStatus as JSON.
+  std::string events;
+  auto sse = http_->Get("/v1/vehicles/car-1/events?access_token=rider-token-for-the-test",
+                        [&events](const char* data, size_t n) {
+                          events.append(data, n);
+                          return events.find("\n\n") == std::string::npos;  // one event is enough
+                        });
+  EXPECT_NE(events.find("event: status\ndata: {"), std::string::npos) << events;
+  EXPECT_NE(events.find("\"state\":\"MISSION_STATE_"), std::string::npos) << events;
+  EXPECT_EQ(Get("/v1/vehicles/car-1/events?access_token=nope-nope-nope-nope", nullptr)->status, 401);
+  EXPECT_EQ(Get("/v1/vehicles/car-9/events", kRider)->status, 404);
+
+  // The same over gRPC.
+  auto stub = v1::GoalService::NewStub(rpc::MakeChannel(stack_->goal_gateway()));  // generated gRPC client
+  grpc::ClientContext denied;
+  v1::WatchVehicleRequest watch;
+  watch.set_vehicle_id("car-1");
+  auto reader = stub->WatchVehicle(&denied, watch);
+  v1::MissionStatus status;
+  EXPECT_FALSE(reader->Read(&status));
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  grpc::ClientContext ctx;
+  ctx.AddMetadata("authorization", kRider);
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  auto live = stub->WatchVehicle(&ctx, watch);
+  EXPECT_TRUE(live->Read(&status));
+  ctx.TryCancel();
+  (void)live->Finish();
+}
+
 TEST_F(GoalGatewayTest, TheLlmOnlySaysWhatToLookFor) {
   goal_gateway::testing::FakeChatServer llm;
   ASSERT_TRUE(llm.Start());

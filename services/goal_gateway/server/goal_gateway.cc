@@ -232,4 +232,36 @@ absl::StatusOr<v1::DeleteLandmarkResponse> GoalGateway::DeleteLandmark(std::stri
       options_.deadline, options_.map_service);
 }
 
+absl::StatusOr<v1::MapInfo> GoalGateway::GetMapInfo(std::string_view authorization,
+                                                    const v1::GetMapInfoRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
+  return CallMap<v1::MapInfo>([&](grpc::ClientContext* c, v1::MapInfo* r) { return map_rpc_->GetMapInfo(c, request, r); },
+                              options_.deadline, options_.map_service);
+}
+
+absl::StatusOr<v1::RoadNetwork> GoalGateway::GetRoads(std::string_view authorization,
+                                                      const v1::GetRoadsRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
+  return CallMap<v1::RoadNetwork>(
+      [&](grpc::ClientContext* c, v1::RoadNetwork* r) { return map_rpc_->GetRoads(c, request, r); }, options_.deadline,
+      options_.map_service);
+}
+
+absl::StatusOr<v1::ListVehiclesResponse> GoalGateway::ListVehicles(std::string_view authorization,
+                                                                   const v1::ListVehiclesRequest&) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
+  v1::ListVehiclesResponse out;
+  for (const auto& [id, stub] : pilots_) out.add_vehicles()->set_id(id);
+  return out;
+}
+
+absl::StatusOr<std::unique_ptr<VehicleWatch>> GoalGateway::WatchVehicle(
+    std::string_view authorization, const std::string& vehicle_id,
+    std::function<void(const v1::MissionStatus&)> on_status) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
+  auto pilot = PilotOf(vehicle_id);
+  if (!pilot.ok()) return pilot.status();
+  return std::make_unique<VehicleWatch>(*pilot, std::move(on_status));
+}
+
 }  // namespace altpilot::goal_gateway::server

@@ -17,6 +17,7 @@
 #include "services/goal_gateway/goal_store.h"
 #include "services/goal_gateway/goal_text_parser.h"
 #include "services/goal_gateway/server/map_service_goal_world.h"
+#include "services/goal_gateway/server/vehicle_watch.h"
 
 namespace altpilot::goal_gateway::server {
 
@@ -56,6 +57,14 @@ class GoalGateway {
   absl::StatusOr<v1::Landmark> UpdateLandmark(std::string_view authorization, const v1::UpdateLandmarkRequest& request);
   absl::StatusOr<v1::DeleteLandmarkResponse> DeleteLandmark(std::string_view authorization,
                                                             const v1::DeleteLandmarkRequest& request);
+  absl::StatusOr<v1::MapInfo> GetMapInfo(std::string_view authorization, const v1::GetMapInfoRequest& request);
+  absl::StatusOr<v1::RoadNetwork> GetRoads(std::string_view authorization, const v1::GetRoadsRequest& request);
+  absl::StatusOr<v1::ListVehiclesResponse> ListVehicles(std::string_view authorization,
+                                                        const v1::ListVehiclesRequest& request);
+  // A live relay of the vehicle's mission status stream (NOT_FOUND for an unknown vehicle).
+  absl::StatusOr<std::unique_ptr<VehicleWatch>> WatchVehicle(std::string_view authorization,
+                                                             const std::string& vehicle_id,
+                                                             std::function<void(const v1::MissionStatus&)> on_status);
 
   // The tokens made for this run when no tokens file is configured (else empty).
   const std::string& run_rider_token() const { return run_rider_token_; }

@@ -66,6 +66,7 @@ absl::StatusOr<GoalGatewayServerConfig> GoalGatewayServerConfigFrom(const Config
   ALTPILOT_ASSIGN_OR_RETURN(n, c.GetInt("rest.max_body_bytes", static_cast<int64_t>(g.rest.max_body_bytes)));
   if (n < 1024 || n > (16 << 20)) return absl::InvalidArgumentError("rest.max_body_bytes must be in [1 KiB, 16 MiB]");
   g.rest.max_body_bytes = static_cast<size_t>(n);
+  ALTPILOT_ASSIGN_OR_RETURN(g.rest.dashboard_dir, c.GetString("rest.dashboard_dir", ALTPILOT_DEFAULT_DASHBOARD_DIR));
 
   GatewayOptions& o = g.gateway;
   ALTPILOT_ASSIGN_OR_RETURN(o.map_service, c.GetString("map_service", o.map_service));

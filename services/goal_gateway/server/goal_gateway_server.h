@@ -18,7 +18,8 @@ inline constexpr int kDefaultGoalGatewayMetricsPort = 9155;
 inline constexpr int kDefaultRestPort = 8080;
 
 // `altpilot serve goal_gateway` config (deploy/config/goal_gateway.yaml documents every key):
-//   server.address / server.metrics_address / server.workers, rest.address / rest.max_body_bytes,
+//   server.address / server.metrics_address / server.workers, rest.address / rest.max_body_bytes /
+//   rest.dashboard_dir (default: the source tree's clients/dashboard/dist),
 //   map_service, vehicles ["id=host:port", ...], default_vehicle, auth.tokens_file /
 //   auth.rate_per_s / auth.burst, goals.store, llm.url / llm.model / llm.api_key_env /
 //   llm.deadline_ms, resolver.*, mission.* (riders' mission options), deadline_ms.
@@ -40,6 +41,7 @@ class GoalGatewayServer {
   std::string address() const { return runner_->address(); }
   int metrics_port() const { return runner_->metrics_port(); }
   std::string rest_url() const { return rest_ ? rest_->base_url() : ""; }
+  std::string dashboard_url() const { return rest_ ? rest_->dashboard_url() : ""; }
   GoalGateway& gateway() { return *gateway_; }
   void Shutdown();
   void Wait() { runner_->Wait(); }

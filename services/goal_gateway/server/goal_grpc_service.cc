@@ -1,6 +1,8 @@
 #include "services/goal_gateway/server/goal_grpc_service.h"
 
+#include "common/rpc/latest_value_writer.h"
 #include "common/rpc/reactors.h"
+#include "common/rpc/status.h"
 
 namespace altpilot::goal_gateway::server {
 namespace {
@@ -63,6 +65,51 @@ grpc::ServerUnaryReactor* GoalGrpcService::DeleteLandmark(grpc::CallbackServerCo
                                                           const v1::DeleteLandmarkRequest* req,
                                                           v1::DeleteLandmarkResponse* resp) {
   return Run(ctx, req, resp, &GoalGateway::DeleteLandmark);
+}
+
+grpc::ServerUnaryReactor* GoalGrpcService::GetMapInfo(grpc::CallbackServerContext* ctx, const v1::GetMapInfoRequest* req,
+                                                      v1::MapInfo* resp) {
+  return Run(ctx, req, resp, &GoalGateway::GetMapInfo);
+}
+grpc::ServerUnaryReactor* GoalGrpcService::GetRoads(grpc::CallbackServerContext* ctx, const v1::GetRoadsRequest* req,
+                                                    v1::RoadNetwork* resp) {
+  return Run(ctx, req, resp, &GoalGateway::GetRoads);
+}
+grpc::ServerUnaryReactor* GoalGrpcService::ListVehicles(grpc::CallbackServerContext* ctx,
+                                                        const v1::ListVehiclesRequest* req,
+                                                        v1::ListVehiclesResponse* resp) {
+  return Run(ctx, req, resp, &GoalGateway::ListVehicles);
+}
+
+grpc::ServerWriteReactor<v1::MissionStatus>* GoalGrpcService::WatchVehicle(grpc::CallbackServerContext* ctx,
+                                                                          const v1::WatchVehicleRequest* req) {
+  using Writer = rpc::LatestValueWriter<v1::MissionStatus>;
+  // The relay needs the writer's offer callback, which exists only inside subscribe: the watch is
+  // made there, so an authorization failure is known first.
+  const std::string authorization = AuthorizationOf(ctx);
+  return new Writer(
+      [&](Writer::Offer offer, Writer::End end) {
+        auto watch = gateway_->WatchVehicle(authorization, req->vehicle_id(), std::move(offer));
+        if (!watch.ok()) {
+          end(rpc::ToGrpcStatus(watch.status()));
+          return 0;
+        }
+        absl::MutexLock lock(&watches_mu_);
+        const int token = next_watch_++;
+        watches_[token] = std::move(*watch);
+        return token;
+      },
+      [this](int token) {
+        std::unique_ptr<VehicleWatch> watch;
+        {
+          absl::MutexLock lock(&watches_mu_);
+          auto it = watches_.find(token);
+          if (it == watches_.end()) return;
+          watch = std::move(it->second);
+          watches_.erase(it);
+        }
+        watch.reset();  // cancels the pilot stream and joins its thread, outside the lock
+      });
 }
 
 }  // namespace altpilot::goal_gateway::server

@@ -1,6 +1,7 @@
 #ifndef ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_GOAL_GRPC_SERVICE_H_
 #define ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_GOAL_GRPC_SERVICE_H_
 
+#include <map>
 #include <memory>
 
 #include "altpilot/v1/goal.grpc.pb.h"
@@ -29,6 +30,14 @@ class GoalGrpcService final : public v1::GoalService::CallbackService {
                                            v1::Landmark*) override;
   grpc::ServerUnaryReactor* DeleteLandmark(grpc::CallbackServerContext*, const v1::DeleteLandmarkRequest*,
                                            v1::DeleteLandmarkResponse*) override;
+  grpc::ServerUnaryReactor* GetMapInfo(grpc::CallbackServerContext*, const v1::GetMapInfoRequest*,
+                                       v1::MapInfo*) override;
+  grpc::ServerUnaryReactor* GetRoads(grpc::CallbackServerContext*, const v1::GetRoadsRequest*,
+                                     v1::RoadNetwork*) override;
+  grpc::ServerUnaryReactor* ListVehicles(grpc::CallbackServerContext*, const v1::ListVehiclesRequest*,
+                                         v1::ListVehiclesResponse*) override;
+  grpc::ServerWriteReactor<v1::MissionStatus>* WatchVehicle(grpc::CallbackServerContext*,
+                                                            const v1::WatchVehicleRequest*) override;
 
  private:
   // Runs gateway->*method(authorization, *req) on the executor and finishes with its status.
@@ -37,6 +46,10 @@ class GoalGrpcService final : public v1::GoalService::CallbackService {
 
   GoalGateway* gateway_;
   std::unique_ptr<rpc::BoundedExecutor> executor_;
+  // The relays of open WatchVehicle streams, by subscription token.
+  absl::Mutex watches_mu_;
+  std::map<int, std::unique_ptr<VehicleWatch>> watches_ ABSL_GUARDED_BY(watches_mu_);
+  int next_watch_ ABSL_GUARDED_BY(watches_mu_) = 1;
 };
 
 }  // namespace altpilot::goal_gateway::server

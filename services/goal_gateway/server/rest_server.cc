@@ -1,6 +1,7 @@
 #include "services/goal_gateway/server/rest_server.h"
 
 #include <chrono>
+#include <filesystem>
 
 #include <google/protobuf/util/json_util.h>
 #include <httplib.h>
@@ -51,16 +52,21 @@ void Error(httplib::Response& res, const absl::Status& s) {
   res.set_content(body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n", "application/json");
 }
 
-void Reply(httplib::Response& res, const Message& m) {
+absl::StatusOr<std::string> ToJson(const Message& m) {
   google::protobuf::util::JsonPrintOptions o;
   o.always_print_primitive_fields = true;
   std::string body;
   if (auto s = google::protobuf::util::MessageToJsonString(m, &body, o); !s.ok()) {
-    Error(res, absl::InternalError(absl::StrCat("cannot write the answer as JSON: ", s.message().ToString())));
-    return;
+    return absl::InternalError(absl::StrCat("cannot write the answer as JSON: ", s.message().ToString()));
   }
+  return body;
+}
+
+void Reply(httplib::Response& res, const Message& m) {
+  auto body = ToJson(m);
+  if (!body.ok()) return Error(res, body.status());
   res.status = 200;
-  res.set_content(body + "\n", "application/json");
+  res.set_content(*body + "\n", "application/json");
 }
 
 // The JSON body into `m`; false (and `res` set) when it is not JSON for that message.
@@ -127,6 +133,12 @@ absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions&
   s->http_->set_payload_max_length(options.max_body_bytes);
   s->http_->set_read_timeout(10, 0);
   s->http_->set_write_timeout(10, 0);
+  if (!options.dashboard_dir.empty() && std::filesystem::is_regular_file(options.dashboard_dir + "/index.html")) {
+    s->dashboard_ = s->http_->set_mount_point("/", options.dashboard_dir);
+  } else if (!options.dashboard_dir.empty()) {
+    ALTPILOT_LOG(WARNING) << "no dashboard in " << options.dashboard_dir
+                          << " (build it: cd clients/dashboard && npm ci && npm run build)";
+  }
   s->Routes();
   if (hp->second == 0) {
     s->port_ = s->http_->bind_to_any_port(s->host_);
@@ -148,7 +160,12 @@ absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions&
 
 std::string RestServer::base_url() const { return absl::StrCat("http://", host_, ":", port_, "/v1/"); }
 
+std::string RestServer::dashboard_url() const {
+  return dashboard_ ? absl::StrCat("http://", host_, ":", port_, "/") : "";
+}
+
 void RestServer::Shutdown() {
+  stopping_->store(true);
   if (http_) http_->stop();
   if (thread_.joinable()) thread_.join();
 }
@@ -207,6 +224,49 @@ void RestServer::Routes() {
     v1::DeleteLandmarkRequest q;
     q.set_id(req.matches[1]);
     Answer(res, g->DeleteLandmark(auth(req), q));
+  });
+  h.Get("/v1/map", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    Answer(res, g->GetMapInfo(auth(req), v1::GetMapInfoRequest()));
+  });
+  h.Get("/v1/map/roads", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    Answer(res, g->GetRoads(auth(req), v1::GetRoadsRequest()));
+  });
+  h.Get("/v1/vehicles", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    Answer(res, g->ListVehicles(auth(req), v1::ListVehiclesRequest()));
+  });
+  std::shared_ptr<std::atomic<bool>> stopping = stopping_;
+  h.Get(R"(/v1/vehicles/([A-Za-z0-9_\-]{1,64})/events)", [g, auth, stopping](const httplib::Request& req,
+                                                                          httplib::Response& res) {
+    std::string authorization = auth(req);
+    if (authorization.empty() && req.has_param("access_token")) {
+      authorization = "Bearer " + req.get_param_value("access_token");
+    }
+    auto latest = std::make_shared<LatestStatus>();
+    auto watch = g->WatchVehicle(authorization, req.matches[1],
+                                 [latest](const v1::MissionStatus& s) { latest->Offer(s); });
+    if (!watch.ok()) return Error(res, watch.status());
+    std::shared_ptr<VehicleWatch> relay(std::move(*watch));
+    res.set_header("Cache-Control", "no-cache");
+    auto last_write = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+    res.set_chunked_content_provider(
+        "text/event-stream",
+        [latest, stopping, last_write](size_t, httplib::DataSink& sink) {
+          if (stopping->load()) return false;
+          v1::MissionStatus status;
+          std::string chunk;
+          if (latest->Take(absl::Seconds(1), &status)) {
+            auto body = ToJson(status);
+            if (!body.ok()) return false;
+            chunk = absl::StrCat("event: status\ndata: ", *body, "\n\n");
+          } else if (std::chrono::steady_clock::now() - *last_write > std::chrono::seconds(10)) {
+            chunk = ": ping\n\n";  // keeps proxies and the browser from timing the stream out
+          } else {
+            return true;
+          }
+          *last_write = std::chrono::steady_clock::now();
+          return sink.write(chunk.data(), chunk.size());  // false once the client has gone
+        },
+        [relay](bool) {});  // the relay lives until the stream ends
   });
   h.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;  // a handler already wrote the error

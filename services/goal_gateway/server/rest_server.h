@@ -1,6 +1,7 @@
 #ifndef ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_REST_SERVER_H_
 #define ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_REST_SERVER_H_
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <thread>
@@ -19,6 +20,8 @@ struct RestOptions {
   std::string address = "127.0.0.1:8080";
   // Larger request bodies are refused with 413.
   size_t max_body_bytes = 64 * 1024;
+  // The built dashboard (clients/dashboard/dist) served at "/"; empty or missing: not served.
+  std::string dashboard_dir;
 };
 
 // REST/JSON for the mobile app and the dashboard: the GoalService's messages in protobuf's JSON
@@ -30,7 +33,11 @@ struct RestOptions {
 //   POST   /v1/landmarks           CreateLandmark (operator)
 //   PATCH  /v1/landmarks/{id}      UpdateLandmark (operator)
 //   DELETE /v1/landmarks/{id}      DeleteLandmark (operator)
+//   GET    /v1/map  /v1/map/roads  /v1/vehicles                           GetMapInfo, GetRoads, ListVehicles
+//   GET    /v1/vehicles/{id}/events  server-sent events of the vehicle's MissionStatus (the token
+//                                    may come as ?access_token=, since EventSource sends no headers)
 //   GET    /v1/healthz             no token needed
+//   GET    /                       the dashboard, when RestOptions::dashboard_dir holds it
 // Errors: the gRPC code mapped to HTTP (400, 401, 403, 404, 409, 413, 415, 429, 503, 504) with
 // {"error": {"code", "status", "message"}}.
 class RestServer {
@@ -41,6 +48,8 @@ class RestServer {
   int port() const { return port_; }
   // "http://host:port/v1/"
   std::string base_url() const;
+  // "http://host:port/" when the dashboard is served, else empty.
+  std::string dashboard_url() const;
   void Shutdown();
 
  private:
@@ -50,6 +59,9 @@ class RestServer {
   RestOptions options_;
   GoalGateway* gateway_ = nullptr;
   std::unique_ptr<httplib::Server> http_;
+  bool dashboard_ = false;
+  // Set by Shutdown: open event streams end (they hold the server's worker threads).
+  std::shared_ptr<std::atomic<bool>> stopping_ = std::make_shared<std::atomic<bool>>(false);
   std::thread thread_;
   std::string host_;
   int port_ = 0;

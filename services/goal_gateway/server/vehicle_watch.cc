@@ -1,0 +1,58 @@
+#include "services/goal_gateway/server/vehicle_watch.h"
+
+#include "absl/time/clock.h"
+
+namespace altpilot::goal_gateway::server {
+
+VehicleWatch::VehicleWatch(v1::PilotService::Stub* pilot, std::function<void(const v1::MissionStatus&)> on_status)
+    : pilot_(pilot), on_status_(std::move(on_status)) {
+  thread_ = std::thread([this] { Run(); });
+}
+
+VehicleWatch::~VehicleWatch() {
+  {
+    absl::MutexLock lock(&mu_);
+    stopping_ = true;
+    if (ctx_ != nullptr) ctx_->TryCancel();
+  }
+  thread_.join();
+}
+
+void VehicleWatch::Run() {
+  for (;;) {
+    // No deadline: a watch lasts as long as its watcher; cancellation ends it.
+    grpc::ClientContext ctx;
+    {
+      absl::MutexLock lock(&mu_);
+      if (stopping_) return;
+      ctx_ = &ctx;
+    }
+    auto reader = pilot_->Watch(&ctx, v1::WatchMissionRequest());
+    v1::MissionStatus status;
+    while (reader->Read(&status)) {
+      status.mutable_estimate()->clear_landmark_queries();  // the display does not need them
+      on_status_(status);
+    }
+    (void)reader->Finish();
+    absl::MutexLock lock(&mu_);
+    ctx_ = nullptr;
+    const auto stop = [this]() ABSL_SHARED_LOCKS_REQUIRED(mu_) { return stopping_; };
+    if (mu_.AwaitWithTimeout(absl::Condition(&stop), absl::Seconds(1))) return;
+  }
+}
+
+void LatestStatus::Offer(const v1::MissionStatus& status) {
+  absl::MutexLock lock(&mu_);
+  latest_ = status;
+  fresh_ = true;
+}
+
+bool LatestStatus::Take(absl::Duration timeout, v1::MissionStatus* out) {
+  absl::MutexLock lock(&mu_);
+  if (!mu_.AwaitWithTimeout(absl::Condition(&fresh_), timeout)) return false;
+  *out = latest_;
+  fresh_ = false;
+  return true;
+}
+
+}  // namespace altpilot::goal_gateway::server
