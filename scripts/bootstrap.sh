@@ -19,10 +19,15 @@ PACKAGES=(
   libcli11-dev libyaml-cpp-dev libboost-dev
   wordnet-dev wordnet-base libgtest-dev libgmock-dev libbenchmark-dev libgeographiclib-dev
 )
+# Only for the test suite: the browser the dashboard's end-to-end test drives.
+TEST_PACKAGES=(chromium)
 
 deps() {
-  local missing=()
-  for p in "${PACKAGES[@]}"; do
+  local missing=() wanted=("${PACKAGES[@]}")
+  [[ ${WITH_TEST_PACKAGES:-0} == 1 ]] && wanted+=("${TEST_PACKAGES[@]}")
+  # The dashboard is built with Node.js and npm; Debian's own when the machine has none.
+  command -v npm > /dev/null || wanted+=(nodejs npm)
+  for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   if ((${#missing[@]})); then
@@ -50,7 +55,7 @@ case "${1:-demo}" in
     "$BUILD/bin/altpilot" demo "$@"
     ;;
   test)
-    build
+    WITH_TEST_PACKAGES=1 build
     cd "$BUILD"
     ctest --output-on-failure -j"$JOBS" ${CTEST_ARGS:-}
     ;;

@@ -1,2 +1,3 @@
 add_subdirectory(integration)
 add_subdirectory(bench)
+add_subdirectory(e2e)

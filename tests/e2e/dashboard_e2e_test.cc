@@ -1,0 +1,162 @@
+// The dashboard end to end, in a real headless Chromium (Debian's, driven by playwright-core from
+// clients/dashboard/test/e2e.mjs): `altpilot demo --wait-for-goal --dashboard` prepares a town and
+// serves the page; the script checks that the roads and landmarks render, types a goal, watches
+// the car move and arrive, adds a landmark by clicking (operator) and fails to add one as a rider.
+// Then the demo (with its map service) is stopped, a new map service opens the same store, and
+// the landmark must come back through the REST API. The screenshot is kept as a test artifact.
+#include <sys/stat.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "clients/cli/stack.h"
+#include "common/config.h"
+#include "services/map/testing/osm_fixtures.h"
+#include "services/map/town_generator.h"
+#include "tests/integration/child_process.h"
+
+// After Eigen (through stack.h): httplib's <resolv.h> defines `_res`, which breaks Eigen.
+#include <httplib.h>
+
+namespace altpilot {
+namespace {
+
+using std::chrono::seconds;
+
+bool Exists(const std::string& path) {
+  struct stat st;
+  return stat(path.c_str(), &st) == 0;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(DashboardE2e, ADriveAndAnAnnotationInARealBrowser) {
+  const std::string dashboard = std::string(ALTPILOT_SOURCE_DIR) + "/clients/dashboard";
+  if (!Exists("/usr/bin/chromium") || std::system("node --version > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "needs Debian's chromium (/usr/bin/chromium) and node: scripts/bootstrap.sh installs both";
+  }
+  ASSERT_TRUE(Exists(dashboard + "/dist/index.html")) << "the dashboard is not built (cmake builds it when npm is found)";
+  ASSERT_TRUE(Exists(dashboard + "/node_modules/playwright-core")) << "npm ci has not run in " << dashboard;
+
+  const std::string dir = map::testing::TempPath("dashboard_e2e");
+  testing::ChildProcess demo(
+      {testing::BinDir() + "/altpilot", "demo", "--wait-for-goal", "--dashboard", "--seed", "1", "--dir", dir});
+  ASSERT_TRUE(demo.started());
+  const std::string url = demo.WaitForLine("service  dashboard: ", seconds(120));
+  ASSERT_FALSE(url.empty()) << "the demo printed no dashboard line";
+  const std::string rider = demo.WaitForLine("service  token rider: ", seconds(10));
+  const std::string op = demo.WaitForLine("service  token operator: ", seconds(10));
+  ASSERT_FALSE(demo.WaitForLine("waiting  ", seconds(120)).empty()) << "the world was not prepared";
+
+  const std::string artifacts = std::string(ALTPILOT_BINARY_DIR) + "/tests/artifacts";
+  ASSERT_EQ(std::system(("mkdir -p " + artifacts).c_str()), 0);
+  const std::string out = artifacts + "/dashboard_e2e.log";
+  const std::string cmd = "cd " + dashboard + " && DASHBOARD_URL='" + url + "' RIDER_TOKEN='" + rider +
+                          "' OPERATOR_TOKEN='" + op + "' SCREENSHOT='" + artifacts +
+                          "/dashboard.png' TIMEOUT_S=400 node test/e2e.mjs > " + out + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string log = ReadFile(out);
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_NE(log.find("\nok"), std::string::npos) << log;
+  const auto at = log.find("landmark-id: ");
+  ASSERT_NE(at, std::string::npos) << log;
+  const std::string id = log.substr(at + 13, log.find('\n', at) - at - 13);
+  EXPECT_TRUE(Exists(artifacts + "/dashboard.png"));
+
+  // Stop everything, then a new map service on the same store must still have the landmark.
+  demo.Kill(SIGINT);
+  EXPECT_GE(demo.Wait(std::chrono::milliseconds(30000)), 0);
+  cli::StackOptions so;
+  so.services = {"map", "goal_gateway"};
+  so.store_path = dir + "/landmarks.db";
+  so.map_osm = dir + "/given.osm";
+  so.import_landmarks = false;
+  auto stack = cli::Stack::Start(so);
+  ASSERT_TRUE(stack.ok()) << stack.status();
+  const std::string rest = (*stack)->rest_url();
+  const auto colon = rest.rfind(':');
+  httplib::Client http("127.0.0.1", std::stoi(rest.substr(colon + 1)));
+  auto r = http.Get("/v1/landmarks", {{"Authorization", "Bearer " + (*stack)->operator_token()}});
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const nlohmann::json listed = nlohmann::json::parse(r->body);
+  int found = 0;
+  for (const auto& l : listed["landmarks"]) {
+    if (l["id"] == id) {
+      ++found;
+      EXPECT_EQ(l["tag"], "e2e fountain");
+    }
+  }
+  EXPECT_EQ(found, 1) << id << " not in the restarted map service's landmarks";
+}
+
+// The bad-input cases a person must see: an expired token, and the gateway going away (the page
+// says so and retries, and keeps its controls).
+TEST(DashboardE2e, AnExpiredTokenAndAGatewayThatGoesAwayAreShown) {
+  const std::string dashboard = std::string(ALTPILOT_SOURCE_DIR) + "/clients/dashboard";
+  if (!Exists("/usr/bin/chromium") || std::system("node --version > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "needs Debian's chromium (/usr/bin/chromium) and node: scripts/bootstrap.sh installs both";
+  }
+  ASSERT_TRUE(Exists(dashboard + "/dist/index.html"));
+  const std::string town = map::testing::TempPath("e2e_town.osm");
+  map::TownOptions t;
+  t.seed = 2;
+  t.size_m = 300;
+  ASSERT_TRUE(map::WriteTownOsm(t, town).ok());
+  const std::string tokens = map::testing::TempPath("e2e_tokens.yaml");
+  std::ofstream(tokens) << "tokens:\n  - {token: e2e-rider-token-123456, role: rider}\n"
+                           "  - {token: e2e-expired-token-123456, role: operator, name: old-desk, "
+                           "expires: \"2020-01-01T00:00:00Z\"}\n";
+  auto config = Config::FromYaml("goal_gateway: {auth: {tokens_file: " + tokens + "}}\n");
+  ASSERT_TRUE(config.ok());
+  cli::StackOptions so;
+  so.config = *config;
+  so.services = {"map", "pilot", "goal_gateway"};
+  so.store_path = ":memory:";
+  so.map_osm = town;
+  auto stack = cli::Stack::Start(so);
+  ASSERT_TRUE(stack.ok()) << stack.status();
+  const std::string url = (*stack)->dashboard_url();
+  ASSERT_FALSE(url.empty());
+  const std::string artifacts = std::string(ALTPILOT_BINARY_DIR) + "/tests/artifacts";
+  ASSERT_EQ(std::system(("mkdir -p " + artifacts).c_str()), 0);
+  const std::string env = "cd " + dashboard + " && DASHBOARD_URL='" + url +
+                          "' RIDER_TOKEN=e2e-rider-token-123456 OPERATOR_TOKEN=e2e-rider-token-123456 TIMEOUT_S=60 ";
+
+  const std::string bad_log = artifacts + "/dashboard_bad_token.log";
+  const int bad = std::system((env + "E2E_MODE=bad-token BAD_TOKEN=e2e-expired-token-123456 SCREENSHOT='" + artifacts +
+                               "/dashboard_bad_token.png' node test/e2e.mjs > " + bad_log + " 2>&1")
+                                  .c_str());
+  EXPECT_EQ(bad, 0) << ReadFile(bad_log);
+
+  // The page opens, then the gateway (and the rest) go away.
+  FILE* node = popen((env + "E2E_MODE=unreachable SCREENSHOT='" + artifacts + "/dashboard_unreachable.png' " +
+                      "node test/e2e.mjs 2>&1").c_str(),
+                     "r");
+  ASSERT_NE(node, nullptr);
+  std::string out;
+  char line[4096];
+  while (fgets(line, sizeof line, node) != nullptr) {
+    out += line;
+    if (std::string(line).rfind("page-loaded", 0) == 0) {
+      stack->reset();
+    }
+  }
+  const int rc = pclose(node);
+  EXPECT_FALSE(*stack) << "the page never said it had loaded:\n" << out;
+  EXPECT_EQ(rc, 0) << out;
+}
+
+}  // namespace
+}  // namespace altpilot
