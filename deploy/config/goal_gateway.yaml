@@ -6,6 +6,8 @@ server:
 rest:
   address: 127.0.0.1:8080           # REST/JSON for apps and the dashboard ("" disables); printed as "rest: http://…/v1/"
   max_body_bytes: 65536             # larger bodies: 413
+  threads: 32                       # workers; each open dashboard event stream holds one
+  # dashboard_dir: clients/dashboard/dist   # default: the source tree's build of the dashboard
 map_service: 127.0.0.1:50051        # landmarks by meaning and the road map
 vehicles: ["car-1=127.0.0.1:50057"] # id=host:port of each vehicle's pilot service
 default_vehicle: car-1              # when a request names none

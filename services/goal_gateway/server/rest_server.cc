@@ -1,5 +1,6 @@
 #include "services/goal_gateway/server/rest_server.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 
@@ -131,6 +132,8 @@ absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions&
   s->host_ = hp->first;
   s->http_ = std::make_unique<httplib::Server>();
   s->http_->set_payload_max_length(options.max_body_bytes);
+  const int threads = std::max(2, options.threads);
+  s->http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   s->http_->set_read_timeout(10, 0);
   s->http_->set_write_timeout(10, 0);
   if (!options.dashboard_dir.empty() && std::filesystem::is_regular_file(options.dashboard_dir + "/index.html")) {

@@ -22,6 +22,8 @@ struct RestOptions {
   size_t max_body_bytes = 64 * 1024;
   // The built dashboard (clients/dashboard/dist) served at "/"; empty or missing: not served.
   std::string dashboard_dir;
+  // Worker threads. Each open event stream (a dashboard watching a vehicle) holds one.
+  int threads = 32;
 };
 
 // REST/JSON for the mobile app and the dashboard: the GoalService's messages in protobuf's JSON
