@@ -25,12 +25,14 @@ class GoalTextParser {
  public:
   static absl::StatusOr<std::unique_ptr<GoalTextParser>> Create(const OfflineParserOptions& offline,
                                                                 const std::optional<LlmOptions>& llm);
-  // INVALID_ARGUMENT for text the offline parser refuses (empty, too long, no content word).
+  // INVALID_ARGUMENT for empty or oversized text (refused before any model is asked), and for
+  // text the offline parser refuses when it is the one answering (no content word).
   absl::StatusOr<ParsedText> Parse(std::string_view text) const;
   bool has_llm() const { return llm_ != nullptr; }
 
  private:
   GoalTextParser() = default;
+  size_t max_text_chars_ = 500;
   std::unique_ptr<OfflineGoalParser> offline_;
   std::unique_ptr<LlmGoalParser> llm_;
 };

@@ -57,6 +57,16 @@ TEST_F(GoalTextParserTest, AnythingButOneValidGoalCallFallsBackToTheOfflineParse
   EXPECT_NE(r->backend.find("unavailable"), std::string::npos) << r->backend;
 }
 
+TEST_F(GoalTextParserTest, TheModelIsAskedFirstSoItCanReadWhatTheLexiconCannot) {
+  auto parser = Parser(std::chrono::milliseconds(500));
+  server_.set_reply(Reply{200, ToolCallCompletion("goal", R"({"description": "bench"})")});
+  auto r = parser->Parse("take me there");  // no place, no need: the offline parser refuses it
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->description, "bench");
+  server_.set_reply(Reply{500, "{}"});
+  EXPECT_EQ(parser->Parse("take me there").status().code(), absl::StatusCode::kInvalidArgument);
+}
+
 TEST_F(GoalTextParserTest, BadTextIsRefusedBeforeAnythingIsSent) {
   auto parser = Parser();
   EXPECT_EQ(parser->Parse("   ").status().code(), absl::StatusCode::kInvalidArgument);
