@@ -5,6 +5,7 @@
 #include "clients/cli/commands.h"
 #include "common/config.h"
 #include "common/logging.h"
+#include "common/rpc/tls.h"
 #include "services/map/server/map_server.h"
 #include "clients/cli/stack.h"
 #include "services/localization/server/localization_server.h"
@@ -21,10 +22,15 @@ struct ServeFlags {
   std::vector<std::string> overrides;
 };
 
+// The config file with the --set overrides; its tls: section (if any) becomes the process's
+// transport security (common/rpc/tls.h) before any server or channel exists.
 absl::StatusOr<Config> LoadConfig(const ServeFlags& f) {
   auto c = Config::Load(f.config);
   if (!c.ok()) return c.status();
   if (auto s = c->ApplyOverrides(f.overrides); !s.ok()) return s;
+  auto tls = rpc::TlsConfigFrom(*c);
+  if (!tls.ok()) return tls.status();
+  rpc::SetProcessTls(*tls);
   return c;
 }
 

@@ -5,6 +5,7 @@
 #include <grpcpp/support/channel_arguments.h>
 
 #include "absl/strings/str_cat.h"
+#include "common/rpc/tls.h"
 
 namespace altpilot::rpc {
 
@@ -12,7 +13,8 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address, const Cha
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(options.max_message_bytes);
   args.SetMaxSendMessageSize(options.max_message_bytes);
-  return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  // Plaintext, or mutual TLS when the process is configured for it (common/rpc/tls.h).
+  return grpc::CreateCustomChannel(address, ChannelCredentialsFor(address), args);
 }
 
 absl::Status WaitForChannel(const std::shared_ptr<grpc::Channel>& channel, std::chrono::milliseconds timeout) {
