@@ -1,5 +1,7 @@
 #include "services/map/server/map_server.h"
 
+#include <prometheus/gauge.h>
+
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
 #include "services/map/sqlite_landmark_store.h"
@@ -55,10 +57,25 @@ absl::StatusOr<std::unique_ptr<MapServer>> MapServer::Start(const MapServerConfi
   auto runner = rpc::ServerRunner::Start(server_options, {s->service_.get()});
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);
+  // altpilot_landmarks: the store's landmark count, kept by its change stream (a listener only
+  // adds to a gauge: it runs under the catalog's write lock).
+  prometheus::Gauge* count = &prometheus::BuildGauge()
+                                  .Name("altpilot_landmarks")
+                                  .Help("Landmarks in the map service's store")
+                                  .Register(s->runner_->registry())
+                                  .Add({});
+  MapState* state = s->state_.get();
+  count->Set(static_cast<double>(state->catalog().size()));
+  auto token = state->catalog().Subscribe(state->catalog().revision(), [count](const LandmarkChange& c) {
+    if (c.kind == LandmarkChange::Kind::kCreated) count->Increment();
+    if (c.kind == LandmarkChange::Kind::kDeleted) count->Decrement();
+  });
+  if (token.ok()) s->count_subscription_ = *token;
   return s;
 }
 
 MapServer::~MapServer() {
+  if (state_ && count_subscription_ != 0) state_->catalog().Unsubscribe(count_subscription_);
   if (runner_) {
     runner_->Shutdown();
     runner_->Wait();

@@ -51,6 +51,7 @@ class MapServer {
   std::unique_ptr<MapState> state_;
   std::unique_ptr<MapGrpcService> service_;
   std::unique_ptr<rpc::ServerRunner> runner_;
+  int count_subscription_ = 0;  // the landmark-count gauge's change listener
 };
 
 }  // namespace altpilot::map::server

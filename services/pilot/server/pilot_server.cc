@@ -1,5 +1,11 @@
 #include "services/pilot/server/pilot_server.h"
 
+#include <algorithm>
+#include <cmath>
+
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+
 #include "absl/strings/str_cat.h"
 #include "common/rpc/latest_value_writer.h"
 #include "common/rpc/reactors.h"
@@ -38,6 +44,52 @@ grpc::ServerWriteReactor<v1::MissionStatus>* PilotGrpcService::Watch(grpc::Callb
                     [pilot](int token) { pilot->Unsubscribe(token); });
 }
 
+namespace {
+
+// What the pilot's status stream says, as Prometheus metrics (for the fleet's Grafana):
+//   altpilot_pilot_stage_latency_seconds{stage}  vehicle, perception, localization, planner, tick
+//   altpilot_localization_particles, altpilot_localization_health (1 LOCALIZING, 2 LOCALIZED,
+//   3 LOST), altpilot_localization_position_sd_m, altpilot_pilot_mission_state (MissionState)
+// The listener runs under the pilot's lock: it only sets gauges and observes histograms.
+Pilot::Listener MetricsListener(prometheus::Registry& registry) {
+  auto& latency = prometheus::BuildHistogram()
+                      .Name("altpilot_pilot_stage_latency_seconds")
+                      .Help("Time of each stage of the pilot's tick")
+                      .Register(registry);
+  const prometheus::Histogram::BucketBoundaries buckets = {0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1, 2};
+  struct Stages {
+    prometheus::Histogram *vehicle, *perception, *localization, *planner, *tick;
+  };
+  auto stages = std::make_shared<Stages>(Stages{&latency.Add({{"stage", "vehicle"}}, buckets),
+                                                &latency.Add({{"stage", "perception"}}, buckets),
+                                                &latency.Add({{"stage", "localization"}}, buckets),
+                                                &latency.Add({{"stage", "planner"}}, buckets),
+                                                &latency.Add({{"stage", "tick"}}, buckets)});
+  const auto gauge = [&registry](const char* name, const char* help) {
+    return &prometheus::BuildGauge().Name(name).Help(help).Register(registry).Add({});
+  };
+  prometheus::Gauge* particles = gauge("altpilot_localization_particles", "Particles of the localization estimate");
+  prometheus::Gauge* health =
+      gauge("altpilot_localization_health", "Localization health: 1 LOCALIZING, 2 LOCALIZED, 3 LOST");
+  prometheus::Gauge* spread = gauge("altpilot_localization_position_sd_m", "Posterior position spread (m, 1 sigma)");
+  prometheus::Gauge* state = gauge("altpilot_pilot_mission_state", "Mission state (altpilot.v1.MissionState number)");
+  return [stages, particles, health, spread, state](const v1::MissionStatus& s) {
+    state->Set(s.state());
+    if (s.tick() == 0) return;
+    const v1::StageLatency& l = s.latency();
+    stages->vehicle->Observe(l.vehicle_ms() / 1e3);
+    stages->perception->Observe(l.perception_ms() / 1e3);
+    stages->localization->Observe(l.localization_ms() / 1e3);
+    stages->planner->Observe(l.planner_ms() / 1e3);
+    stages->tick->Observe(l.tick_ms() / 1e3);
+    particles->Set(s.estimate().particle_count());
+    health->Set(s.estimate().health());
+    spread->Set(std::sqrt(std::max(0.0, s.estimate().position_variance_m2())));
+  };
+}
+
+}  // namespace
+
 absl::StatusOr<PilotServerConfig> PilotServerConfigFrom(const Config& c) {
   PilotServerConfig p;
   ALTPILOT_ASSIGN_OR_RETURN(p.server.address,
@@ -67,10 +119,12 @@ absl::StatusOr<std::unique_ptr<PilotServer>> PilotServer::Start(const PilotServe
   auto runner = rpc::ServerRunner::Start(named, {s->service_.get()});
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);
+  s->metrics_token_ = s->pilot_->Subscribe(MetricsListener(s->runner_->registry()));
   return s;
 }
 
 PilotServer::~PilotServer() {
+  if (pilot_ && metrics_token_ != 0) pilot_->Unsubscribe(metrics_token_);
   if (runner_) {
     runner_->Shutdown();
     runner_->Wait();

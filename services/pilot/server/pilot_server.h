@@ -58,6 +58,7 @@ class PilotServer {
   std::shared_ptr<Pilot> pilot_;
   std::unique_ptr<PilotGrpcService> service_;
   std::unique_ptr<rpc::ServerRunner> runner_;
+  int metrics_token_ = 0;  // the status listener that keeps the pilot's Prometheus metrics
 };
 
 }  // namespace altpilot::pilot::server
