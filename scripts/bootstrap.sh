@@ -11,7 +11,7 @@ BUILD=${ALTPILOT_BUILD_DIR:-$ROOT/build}
 JOBS=${JOBS:-2}
 
 PACKAGES=(
-  g++ cmake pkg-config make git python3 ca-certificates
+  g++ cmake pkg-config make git python3 ca-certificates openssl
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libpcl-dev libopencv-dev libosmium2-dev libprotozero-dev
   zlib1g-dev libbz2-dev libexpat1-dev
@@ -19,8 +19,9 @@ PACKAGES=(
   libcli11-dev libyaml-cpp-dev libboost-dev
   wordnet-dev wordnet-base libgtest-dev libgmock-dev libbenchmark-dev libgeographiclib-dev
 )
-# Only for the test suite: the browser the dashboard's end-to-end test drives.
-TEST_PACKAGES=(chromium)
+# Only for the test suite: the browser the dashboard's end-to-end test drives, and Debian's
+# docker-compose to validate docker-compose.yml (no Docker engine is needed for that).
+TEST_PACKAGES=(chromium docker-compose python3-yaml)
 
 deps() {
   local missing=() wanted=("${PACKAGES[@]}")
