@@ -6,6 +6,8 @@ find_package(absl CONFIG REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
+# libpq (C client, libpq-dev) for the PostgreSQL landmark store: PostgreSQL::PostgreSQL.
+find_package(PostgreSQL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

@@ -15,13 +15,14 @@ PACKAGES=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libpcl-dev libopencv-dev libosmium2-dev libprotozero-dev
   zlib1g-dev libbz2-dev libexpat1-dev
-  prometheus-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libcpp-httplib-dev
+  prometheus-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libpq-dev libcpp-httplib-dev
   libcli11-dev libyaml-cpp-dev libboost-dev
   wordnet-dev wordnet-base libgtest-dev libgmock-dev libbenchmark-dev libgeographiclib-dev
 )
 # Only for the test suite: the browser the dashboard's end-to-end test drives, and Debian's
-# docker-compose to validate docker-compose.yml (no Docker engine is needed for that).
-TEST_PACKAGES=(chromium docker-compose python3-yaml)
+# docker-compose to validate docker-compose.yml (no Docker engine is needed for that), and the
+# PostgreSQL server the landmark store tests start (as the `postgres` user when run as root).
+TEST_PACKAGES=(chromium docker-compose python3-yaml postgresql)
 
 deps() {
   local missing=() wanted=("${PACKAGES[@]}")

@@ -11,7 +11,7 @@
 #include "services/map/geojson.h"
 #include "services/map/landmark_catalog.h"
 #include "services/map/road_map.h"
-#include "services/map/sqlite_landmark_store.h"
+#include "services/map/landmark_store_factory.h"
 
 namespace altpilot::cli {
 namespace {
@@ -132,7 +132,7 @@ void RegisterLandmarkCommands(CLI::App& app) {
     cmd->add_option("--bbox", *bbox, "min_lat,min_lon,max_lat,max_lon");
     cmd->add_option("--limit", *limit, "At most this many (0 = all)");
     cmd->callback([common, bbox, limit] {
-      auto store = map::SqliteLandmarkStore::Open(common->store);
+      auto store = map::OpenLandmarkStore(common->store);
       Exit(store.status());
       std::optional<map::LatLonBox> box;
       if (!bbox->empty()) {
@@ -154,7 +154,7 @@ void RegisterLandmarkCommands(CLI::App& app) {
     AddStoreOption(cmd, *common, true);
     cmd->add_option("id", *id, "Landmark id")->required();
     cmd->callback([common, id] {
-      auto store = map::SqliteLandmarkStore::Open(common->store);
+      auto store = map::OpenLandmarkStore(common->store);
       Exit(store.status());
       auto c = (*store)->Delete(*id);
       Exit(c.status());
@@ -197,7 +197,7 @@ void RegisterLandmarkCommands(CLI::App& app) {
     AddStoreOption(cmd, *common, true);
     cmd->add_option("--out", *out, "Output file (default: stdout)");
     cmd->callback([common, out] {
-      auto store = map::SqliteLandmarkStore::Open(common->store);
+      auto store = map::OpenLandmarkStore(common->store);
       Exit(store.status());
       auto list = (*store)->List(std::nullopt, 0);
       Exit(list.status());

@@ -1,12 +1,12 @@
 #include "clients/cli/map_catalog.h"
 
-#include "services/map/sqlite_landmark_store.h"
+#include "services/map/landmark_store_factory.h"
 
 namespace altpilot::cli {
 
 absl::StatusOr<std::unique_ptr<map::LandmarkCatalog>> OpenCatalog(const std::string& store_path,
                                                                   const std::string& encoder_kind) {
-  auto store = map::SqliteLandmarkStore::Open(store_path);
+  auto store = map::OpenLandmarkStore(store_path);  // SQLite, or a postgresql:// URI
   if (!store.ok()) return store.status();
   text::TextEncoderOptions o;
   o.kind = encoder_kind;
@@ -23,7 +23,7 @@ absl::StatusOr<std::unique_ptr<map::LandmarkCatalog>> OpenSearchCatalog(const ma
   std::vector<map::Landmark> all = m.osm_landmarks();
   for (auto& l : all) l.id = l.osm_ref;  // stable, meaningful ids for OSM nodes
   if (!store_path.empty()) {
-    auto store = map::SqliteLandmarkStore::Open(store_path);
+    auto store = map::OpenLandmarkStore(store_path);
     if (!store.ok()) return store.status();
     auto stored = (*store)->List(std::nullopt, 0);
     if (!stored.ok()) return stored.status();

@@ -12,7 +12,11 @@ map:
   lane_width_m: 3.25                # width = lanes × this when a way has lanes but no width
   extra_highways: []                # highway types to drive on besides the defaults, e.g. [track]
 landmarks:
-  store: altpilot-landmarks.db      # SQLite file (WAL, synchronous=FULL); ":memory:" = throwaway
+  # A SQLite file (WAL, synchronous=FULL), ":memory:" (throwaway), or a PostgreSQL URI in libpq
+  # syntax, e.g. postgresql://altpilot:PASSWORD@db.local:5432/landmarks?sslmode=require (also
+  # postgres://), so several map services can share one store. The schema is created and migrated
+  # on start; the user needs CREATE on the database's schema the first time.
+  store: altpilot-landmarks.db
 text_encoder:
   kind: wordnet                     # wordnet (lexical semantics) or hashing (exact words only)
   dimension: 512

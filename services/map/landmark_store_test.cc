@@ -1,10 +1,16 @@
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <thread>
 
 #include <gtest/gtest.h>
 
-#include "services/map/sqlite_landmark_store.h"
+#include "services/map/internal/pg_connection.h"
+#include "services/map/landmark_store_factory.h"
 #include "services/map/testing/osm_fixtures.h"
+#include "services/map/testing/postgres_server.h"
 
 namespace altpilot::map {
 namespace {
@@ -16,27 +22,86 @@ Landmark Make(const std::string& tag, double lat = 48.2, double lon = 16.37) {
   return lm;
 }
 
-class LandmarkStoreTest : public ::testing::Test {
+// One PostgreSQL server per test process, started on first use (SQLite-only runs never start
+// one) and stopped after the last test.
+class PostgresEnvironment : public ::testing::Environment {
+ public:
+  static absl::StatusOr<testing::PostgresServer*> Server() {
+    if (!started_) {
+      started_ = true;
+      auto server = testing::PostgresServer::Start();
+      if (server.ok()) {
+        server_ = std::move(*server);
+      } else {
+        status_ = server.status();
+      }
+    }
+    if (!server_) return status_;
+    return server_.get();
+  }
+  // A new, empty database per test; its URI.
+  static absl::StatusOr<std::string> NewDatabase() {
+    auto server = Server();
+    if (!server.ok()) return server.status();
+    return (*server)->CreateDatabase("landmarks_" + std::to_string(++databases_));
+  }
+  void TearDown() override { server_.reset(); }
+
+ private:
+  static inline bool started_ = false;
+  static inline absl::Status status_;
+  static inline std::unique_ptr<testing::PostgresServer> server_;
+  static inline int databases_ = 0;
+};
+::testing::Environment* const kPostgresEnvironment = ::testing::AddGlobalTestEnvironment(new PostgresEnvironment);
+
+#define SKIP_WITHOUT_POSTGRES()                                                         \
+  if (auto server = PostgresEnvironment::Server(); absl::IsNotFound(server.status())) { \
+    GTEST_SKIP() << server.status().message();                                          \
+  }
+
+enum class Backend { kSqlite, kPostgres };
+
+// The contract tests, run against every backend through OpenLandmarkStore.
+class LandmarkStoreTest : public ::testing::TestWithParam<Backend> {
  protected:
   void SetUp() override {
-    path_ = testing::TempPath("store_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + ".db");
-    Cleanup();
-    auto s = SqliteLandmarkStore::Open(path_);
+    if (GetParam() == Backend::kSqlite) {
+      std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+      std::replace(name.begin(), name.end(), '/', '_');
+      path_ = testing::TempPath("store_" + name + ".db");
+      Cleanup();
+      spec_ = path_;
+    } else {
+      SKIP_WITHOUT_POSTGRES();
+      auto uri = PostgresEnvironment::NewDatabase();
+      ASSERT_TRUE(uri.ok()) << uri.status();
+      spec_ = *uri;
+    }
+    auto s = OpenLandmarkStore(spec_);
     ASSERT_TRUE(s.ok()) << s.status();
     store_ = std::move(*s);
   }
   void TearDown() override {
     store_.reset();
-    Cleanup();
+    if (!path_.empty()) Cleanup();
   }
   void Cleanup() {
     for (const char* suffix : {"", "-wal", "-shm"}) std::remove((path_ + suffix).c_str());
   }
-  std::string path_;
-  std::unique_ptr<SqliteLandmarkStore> store_;
+  std::string spec_;
+  std::string path_;  // SQLite only
+  std::unique_ptr<LandmarkStore> store_;
 };
 
-TEST_F(LandmarkStoreTest, CrudWithRevisions) {
+void PrintTo(Backend backend, std::ostream* os) { *os << (backend == Backend::kSqlite ? "Sqlite" : "Postgres"); }
+std::string BackendName(const ::testing::TestParamInfo<Backend>& backend) {
+  return ::testing::PrintToString(backend.param);
+}
+INSTANTIATE_TEST_SUITE_P(Backends, LandmarkStoreTest, ::testing::Values(Backend::kSqlite, Backend::kPostgres),
+                         BackendName);
+
+TEST_P(LandmarkStoreTest, CrudWithRevisions) {
   auto c = store_->Create(Make("  bench "));
   ASSERT_TRUE(c.ok()) << c.status();
   EXPECT_EQ(c->landmark.tag, "bench");
@@ -73,7 +138,7 @@ TEST_F(LandmarkStoreTest, CrudWithRevisions) {
   EXPECT_EQ(store_->ChangesSince(2, 0)->size(), 1u);
 }
 
-TEST_F(LandmarkStoreTest, InvalidInputIsRejectedAndChangesNothing) {
+TEST_P(LandmarkStoreTest, InvalidInputIsRejectedAndChangesNothing) {
   for (const std::string& tag : std::vector<std::string>{"", "   ", "one two three four", std::string(65, 'a'), "bad\x01tag", "\xff\xfe"}) {
     auto c = store_->Create(Make(tag));
     EXPECT_EQ(c.status().code(), absl::StatusCode::kInvalidArgument) << "tag: " << tag;
@@ -98,7 +163,7 @@ TEST_F(LandmarkStoreTest, InvalidInputIsRejectedAndChangesNothing) {
   EXPECT_EQ(store_->Create(dup).status().code(), absl::StatusCode::kAlreadyExists);
 }
 
-TEST_F(LandmarkStoreTest, UpsertByOsmRefIsIdempotent) {
+TEST_P(LandmarkStoreTest, UpsertByOsmRefIsIdempotent) {
   std::vector<Landmark> osm;
   for (int i = 0; i < 20; ++i) {
     Landmark lm = Make(i % 2 ? "bench" : "street lamp", 48.2 + i * 1e-4);
@@ -121,7 +186,7 @@ TEST_F(LandmarkStoreTest, UpsertByOsmRefIsIdempotent) {
   EXPECT_EQ(*store_->Count(), 20u);
 }
 
-TEST_F(LandmarkStoreTest, BoxListing) {
+TEST_P(LandmarkStoreTest, BoxListing) {
   ASSERT_TRUE(store_->Create(Make("a", 48.20, 16.37)).ok());
   ASSERT_TRUE(store_->Create(Make("b", 48.21, 16.38)).ok());
   ASSERT_TRUE(store_->Create(Make("c", 48.30, 16.50)).ok());
@@ -132,13 +197,13 @@ TEST_F(LandmarkStoreTest, BoxListing) {
   EXPECT_EQ(store_->List(LatLonBox{{49, 16}, {48, 17}}, 0).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
-TEST_F(LandmarkStoreTest, DurableAcrossReopen) {
+TEST_P(LandmarkStoreTest, DurableAcrossReopen) {
   auto c = store_->Create(Make("fountain"));
   ASSERT_TRUE(c.ok());
   ASSERT_TRUE(store_->PutFeatures("enc/3", {{c->landmark.id, {1.0f, 2.0f, 3.0f}}}).ok());
   store_.reset();
-  auto reopened = SqliteLandmarkStore::Open(path_);
-  ASSERT_TRUE(reopened.ok());
+  auto reopened = OpenLandmarkStore(spec_);  // a new file handle / connection
+  ASSERT_TRUE(reopened.ok()) << reopened.status();
   EXPECT_EQ((*reopened)->Get(c->landmark.id)->tag, "fountain");
   EXPECT_EQ((*reopened)->Revision(), 1u);
   auto f = (*reopened)->GetFeatures("enc/3");
@@ -154,9 +219,242 @@ TEST_F(LandmarkStoreTest, DurableAcrossReopen) {
 }
 
 TEST(LandmarkStoreOpen, UnopenablePathIsAClearError) {
-  auto s = SqliteLandmarkStore::Open("/nonexistent/dir/x.db");
+  auto s = OpenLandmarkStore("/nonexistent/dir/x.db");
   EXPECT_EQ(s.status().code(), absl::StatusCode::kUnavailable);
   EXPECT_NE(s.status().message().find("/nonexistent/dir/x.db"), std::string::npos);
+}
+
+// PostgreSQL only: several clients on one database, a server crash, connection errors.
+class PostgresLandmarkStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    SKIP_WITHOUT_POSTGRES();
+    auto server = PostgresEnvironment::Server();
+    ASSERT_TRUE(server.ok()) << server.status();
+    server_ = *server;
+    auto uri = PostgresEnvironment::NewDatabase();
+    ASSERT_TRUE(uri.ok()) << uri.status();
+    uri_ = *uri;
+    db_ = uri_.substr(uri_.rfind('/') + 1);
+  }
+  // A new client: its own connection, as another map service would have.
+  std::unique_ptr<LandmarkStore> Open() {
+    auto s = OpenLandmarkStore(uri_);
+    EXPECT_TRUE(s.ok()) << s.status();
+    return s.ok() ? std::move(*s) : nullptr;
+  }
+  testing::PostgresServer* server_ = nullptr;
+  std::string uri_, db_;
+};
+
+TEST_F(PostgresLandmarkStoreTest, AcknowledgedWritesSurviveAServerCrash) {
+  auto store = Open();
+  ASSERT_NE(store, nullptr);
+  std::vector<std::string> ids;
+  for (const char* tag : {"bench", "fountain", "bus stop"}) {
+    auto c = store->Create(Make(tag));
+    ASSERT_TRUE(c.ok()) << c.status();
+    ids.push_back(c->landmark.id);
+  }
+  ASSERT_TRUE(store->PutFeatures("enc/2", {{ids[0], {0.5f, -1.0f}}}).ok());
+  // Immediate shutdown (no checkpoint, only the WAL), then crash recovery. The store's connection
+  // is dead without libpq knowing: the next write fails at BEGIN and is retried on a new one.
+  ASSERT_TRUE(server_->Crash().ok());
+  ASSERT_TRUE(server_->Restart().ok());
+  auto next = store->Create(Make("kiosk"));
+  ASSERT_TRUE(next.ok()) << next.status();
+  EXPECT_EQ(next->revision, 4u);
+
+  ASSERT_TRUE(server_->Crash().ok());  // while it is down: UNAVAILABLE naming the server
+  auto down = store->Get(ids[0]);
+  EXPECT_EQ(down.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_NE(down.status().message().find("127.0.0.1"), std::string::npos) << down.status();
+  EXPECT_EQ(store->Create(Make("atm")).status().code(), absl::StatusCode::kUnavailable);
+
+  ASSERT_TRUE(server_->Restart().ok());
+  auto back = store->Get(ids[2]);  // the same store reconnects by itself
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->tag, "bus stop");
+  EXPECT_EQ(store->Revision(), 4u);
+  EXPECT_EQ(*store->Count(), 4u);
+  auto f = store->GetFeatures("enc/2");
+  ASSERT_TRUE(f.ok()) << f.status();
+  ASSERT_EQ(f->count(ids[0]), 1u);
+  EXPECT_FLOAT_EQ(f->at(ids[0])[1], -1.0f);
+}
+
+TEST_F(PostgresLandmarkStoreTest, ConcurrentClientsKeepEveryAcknowledgedWrite) {
+  constexpr int kClients = 4;
+  constexpr int kLandmarksPerClient = 25;  // a create and an update each, plus a few shared upserts
+  std::vector<std::unique_ptr<LandmarkStore>> stores;
+  for (int c = 0; c < kClients; ++c) {
+    stores.push_back(Open());
+    ASSERT_NE(stores.back(), nullptr);
+  }
+  std::vector<std::vector<LandmarkChange>> acked(kClients);
+  std::vector<std::vector<absl::Status>> errors(kClients);
+  std::vector<std::thread> threads;
+  for (int c = 0; c < kClients; ++c) {
+    threads.emplace_back([&, c] {
+      auto record = [&](const absl::StatusOr<LandmarkChange>& change) {
+        if (change.ok()) {
+          acked[c].push_back(*change);
+        } else {
+          errors[c].push_back(change.status());
+        }
+        return change.ok();
+      };
+      for (int n = 0; n < kLandmarksPerClient; ++n) {
+        const std::string suffix = "c" + std::to_string(c) + " n" + std::to_string(n);
+        auto created = stores[c]->Create(Make("lamp " + suffix, 48.2 + n * 1e-4, 16.37 + c * 1e-4));
+        if (!record(created)) continue;
+        Landmark lm = created->landmark;
+        lm.tag = "bench " + suffix;
+        record(stores[c]->Update(lm));
+        if (n % 5 == 0) {  // every client also edits one shared OSM node: one create, then updates
+          Landmark shared = Make("shared c" + std::to_string(c));
+          shared.source = LandmarkSource::kOsm;
+          shared.osm_ref = "node/77";
+          auto changes = stores[c]->Upsert({shared});
+          if (!changes.ok()) {
+            errors[c].push_back(changes.status());
+          } else {
+            acked[c].insert(acked[c].end(), changes->begin(), changes->end());
+          }
+        }
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (int c = 0; c < kClients; ++c) EXPECT_TRUE(errors[c].empty()) << "client " << c << ": " << errors[c].front();
+
+  std::map<uint64_t, LandmarkChange> by_revision;
+  std::map<std::string, LandmarkChange> last_by_id;
+  for (const auto& list : acked) {
+    for (const auto& change : list) {
+      EXPECT_TRUE(by_revision.emplace(change.revision, change).second) << "revision " << change.revision << " twice";
+      auto& last = last_by_id[change.landmark.id];
+      if (change.revision > last.revision) last = change;
+    }
+  }
+  ASSERT_GE(by_revision.size(), 2u * kClients * kLandmarksPerClient + 1);
+  EXPECT_EQ(by_revision.begin()->first, 1u);
+  EXPECT_EQ(by_revision.rbegin()->first, by_revision.size());  // gap-free
+
+  auto reader = Open();
+  ASSERT_NE(reader, nullptr);
+  EXPECT_EQ(reader->Revision(), by_revision.size());
+  auto log = reader->ChangesSince(0, 0);
+  ASSERT_TRUE(log.ok()) << log.status();
+  ASSERT_EQ(log->size(), by_revision.size());
+  for (const LandmarkChange& change : *log) {
+    const LandmarkChange& mine = by_revision[change.revision];
+    EXPECT_EQ(change.kind, mine.kind) << change.revision;
+    EXPECT_EQ(change.landmark.id, mine.landmark.id) << change.revision;
+    EXPECT_EQ(change.landmark.tag, mine.landmark.tag) << change.revision;
+  }
+  auto all = reader->List(std::nullopt, 0);
+  ASSERT_TRUE(all.ok()) << all.status();
+  EXPECT_EQ(all->size(), static_cast<size_t>(kClients * kLandmarksPerClient + 1));
+  EXPECT_EQ(std::count_if(all->begin(), all->end(), [](const Landmark& l) { return l.osm_ref == "node/77"; }), 1);
+  for (const Landmark& lm : *all) {  // each landmark is as its last acknowledged write left it
+    ASSERT_EQ(last_by_id.count(lm.id), 1u) << lm.id;
+    EXPECT_EQ(lm.tag, last_by_id[lm.id].landmark.tag);
+    EXPECT_EQ(lm.revision, last_by_id[lm.id].revision);
+  }
+}
+
+TEST_F(PostgresLandmarkStoreTest, ClientsShareOneSchemaAndSeeEachOthersWrites) {
+  // Four services start at once on an empty database: the advisory lock lets one migrate.
+  std::vector<std::unique_ptr<LandmarkStore>> stores(4);
+  std::vector<std::thread> threads;
+  for (auto& store : stores) threads.emplace_back([&] { store = Open(); });
+  for (auto& t : threads) t.join();
+  for (const auto& store : stores) ASSERT_NE(store, nullptr);
+  const std::string migrations_sql = "SELECT version, applied_at FROM schema_migrations ORDER BY version";
+  auto migrations = server_->Query(db_, migrations_sql);
+  ASSERT_TRUE(migrations.ok()) << migrations.status();
+  ASSERT_EQ(migrations->size(), 1u);
+  EXPECT_EQ((*migrations)[0][0], "1");
+
+  auto late = Open();  // a later start finds the schema current and migrates nothing
+  ASSERT_NE(late, nullptr);
+  EXPECT_EQ(*server_->Query(db_, migrations_sql), *migrations);
+
+  auto created = stores[0]->Create(Make("bench"));
+  ASSERT_TRUE(created.ok()) << created.status();
+  EXPECT_EQ(late->Get(created->landmark.id)->tag, "bench");
+  Landmark up = created->landmark;
+  up.tag = "picnic table";
+  ASSERT_TRUE(late->Update(up).ok());
+  EXPECT_EQ(stores[3]->Get(up.id)->tag, "picnic table");
+  EXPECT_EQ(stores[1]->Revision(), 2u);
+  EXPECT_EQ(stores[2]->ChangesSince(1, 0)->size(), 1u);
+}
+
+TEST_F(PostgresLandmarkStoreTest, DeadlockedWriteIsRetried) {
+  auto store = Open();
+  ASSERT_NE(store, nullptr);
+  auto created = store->Create(Make("bench"));
+  ASSERT_TRUE(created.ok()) << created.status();
+  // Another client locks the landmark's row, the store's Update takes the store lock and waits for
+  // that row, then the other client asks for the store lock: a deadlock. The other session's long
+  // deadlock_timeout makes the store's backend (200 ms, see PostgresServer) the one aborted (40P01).
+  auto other = internal::PgConnection::Open(uri_, 5);
+  ASSERT_TRUE(other.ok()) << other.status();
+  PGconn* const o = (*other)->get();
+  ASSERT_TRUE(internal::PgExec(o, "SET deadlock_timeout = '60s'").ok());
+  ASSERT_TRUE(internal::PgExec(o, "BEGIN").ok());
+  ASSERT_TRUE(internal::PgQuery(o, "SELECT 1 FROM landmarks WHERE id = $1 FOR UPDATE",
+                                internal::PgParams().Text(created->landmark.id))
+                  .ok());
+  absl::StatusOr<LandmarkChange> updated;
+  std::thread writer([&] {
+    Landmark lm = created->landmark;
+    lm.tag = "kiosk";
+    updated = store->Update(lm);
+  });
+  const std::string waiting =
+      "SELECT count(*) FROM pg_stat_activity WHERE datname = current_database() "
+      "AND wait_event_type = 'Lock'";
+  for (int i = 0; i < 500 && (*server_->Query(db_, waiting))[0][0] != "1"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(internal::PgQuery(o, "SELECT revision FROM store_revision FOR UPDATE").ok());
+  ASSERT_TRUE(internal::PgExec(o, "COMMIT").ok());
+  writer.join();
+  ASSERT_TRUE(updated.ok()) << updated.status();  // retried after the deadlock, once the other committed
+  EXPECT_EQ(store->Get(created->landmark.id)->tag, "kiosk");
+  EXPECT_EQ(store->Revision(), 2u);
+}
+
+TEST_F(PostgresLandmarkStoreTest, NewerSchemaIsRefused) {
+  ASSERT_NE(Open(), nullptr);
+  ASSERT_TRUE(server_->Query(db_, "INSERT INTO schema_migrations (version) VALUES (99)").ok());
+  auto s = OpenLandmarkStore(uri_);
+  EXPECT_EQ(s.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_NE(s.status().message().find("schema version 99 is newer"), std::string::npos) << s.status();
+}
+
+// Needs libpq only, no server.
+TEST(PostgresLandmarkStoreOpen, BadUriOrUnreachableServerIsAClearError) {
+  EXPECT_EQ(OpenLandmarkStore("postgresql://127.0.0.1:notaport/landmarks").status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(OpenLandmarkStore("postgres://127.0.0.1/landmarks?no_such_option=1").status().code(),
+            absl::StatusCode::kInvalidArgument);
+  auto bad_escape = OpenLandmarkStore("postgresql://alice:%zz@127.0.0.1/landmarks");
+  EXPECT_EQ(bad_escape.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(bad_escape.status().message().find("%zz"), std::string::npos) << bad_escape.status();
+
+  auto port = testing::PickFreePort();  // nothing listens there
+  ASSERT_TRUE(port.ok()) << port.status();
+  auto down = OpenLandmarkStore("postgresql://alice:s3cret@127.0.0.1:" + std::to_string(*port) + "/landmarks");
+  EXPECT_EQ(down.status().code(), absl::StatusCode::kUnavailable);
+  for (const std::string& part :
+       {std::string("127.0.0.1"), std::to_string(*port), std::string("landmarks"), std::string("alice")}) {
+    EXPECT_NE(down.status().message().find(part), std::string::npos) << part << " in " << down.status();
+  }
+  EXPECT_EQ(down.status().message().find("s3cret"), std::string::npos) << down.status();
 }
 
 }  // namespace

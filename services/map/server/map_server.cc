@@ -4,7 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
-#include "services/map/sqlite_landmark_store.h"
+#include "services/map/landmark_store_factory.h"
 
 namespace altpilot::map::server {
 absl::StatusOr<MapServerConfig> MapServerConfigFrom(const Config& c) {
@@ -39,7 +39,7 @@ absl::StatusOr<MapServerConfig> MapServerConfigFrom(const Config& c) {
 }
 
 absl::StatusOr<std::unique_ptr<MapServer>> MapServer::Start(const MapServerConfig& config) {
-  auto store = SqliteLandmarkStore::Open(config.store_path);
+  auto store = OpenLandmarkStore(config.store_path);
   if (!store.ok()) return store.status();
   auto encoder = text::MakeTextEncoder(config.encoder);
   if (!encoder.ok()) return encoder.status();
