@@ -127,6 +127,7 @@ absl::StatusOr<Resolution> GoalResolver::Resolve(const GoalRequest& q) const {
   if (!m.ok()) return m.status();
   const map::RoadMap& road = **m;
   Resolution r;
+  r.map = *m;
   if (q.latlon) {
     if (auto s = CheckLatLon(*q.latlon, "the goal"); !s.ok()) return s;
     const auto& box = road.stats().bbox;
@@ -152,6 +153,7 @@ absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
                                                      const std::shared_ptr<const map::RoadMap>& m) const {
   const map::RoadMap& road = *m;
   Resolution r;
+  r.map = m;
   r.kind = GoalKind::kLandmark;
   std::vector<Candidate> pool;
   if (!q.landmark_id.empty()) {

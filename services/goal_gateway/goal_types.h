@@ -1,6 +1,7 @@
 #ifndef ALTPILOT_SERVICES_GOAL_GATEWAY_GOAL_TYPES_H_
 #define ALTPILOT_SERVICES_GOAL_GATEWAY_GOAL_TYPES_H_
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 
 #include "common/geo/geodesy.h"
 #include "services/map/landmark.h"
+#include "services/map/road_map.h"
 
 // The goal gateway's domain: what was asked, and the place it resolved to.
 namespace altpilot::goal_gateway {
@@ -44,6 +46,8 @@ struct Resolution {
   Eigen::Vector2d goal_on_road = Eigen::Vector2d::Zero();  // where the car will stop
   geo::LatLon goal_latlon;
   double goal_snap_m = 0.0;
+  // The map it was resolved on (its frame places every coordinate above).
+  std::shared_ptr<const map::RoadMap> map;
 };
 
 }  // namespace altpilot::goal_gateway

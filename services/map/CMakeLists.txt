@@ -3,7 +3,7 @@ altpilot_library(altpilot_osm_tags SRCS osm_tag_mapping.cc internal/osm_tag_tabl
 # Domain logic of the map service: no gRPC here.
 altpilot_library(altpilot_map
   SRCS road_graph.cc road_graph_builder.cc road_index.cc road_map.cc osm_reader.cc
-       landmark.cc sqlite_landmark_store.cc postgres_landmark_store.cc internal/pg_connection.cc
+       landmark.cc internal/store_rules.cc sqlite_landmark_store.cc postgres_landmark_store.cc internal/pg_connection.cc
        landmark_store_factory.cc landmark_catalog.cc geojson.cc map_state.cc
   DEPS altpilot_geo altpilot_text Eigen3::Eigen absl::status absl::statusor absl::synchronization
   PRIVATE_DEPS altpilot_osm_tags altpilot_osmium altpilot_logging SQLite::SQLite3 PostgreSQL::PostgreSQL

@@ -11,6 +11,7 @@
 #include "absl/strings/str_format.h"
 #include "common/status_macros.h"
 #include "services/map/internal/pg_connection.h"
+#include "services/map/internal/store_rules.h"
 
 namespace altpilot::map {
 namespace {
@@ -58,18 +59,6 @@ static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);
 
 #define ALTPILOT_LANDMARK_COLUMNS "id, lat, lon, tag, source, osm_ref, created_ms, updated_ms, revision"
 
-int64_t NowMs() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-// Same id scheme as SqliteLandmarkStore ("lm_" + 16 hex digits).
-std::string NewId() {
-  static thread_local std::mt19937_64 rng{
-      std::random_device{}() ^ static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count())};
-  return absl::StrFormat("lm_%016x", rng());
-}
-
 Landmark RowToLandmark(const PGresult* r, int row) {
   Landmark lm;
   lm.id = PgText(r, row, 0);
@@ -115,7 +104,7 @@ absl::Status SetRevision(PGconn* c, uint64_t revision) {
 
 // Inside a write transaction holding LockRevision: the change-log entry and the row.
 absl::StatusOr<LandmarkChange> WriteChange(PGconn* c, LandmarkChange::Kind kind, Landmark lm, uint64_t revision) {
-  const int64_t now = NowMs();
+  const int64_t now = internal::NowMs();
   if (kind == LandmarkChange::Kind::kCreated) lm.created_ms = now;
   lm.updated_ms = now;
   lm.revision = revision;
@@ -230,7 +219,7 @@ absl::StatusOr<LandmarkChange> PostgresLandmarkStore::Create(const Landmark& inp
     ALTPILOT_ASSIGN_OR_RETURN(const uint64_t revision, LockRevision(db_->get()));
     Landmark row = lm;
     if (row.id.empty()) {
-      row.id = NewId();
+      row.id = internal::NewLandmarkId();
     } else {
       ALTPILOT_ASSIGN_OR_RETURN(const std::optional<Landmark> existing, Find(db_->get(), kById, row.id));
       if (existing) return absl::AlreadyExistsError(absl::StrCat("landmark '", row.id, "' already exists"));
@@ -337,19 +326,9 @@ absl::StatusOr<std::vector<LandmarkChange>> PostgresLandmarkStore::Upsert(const 
         ALTPILOT_ASSIGN_OR_RETURN(existing, Find(db_->get(), kByOsmRef, lm.osm_ref));
       }
       LandmarkChange::Kind kind = LandmarkChange::Kind::kCreated;
-      if (existing) {
-        if (existing->tag == lm.tag && existing->position.lat == lm.position.lat &&
-            existing->position.lon == lm.position.lon) {
-          continue;
-        }
-        Landmark merged = *existing;
-        merged.tag = lm.tag;
-        merged.position = lm.position;
-        lm = merged;
-        kind = LandmarkChange::Kind::kUpdated;
-      } else if (lm.id.empty()) {
-        lm.id = NewId();
-      }
+      std::optional<Landmark> target = internal::UpsertResult(existing, lm, &kind);
+      if (!target) continue;  // unchanged
+      lm = std::move(*target);
       ALTPILOT_ASSIGN_OR_RETURN(LandmarkChange change, WriteChange(db_->get(), kind, lm, ++revision));
       changes.push_back(std::move(change));
     }

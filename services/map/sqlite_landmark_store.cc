@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "services/map/internal/store_rules.h"
 
 namespace altpilot::map {
 namespace {
@@ -40,17 +41,6 @@ constexpr const char* kMigrations[] = {
     )sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);
-
-int64_t NowMs() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-std::string NewId() {
-  static thread_local std::mt19937_64 rng{std::random_device{}() ^
-                                          static_cast<uint64_t>(std::chrono::steady_clock::now().time_since_epoch().count())};
-  return absl::StrFormat("lm_%016x", rng());
-}
 
 // A prepared statement that finalizes itself.
 class Stmt {
@@ -231,7 +221,7 @@ absl::StatusOr<Landmark> SqliteLandmarkStore::GetLocked(const std::string& id) c
 }
 
 absl::StatusOr<LandmarkChange> SqliteLandmarkStore::WriteLocked(LandmarkChange::Kind kind, Landmark lm) {
-  const int64_t now = NowMs();
+  const int64_t now = internal::NowMs();
   if (kind == LandmarkChange::Kind::kCreated) lm.created_ms = now;
   lm.updated_ms = now;
   Stmt log(db_,
@@ -275,7 +265,7 @@ absl::StatusOr<LandmarkChange> SqliteLandmarkStore::Create(const Landmark& input
   Transaction tx(db_);
   if (!tx.begun().ok()) return tx.begun();
   if (lm.id.empty()) {
-    lm.id = NewId();
+    lm.id = internal::NewLandmarkId();
   } else {
     auto existing = FindLocked("id", lm.id);
     if (!existing.ok()) return existing.status();
@@ -376,19 +366,9 @@ absl::StatusOr<std::vector<LandmarkChange>> SqliteLandmarkStore::Upsert(const st
       existing = *f;
     }
     LandmarkChange::Kind kind = LandmarkChange::Kind::kCreated;
-    if (existing) {
-      if (existing->tag == lm.tag && existing->position.lat == lm.position.lat &&
-          existing->position.lon == lm.position.lon) {
-        continue;
-      }
-      Landmark merged = *existing;
-      merged.tag = lm.tag;
-      merged.position = lm.position;
-      lm = merged;
-      kind = LandmarkChange::Kind::kUpdated;
-    } else if (lm.id.empty()) {
-      lm.id = NewId();
-    }
+    std::optional<Landmark> target = internal::UpsertResult(existing, lm, &kind);
+    if (!target) continue;  // unchanged
+    lm = std::move(*target);
     auto change = WriteLocked(kind, lm);
     if (!change.ok()) return change.status();
     changes.push_back(*change);

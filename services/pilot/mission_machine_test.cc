@@ -111,32 +111,6 @@ TEST(MissionMachine, FailsForGoodOnRouteErrorsAndTimeouts) {
   EXPECT_FALSE(ValidateMissionConfig(c).ok());
 }
 
-TEST(CreepController, SteersTowardTheRoadMiddleAndStopsWithoutRoad) {
-  perception::Grid g;
-  g.x_min = -10;
-  g.y_min = -7.5;
-  g.resolution_m = 0.5;
-  g.rows = 60;
-  g.cols = 30;
-  g.data.assign(g.rows * g.cols, -1.0f);
-  // A 6 m road whose middle is 2 m to the left.
-  for (int r = 0; r < g.rows; ++r) {
-    for (int c = 0; c < g.cols; ++c) {
-      const double y = g.CellCenter(r, c).y();
-      g.at(r, c) = static_cast<float>(3.0 - std::abs(y - 2.0));
-    }
-  }
-  CreepOptions o;
-  const planner::Command c = CreepCommand(&g, 0.0, o);
-  EXPECT_GT(c.steer, 0.05);
-  EXPECT_GT(c.throttle, 0.5);
-  const planner::Command fast = CreepCommand(&g, 4.0, o);
-  EXPECT_GT(fast.brake, 0.0);
-  std::fill(g.data.begin(), g.data.end(), -1.0f);
-  EXPECT_GT(CreepCommand(&g, 1.0, o).brake, 0.0);
-  EXPECT_GT(CreepCommand(nullptr, 1.0, o).brake, 0.0);
-}
-
 // A BEV ESDF like perception's (30 m x 15 m, car at the origin facing +x) whose cells hold the
 // signed distance to the nearest edge of the roads given as boxes [x0, x1] x [y0, y1].
 perception::Grid Roads(const std::vector<std::array<double, 4>>& boxes) {
@@ -159,6 +133,20 @@ perception::Grid Roads(const std::vector<std::array<double, 4>>& boxes) {
     }
   }
   return g;
+}
+
+TEST(CreepController, SteersTowardTheRoadMiddleAndStopsWithoutRoad) {
+  // A 6 m road whose middle is 2 m to the left.
+  perception::Grid g = Roads({{-10, 20, -1, 5}});
+  CreepOptions o;
+  const planner::Command c = CreepCommand(&g, 0.0, o);
+  EXPECT_GT(c.steer, 0.05);
+  EXPECT_GT(c.throttle, 0.5);
+  const planner::Command fast = CreepCommand(&g, 4.0, o);
+  EXPECT_GT(fast.brake, 0.0);
+  std::fill(g.data.begin(), g.data.end(), -1.0f);
+  EXPECT_GT(CreepCommand(&g, 1.0, o).brake, 0.0);
+  EXPECT_GT(CreepCommand(nullptr, 1.0, o).brake, 0.0);
 }
 
 TEST(CreepController, TurnsWhereTheRoadGoesOnAndStopsAtADeadEnd) {

@@ -69,7 +69,7 @@ absl::StatusOr<v1::PilotService::Stub*> GoalGateway::PilotOf(const std::string& 
   return it->second.get();
 }
 
-std::optional<geo::LatLon> GoalGateway::CarPosition(const std::string& vehicle_id, const geo::MapProjection& frame) {
+std::optional<geo::LatLon> GoalGateway::CarPosition(const std::string& vehicle_id) {
   auto pilot = PilotOf(vehicle_id);
   if (!pilot.ok()) return std::nullopt;
   v1::GetMissionRequest get;
@@ -77,22 +77,22 @@ std::optional<geo::LatLon> GoalGateway::CarPosition(const std::string& vehicle_i
   auto ctx = rpc::MakeClientContext(options_.deadline);
   if (!(*pilot)->GetMission(ctx.get(), get, &status).ok()) return std::nullopt;
   if (status.estimate().health() != v1::LOCALIZED) return std::nullopt;
+  auto m = world_->Map();  // the frame the car's estimate is in
+  if (!m.ok()) return std::nullopt;
   const auto& p = status.estimate().pose().pose();
-  return frame.ToLatLon(Eigen::Vector2d(p.x(), p.y()));
+  return (*m)->projection().ToLatLon(Eigen::Vector2d(p.x(), p.y()));
 }
 
 absl::StatusOr<v1::GoalResolution> GoalGateway::ResolveAuthorized(const v1::GoalRequest& request) {
   auto q = FromProto(request);
   if (!q.ok()) return q.status();
-  auto m = world_->Map();
-  if (!m.ok()) return m.status();
   // Near-ties are decided from where the rider says they are, else from where the car knows it is.
   const bool from_car = !q->from && !q->text.empty();
-  if (from_car) q->from = CarPosition(request.vehicle_id(), (*m)->projection());
+  if (from_car) q->from = CarPosition(request.vehicle_id());
   auto r = resolver_->Resolve(*q);
   if (!r.ok()) return r.status();
   if (from_car && q->from && !r->note.empty() && !r->ambiguous) r->note += ", from the car's position";
-  return ToProto(*r, (*m)->projection());
+  return ToProto(*r, r->map->projection());
 }
 
 absl::StatusOr<v1::GoalResolution> GoalGateway::Resolve(std::string_view authorization, const v1::GoalRequest& request) {

@@ -75,7 +75,7 @@ class GoalGateway {
   absl::StatusOr<v1::GoalResolution> ResolveAuthorized(const v1::GoalRequest& request);
   absl::StatusOr<v1::PilotService::Stub*> PilotOf(const std::string& vehicle_id);
   // Where the vehicle's pilot says the car is, when its localization is LOCALIZED.
-  std::optional<geo::LatLon> CarPosition(const std::string& vehicle_id, const geo::MapProjection& frame);
+  std::optional<geo::LatLon> CarPosition(const std::string& vehicle_id);
 
   GatewayOptions options_;
   std::unique_ptr<auth::TokenAuthenticator> auth_;
