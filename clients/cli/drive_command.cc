@@ -13,8 +13,9 @@ namespace altpilot::cli {
 namespace {
 
 struct DriveFlags {
-  std::string map, goal_latlon, goal_xy, start_latlon, method = "altpilot", work_dir;
-  double noise = 0, max_sim_s = 600, reach_radius = 2.0;
+  std::string map, goal_latlon, goal_xy, start_latlon, method = "altpilot", work_dir, config;
+  std::vector<std::string> overrides;
+  double noise = 0, max_sim_s = 600, reach_radius = 2.0, min_route = 300;
   uint64_t seed = 1;
   int particles = 0;
   bool global_start = false, json = false;
@@ -50,9 +51,21 @@ absl::Status Run(const DriveFlags& f) {
   spec.max_sim_s = f.max_sim_s;
   spec.reach_radius_m = f.reach_radius;
   spec.work_dir = f.work_dir;
+  spec.min_route_m = f.min_route;
+  auto config = LoadDeploymentConfig(f.config, f.overrides);
+  if (!config.ok()) return config.status();
   StackOptions so;
-  so.store_path = ":memory:";
-  so.services.erase("goal_gateway");  // a mission to a point: no goals to resolve
+  if (f.config.empty()) {
+    so.config = *config;
+    so.store_path = ":memory:";
+    so.services.erase("goal_gateway");  // a mission to a point: no goals to resolve
+  } else {
+    // A deployment's services (e.g. the car's half of deploy/car-edge/), the others reached where
+    // the config says: the mission drives across the split.
+    auto configured = ConfiguredStack(*config);
+    if (!configured.ok()) return configured.status();
+    so = *configured;
+  }
   auto stack = Stack::Start(so);
   if (!stack.ok()) return stack.status();
   std::ostream& log = f.json ? std::cerr : std::cout;
@@ -86,6 +99,12 @@ void RegisterDriveCommand(CLI::App& app) {
   cmd->add_option("--max-sim-s", f->max_sim_s, "Fail the mission after this much simulated time")->check(CLI::Range(1.0, 86400.0));
   cmd->add_option("--reach-radius", f->reach_radius, "`reached` = ARRIVED with the truth this close to the goal (m)");
   cmd->add_option("--work-dir", f->work_dir, "Where the car's (given) map is written (default: a temp dir)");
+  cmd->add_option("--min-route", f->min_route, "Route length (m) at least, from the seeded start to the goal")
+      ->check(CLI::Range(0.0, 100000.0));
+  cmd->add_option("--config", f->config,
+                  "Run the services of this deployment config (its services: list, configured addresses and TLS) "
+                  "instead of every service on free loopback ports; the others are reached where it says");
+  cmd->add_option("--set", f->overrides, "Config override key.path=value (repeatable), e.g. --set localization.particles=4000");
   cmd->add_flag("--json", f->json, "Print one JSON object (the last line); progress goes to stderr");
   cmd->callback([f] { Exit(Run(*f)); });
 }

@@ -224,7 +224,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   }
   if (!goal && started.goal().has_xy()) r.goal = Eigen::Vector2d(started.goal().xy().x(), started.goal().xy().y());
   log << "mission  " << started.mission_id() << ": " << (spec.global_start ? "global start" : "known start") << ", "
-      << spec.method << ", goal (" << r.goal.x() << ", " << r.goal.y() << ")\n";
+      << spec.method << ", goal (" << r.goal.x() << ", " << r.goal.y() << ")" << std::endl;
 
   v1::MissionStatus st;
   double ape_sum = 0;
@@ -272,7 +272,8 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
         log << " (estimate " << std::hypot(e.x() - st.truth_pose().x(), e.y() - st.truth_pose().y())
             << " m from the truth)";
       }
-      log << (st.reason().empty() ? "" : ": " + st.reason()) << "\n";
+      // Flushed: the progress of a mission is read as it happens (a pipe, a log shipper).
+      log << (st.reason().empty() ? "" : ": " + st.reason()) << std::endl;
       last_state = state;
     }
     if (st.state() == v1::MISSION_STATE_ARRIVED || st.state() == v1::MISSION_STATE_FAILED ||

@@ -22,17 +22,7 @@ struct ServeFlags {
   std::vector<std::string> overrides;
 };
 
-// The config file with the --set overrides; its tls: section (if any) becomes the process's
-// transport security (common/rpc/tls.h) before any server or channel exists.
-absl::StatusOr<Config> LoadConfig(const ServeFlags& f) {
-  auto c = Config::Load(f.config);
-  if (!c.ok()) return c.status();
-  if (auto s = c->ApplyOverrides(f.overrides); !s.ok()) return s;
-  auto tls = rpc::TlsConfigFrom(*c);
-  if (!tls.ok()) return tls.status();
-  rpc::SetProcessTls(*tls);
-  return c;
-}
+absl::StatusOr<Config> LoadConfig(const ServeFlags& f) { return LoadDeploymentConfig(f.config, f.overrides); }
 
 // Blocks SIGINT/SIGTERM in every thread (call before starting servers), then waits for one.
 void BlockTerminationSignals(sigset_t* set) {
@@ -211,16 +201,12 @@ void RegisterUpCommand(CLI::App& app) {
   up->callback([flags, osm] {
     auto config = LoadConfig(*flags);
     Exit(config.status());
-    StackOptions o;
-    o.config = *config;
-    o.free_ports = false;
-    o.map_osm = *osm;
-    auto services = config->GetStringList("services", {});
-    Exit(services.status());
-    if (!services->empty()) o.services = std::set<std::string>(services->begin(), services->end());
+    auto o = ConfiguredStack(*config);
+    Exit(o.status());
+    o->map_osm = *osm;
     sigset_t signals;
     BlockTerminationSignals(&signals);
-    auto stack = Stack::Start(o);
+    auto stack = Stack::Start(*o);
     Exit(stack.status());
     for (const std::string& line : (*stack)->Describe()) std::cout << line << "\n";
     std::cout << "ready: Ctrl-C stops every service" << std::endl;

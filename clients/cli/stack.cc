@@ -1,6 +1,7 @@
 #include "clients/cli/stack.h"
 
 #include "absl/strings/str_cat.h"
+#include "common/rpc/tls.h"
 
 namespace altpilot::cli {
 namespace {
@@ -18,6 +19,26 @@ std::string Line(const char* name, const Server& s) {
 }
 
 }  // namespace
+
+absl::StatusOr<Config> LoadDeploymentConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  auto c = Config::Load(path);
+  if (!c.ok()) return c.status();
+  if (auto s = c->ApplyOverrides(overrides); !s.ok()) return s;
+  auto tls = rpc::TlsConfigFrom(*c);
+  if (!tls.ok()) return tls.status();
+  rpc::SetProcessTls(*tls);
+  return c;
+}
+
+absl::StatusOr<StackOptions> ConfiguredStack(const Config& config) {
+  StackOptions o;
+  o.config = config;
+  o.free_ports = false;
+  auto services = config.GetStringList("services", {});
+  if (!services.ok()) return services.status();
+  if (!services->empty()) o.services = std::set<std::string>(services->begin(), services->end());
+  return o;
+}
 
 absl::StatusOr<std::unique_ptr<Stack>> Stack::Start(const StackOptions& options) {
   std::unique_ptr<Stack> s(new Stack());

@@ -39,6 +39,15 @@ struct StackOptions {
   std::string goals_store_path;
 };
 
+// A deployment's config file (empty path: all defaults) with `key.path=value` overrides applied;
+// its tls: section (if any) becomes the process's transport security (common/rpc/tls.h), so call
+// it before any server or channel exists.
+absl::StatusOr<Config> LoadDeploymentConfig(const std::string& path, const std::vector<std::string>& overrides);
+
+// The stack a deployment config describes: its `services:` list (default all) on their configured
+// addresses, the others reached at theirs (`up`, `drive --config`).
+absl::StatusOr<StackOptions> ConfiguredStack(const Config& config);
+
 class Stack {
  public:
   static absl::StatusOr<std::unique_ptr<Stack>> Start(const StackOptions& options);

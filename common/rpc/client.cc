@@ -13,6 +13,17 @@ std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address, const Cha
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(options.max_message_bytes);
   args.SetMaxSendMessageSize(options.max_message_bytes);
+  // A car's link to the edge fails without a word (out of coverage, a cable pulled): pings find a
+  // dead connection within keepalive time + timeout instead of TCP's minutes, and a link that is
+  // back is retried within max_reconnect_backoff instead of gRPC's default two minutes. The
+  // servers permit these pings (server_runner.cc).
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS, static_cast<int>(options.keepalive.count()));
+  args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, static_cast<int>(options.keepalive_timeout.count()));
+  args.SetInt(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  args.SetInt(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, static_cast<int>(options.max_reconnect_backoff.count()));
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 500);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 500);
   // Plaintext, or mutual TLS when the process is configured for it (common/rpc/tls.h).
   return grpc::CreateCustomChannel(address, ChannelCredentialsFor(address), args);
 }

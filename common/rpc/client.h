@@ -16,9 +16,14 @@ namespace altpilot::rpc {
 struct ChannelOptions {
   // Largest message either side may send (bytes).
   int max_message_bytes = 64 << 20;
+  // HTTP/2 pings on an idle connection, and how long an unanswered ping takes to declare it dead.
+  std::chrono::milliseconds keepalive{10000}, keepalive_timeout{5000};
+  // Longest wait between reconnection attempts once the peer is unreachable.
+  std::chrono::milliseconds max_reconnect_backoff{4000};
 };
 
-// An insecure channel to `address` ("host:port"). Creating it does not connect.
+// A channel to `address` ("host:port"), plaintext or mutual TLS as the process is configured
+// (common/rpc/tls.h). Creating it does not connect.
 std::shared_ptr<grpc::Channel> MakeChannel(const std::string& address, const ChannelOptions& options = {});
 
 // Waits until the channel is connected or `timeout` passes.

@@ -54,7 +54,10 @@ absl::StatusOr<std::pair<std::shared_ptr<const RoadMap>, uint64_t>> MapSource::M
   if (st.ok()) {
     revision = info.landmark_revision();
     if (path.empty()) path = info.path();
-  } else if (path.empty() || st.error_code() != grpc::StatusCode::UNAVAILABLE) {
+  } else if (path.empty() || (st.error_code() != grpc::StatusCode::UNAVAILABLE &&
+                                st.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED)) {
+    // With a local map the car drives on without the map service: refused (UNAVAILABLE) or, on a
+    // link that drops packets, silent (DEADLINE_EXCEEDED). Anything else is a real error.
     return rpc::FromGrpcStatus(st, absl::StrCat("map service at ", options_.map_service));
   }
   // Cached by path and modification time: a map service that loads another map (or a file

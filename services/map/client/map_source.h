@@ -45,7 +45,7 @@ class MapSource {
   MapSource& operator=(const MapSource&) = delete;
 
   // The map to localize on and the map service's landmark revision at the time of asking (0 when
-  // only a local map is configured and the map service does not answer). UNAVAILABLE naming the
+  // only a local map is configured and the map service does not answer or times out). UNAVAILABLE naming the
   // address when the map service does not answer and no local map is configured.
   absl::StatusOr<std::pair<std::shared_ptr<const RoadMap>, uint64_t>> Map();
 
