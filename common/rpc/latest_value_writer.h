@@ -16,15 +16,18 @@ namespace altpilot::rpc {
 // current belief). `subscribe(offer, end)` registers the reactor's callbacks with the source and
 // returns a token (the source may call offer/end from inside subscribe, or from any thread
 // afterwards); `unsubscribe(token)` runs in OnDone. Finish is held back until subscribe has
-// returned, so OnDone always knows the token. Deletes itself in OnDone.
+// returned, so OnDone always knows the token. `before_write` (optional) shapes each value when it
+// is actually written, one at a time (a per-stream view that must know what this client was sent,
+// not what was offered and then superseded). Deletes itself in OnDone.
 template <typename T>
 class LatestValueWriter : public grpc::ServerWriteReactor<T> {
  public:
   using Offer = std::function<void(const T&)>;
   using End = std::function<void(const grpc::Status&)>;
 
-  LatestValueWriter(const std::function<int(Offer, End)>& subscribe, std::function<void(int)> unsubscribe)
-      : unsubscribe_(std::move(unsubscribe)) {
+  LatestValueWriter(const std::function<int(Offer, End)>& subscribe, std::function<void(int)> unsubscribe,
+                    std::function<void(T*)> before_write = nullptr)
+      : unsubscribe_(std::move(unsubscribe)), before_write_(std::move(before_write)) {
     const int token = subscribe([this](const T& v) { OfferValue(v); }, [this](const grpc::Status& s) { EndWith(s); });
     absl::MutexLock lock(&mu_);
     token_ = token;
@@ -72,6 +75,7 @@ class LatestValueWriter : public grpc::ServerWriteReactor<T> {
     }
     current_ = std::move(*pending_);
     pending_.reset();
+    if (before_write_) before_write_(&current_);
     writing_ = true;
     this->StartWrite(&current_);
   }
@@ -86,6 +90,7 @@ class LatestValueWriter : public grpc::ServerWriteReactor<T> {
   }
 
   std::function<void(int)> unsubscribe_;
+  std::function<void(T*)> before_write_;
   absl::Mutex mu_;
   int token_ ABSL_GUARDED_BY(mu_) = 0;
   bool constructed_ ABSL_GUARDED_BY(mu_) = false;

@@ -27,10 +27,23 @@ void VehicleWatch::Run() {
       if (stopping_) return;
       ctx_ = &ctx;
     }
-    auto reader = pilot_->Watch(&ctx, v1::WatchMissionRequest());
+    // The pilot may be across a car/edge link: ask only for what a display draws (a full status
+    // is ~23 kB, most of it the landmark queries' features, the particles and the route), and
+    // put the route back in when the pilot says it is the one it sent last.
+    v1::WatchMissionRequest request;
+    request.set_max_particles(kDisplayParticles);
+    request.set_omit_landmark_queries(true);
+    request.set_route_on_change(true);
+    auto reader = pilot_->Watch(&ctx, request);
     v1::MissionStatus status;
+    google::protobuf::RepeatedPtrField<v1::Point2> route;
     while (reader->Read(&status)) {
-      status.mutable_estimate()->clear_landmark_queries();  // the display does not need them
+      if (status.route_unchanged()) {
+        *status.mutable_route() = route;
+        status.set_route_unchanged(false);
+      } else {
+        route = status.route();
+      }
       on_status_(status);
     }
     (void)reader->Finish();

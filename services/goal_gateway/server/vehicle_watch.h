@@ -1,6 +1,7 @@
 #ifndef ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_VEHICLE_WATCH_H_
 #define ALTPILOT_SERVICES_GOAL_GATEWAY_SERVER_VEHICLE_WATCH_H_
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <thread>
@@ -18,6 +19,9 @@ namespace altpilot::goal_gateway::server {
 // `on_status` runs on that thread. Destruction cancels the stream and joins.
 class VehicleWatch {
  public:
+  // Particles per status relayed to displays (the pilot sends an evenly spaced subset).
+  static constexpr uint32_t kDisplayParticles = 100;
+
   VehicleWatch(v1::PilotService::Stub* pilot, std::function<void(const v1::MissionStatus&)> on_status);
   ~VehicleWatch();
   VehicleWatch(const VehicleWatch&) = delete;

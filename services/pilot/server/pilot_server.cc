@@ -10,6 +10,7 @@
 #include "common/rpc/latest_value_writer.h"
 #include "common/rpc/reactors.h"
 #include "common/status_macros.h"
+#include "services/pilot/server/status_view.h"
 
 namespace altpilot::pilot::server {
 
@@ -37,11 +38,14 @@ grpc::ServerUnaryReactor* PilotGrpcService::GetMission(grpc::CallbackServerConte
 }
 
 grpc::ServerWriteReactor<v1::MissionStatus>* PilotGrpcService::Watch(grpc::CallbackServerContext*,
-                                                                     const v1::WatchMissionRequest*) {
+                                                                     const v1::WatchMissionRequest* req) {
   using Writer = rpc::LatestValueWriter<v1::MissionStatus>;
   std::shared_ptr<Pilot> pilot = pilot_;
+  // Applied as each status is written (the writer calls it one at a time, under its lock).
+  auto view = std::make_shared<StatusView>(*req);
   return new Writer([pilot](Writer::Offer offer, Writer::End) { return pilot->Subscribe(std::move(offer)); },
-                    [pilot](int token) { pilot->Unsubscribe(token); });
+                    [pilot](int token) { pilot->Unsubscribe(token); },
+                    [view](v1::MissionStatus* status) { view->Apply(status); });
 }
 
 namespace {
