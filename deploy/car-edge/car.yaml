@@ -14,6 +14,7 @@ perception:
 localization:
   server: {address: 127.0.0.1:50053, metrics_address: 127.0.0.1:9153}
   map_path: /var/lib/altpilot/map.osm   # the car's own copy of the map (the edge's path is not ours)
+  landmarks_cache: /var/lib/altpilot/landmarks-cache.json   # survives a restart without the edge
 planner:
   server: {address: 127.0.0.1:50054, metrics_address: 127.0.0.1:9154}
   map_path: /var/lib/altpilot/map.osm

@@ -6,6 +6,7 @@ server:
   workers: 2                        # updates run in parallel (one session's updates are serialized)
 map_service: 127.0.0.1:50051        # where the map and the landmarks (and their change stream) come from
 map_path: ""                        # a local copy of the map file instead of the path the map service reports
+landmarks_cache: ""                 # a file the mirrored landmarks are kept in (a car that starts without its edge has them)
 max_sessions: 64                    # one per vehicle; idle sessions are closed when room is needed
 idle_timeout_s: 600
 # Session defaults (each Initialize may override them in its SessionConfig):

@@ -36,4 +36,5 @@ add_subdirectory(server)
 
 # The car side of the map service: its map and landmarks mirrored for the services that need them.
 altpilot_library(altpilot_map_client SRCS client/map_source.cc
-  DEPS altpilot_map altpilot_map_proto altpilot_rpc absl::synchronization PRIVATE_DEPS absl::strings altpilot_logging)
+  DEPS altpilot_map altpilot_map_proto altpilot_rpc absl::synchronization
+  PRIVATE_DEPS absl::strings altpilot_logging altpilot_atomic_file nlohmann_json::nlohmann_json)

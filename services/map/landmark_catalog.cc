@@ -184,6 +184,12 @@ absl::StatusOr<text::Feature> LandmarkCatalog::FeatureOf(const std::string& id) 
 
 absl::StatusOr<int> LandmarkCatalog::Subscribe(uint64_t after_revision, Listener listener) {
   absl::MutexLock wl(&write_mu_);
+  if (const uint64_t now = store_->Revision(); after_revision > now) {
+    // The watcher has seen revisions this store never made: it is another store (new, or
+    // restored from a backup). Silence would leave the watcher's mirror stale for good.
+    return absl::OutOfRangeError(absl::StrCat("after_revision ", after_revision, " is ahead of this store's revision ",
+                                              now, " (a new or restored store): watch again from revision 0"));
+  }
   auto backlog = store_->ChangesSince(after_revision, 0);
   if (!backlog.ok()) return backlog.status();
   for (const auto& c : *backlog) listener(c);

@@ -57,7 +57,8 @@ class LandmarkCatalog {
   absl::StatusOr<text::Feature> FeatureOf(const std::string& id) const;
 
   // Delivers every change after `after_revision` (from the store's log), then each new change,
-  // until Unsubscribe. Returns the subscription id.
+  // until Unsubscribe. Returns the subscription id; OUT_OF_RANGE when `after_revision` is ahead of
+  // the store (the watcher mirrored another store).
   absl::StatusOr<int> Subscribe(uint64_t after_revision, Listener listener);
   void Unsubscribe(int id);
 

@@ -74,6 +74,17 @@ TEST(LandmarkCatalog, SubscribersGetBacklogThenLiveChangesInOrder) {
   EXPECT_EQ(seen.size(), 3u);
 }
 
+TEST(LandmarkCatalog, AWatcherAheadOfTheStoreIsToldSo) {
+  auto c = MakeCatalog("hashing");
+  ASSERT_TRUE(c->Add(Make("one")).ok());
+  int calls = 0;
+  EXPECT_TRUE(c->Subscribe(1, [&](const LandmarkChange&) { ++calls; }).ok());  // up to date: fine
+  auto ahead = c->Subscribe(5, [&](const LandmarkChange&) { ++calls; });
+  EXPECT_EQ(ahead.status().code(), absl::StatusCode::kOutOfRange);
+  EXPECT_NE(ahead.status().message().find("revision 0"), std::string::npos) << ahead.status();
+  EXPECT_EQ(calls, 0);
+}
+
 TEST(LandmarkCatalog, ImportCountsCreatedUpdatedUnchanged) {
   auto c = MakeCatalog("hashing");
   std::vector<Landmark> osm;

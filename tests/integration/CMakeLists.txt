@@ -44,3 +44,6 @@ if(TARGET split_deployment_test)
                                                            ALTPILOT_BINARY_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(split_deployment_test altpilot)
 endif()
+altpilot_test(map_source_test SRCS map_source_test.cc
+  DEPS altpilot_map_client altpilot_map_server altpilot_map_test_fixtures nlohmann_json::nlohmann_json
+  LABELS integration)

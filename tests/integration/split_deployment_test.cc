@@ -211,6 +211,7 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
                                        source + "/deploy/car-edge/car.yaml",
                                        "--set", "localization.map_path=" + given,
                                        "--set", "planner.map_path=" + given,
+                                       "--set", "localization.landmarks_cache=" + dir_ + "/work/landmarks-cache.json",
                                        "--map", town, "--goal-xy", "0,0", "--min-route", "600", "--seed", "1",
                                        "--work-dir", dir_ + "/work"};
   for (const std::string& a : tls("car")) car_argv.push_back(a);
@@ -396,6 +397,13 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
   const std::string result = car.WaitForLine("result   ", std::chrono::minutes(5));
   EXPECT_EQ(car.Wait(seconds(60)), 0) << result;
   EXPECT_NE(result.find("ARRIVED (reached)"), std::string::npos) << result;
+
+  // The car's landmark cache (for a restart without the edge) has the landmark too.
+  std::ifstream cache_file(dir_ + "/work/landmarks-cache.json");
+  const auto cache = nlohmann::json::parse(cache_file, nullptr, false);
+  ASSERT_TRUE(cache.is_object()) << "no landmark cache on the car";
+  EXPECT_GE(cache["revision"].get<uint64_t>(), added_revision);
+  EXPECT_EQ(cache["landmarks"].size(), landmarks_before + 1u);
 
   nlohmann::json numbers = {
       {"bytes_per_tick_unwatched", idle_bytes_per_tick},

@@ -30,6 +30,7 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
   p.limits.workers = static_cast<int>(v);
   ALTPILOT_ASSIGN_OR_RETURN(p.source.map_service, c.GetString("map_service", p.source.map_service));
   ALTPILOT_ASSIGN_OR_RETURN(p.source.map_path, c.GetString("map_path", p.source.map_path));
+  ALTPILOT_ASSIGN_OR_RETURN(p.source.landmarks_cache, c.GetString("landmarks_cache", p.source.landmarks_cache));
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("max_sessions", p.limits.max_sessions));
   if (auto s = InRange("max_sessions", v, 1, 100000); !s.ok()) return s;
   p.limits.max_sessions = static_cast<int>(v);

@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
+#include "common/atomic_file.h"
 #include "common/logging.h"
 #include "common/rpc/client.h"
 #include "common/rpc/status.h"
@@ -24,6 +29,8 @@ Landmark FromProto(const v1::Landmark& l) {
   return out;
 }
 
+constexpr char kCacheFormat[] = "altpilot-landmark-cache/1";
+
 }  // namespace
 
 MapSource::MapSource(MapSourceOptions options) : options_(std::move(options)) {
@@ -32,8 +39,10 @@ MapSource::MapSource(MapSourceOptions options) : options_(std::move(options)) {
   {
     absl::MutexLock lock(&mu_);
     snapshot_.landmarks = std::make_shared<const std::map<std::string, map::Landmark>>();
+    if (!options_.landmarks_cache.empty()) LoadCache();
   }
   feed_ = std::thread([this] { Feed(); });
+  if (!options_.landmarks_cache.empty()) persist_ = std::thread([this] { PersistLoop(); });
 }
 
 MapSource::~MapSource() {
@@ -43,6 +52,80 @@ MapSource::~MapSource() {
     if (watch_ctx_ != nullptr) watch_ctx_->TryCancel();
   }
   feed_.join();
+  if (persist_.joinable()) persist_.join();
+}
+
+void MapSource::LoadCache() {
+  std::ifstream in(options_.landmarks_cache);
+  if (!in) return;  // none yet
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto j = nlohmann::json::parse(text.str(), nullptr, false);
+  auto landmarks = std::make_shared<std::map<std::string, Landmark>>();
+  uint64_t revision = 0;
+  try {
+    if (!j.is_object() || j.value("format", "") != kCacheFormat) throw std::runtime_error("not a landmark cache");
+    revision = j.at("revision").get<uint64_t>();
+    for (const auto& l : j.at("landmarks")) {
+      Landmark lm;
+      lm.id = l.at("id").get<std::string>();
+      lm.position = {l.at("lat").get<double>(), l.at("lon").get<double>()};
+      lm.tag = l.at("tag").get<std::string>();
+      lm.osm_ref = l.value("osm_ref", "");
+      lm.revision = l.value("revision", uint64_t{0});
+      (*landmarks)[lm.id] = std::move(lm);
+    }
+  } catch (const std::exception& e) {
+    // A cache is only a head start: a damaged one is ignored (and rewritten) rather than trusted.
+    ALTPILOT_LOG(WARNING) << "map source: landmark cache " << options_.landmarks_cache << " is unreadable (" << e.what()
+                          << "); mirroring from the map service from revision 0";
+    return;
+  }
+  snapshot_.revision = revision;
+  snapshot_.landmarks = std::move(landmarks);
+  ALTPILOT_LOG(INFO) << "map source: " << snapshot_.landmarks->size() << " landmarks at revision " << revision
+                     << " from the cache " << options_.landmarks_cache;
+}
+
+void MapSource::WriteCache(const LandmarkSnapshot& snapshot) const {
+  nlohmann::json landmarks = nlohmann::json::array();
+  for (const auto& [id, l] : *snapshot.landmarks) {
+    nlohmann::json e = {{"id", id}, {"lat", l.position.lat}, {"lon", l.position.lon}, {"tag", l.tag},
+                        {"revision", l.revision}};
+    if (!l.osm_ref.empty()) e["osm_ref"] = l.osm_ref;
+    landmarks.push_back(std::move(e));
+  }
+  const nlohmann::json j = {{"format", kCacheFormat},
+                            {"map_service", options_.map_service},
+                            {"revision", snapshot.revision},
+                            {"landmarks", std::move(landmarks)}};
+  if (auto s = WriteFileAtomically(options_.landmarks_cache, j.dump()); !s.ok()) {
+    ALTPILOT_LOG(WARNING) << "map source: cannot write the landmark cache: " << s.message();
+  }
+}
+
+void MapSource::PersistLoop() {
+  for (;;) {
+    LandmarkSnapshot snapshot;
+    bool stopping = false;
+    {
+      absl::MutexLock lock(&mu_);
+      const auto wake = [this]() ABSL_SHARED_LOCKS_REQUIRED(mu_) { return dirty_ || stopping_; };
+      mu_.Await(absl::Condition(&wake));
+      // Batch the changes of one interval into one write (a replay of thousands is one file).
+      const auto stop = [this]() ABSL_SHARED_LOCKS_REQUIRED(mu_) { return stopping_; };
+      mu_.AwaitWithTimeout(absl::Condition(&stop), absl::FromChrono(options_.cache_interval));
+      stopping = stopping_;
+      if (!dirty_) {
+        if (stopping) return;
+        continue;
+      }
+      dirty_ = false;
+      snapshot = snapshot_;
+    }
+    WriteCache(snapshot);
+    if (stopping) return;
+  }
 }
 
 absl::StatusOr<std::pair<std::shared_ptr<const RoadMap>, uint64_t>> MapSource::Map() {
@@ -106,6 +189,7 @@ void MapSource::Apply(const v1::LandmarkChange& change) {
   }
   snapshot_.landmarks = std::move(next);
   snapshot_.revision = std::max(snapshot_.revision, change.revision());
+  dirty_ = true;
 }
 
 void MapSource::Feed() {
@@ -132,6 +216,14 @@ void MapSource::Feed() {
     absl::MutexLock lock(&mu_);
     watch_ctx_ = nullptr;
     if (stopping_) return;
+    if (st.error_code() == grpc::StatusCode::OUT_OF_RANGE) {
+      // The map service's store is behind the mirror (a new or restored store).
+      ALTPILOT_LOG(WARNING) << "map source: " << st.error_message() << "; mirroring again from revision 0";
+      snapshot_.revision = 0;
+      snapshot_.landmarks = std::make_shared<const std::map<std::string, map::Landmark>>();
+      dirty_ = true;
+      continue;
+    }
     if (any) backoff = std::chrono::milliseconds(100);
     if (st.error_code() != grpc::StatusCode::DEADLINE_EXCEEDED) {
       ALTPILOT_LOG(WARNING) << "map source: landmark stream from " << options_.map_service

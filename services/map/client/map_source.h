@@ -17,8 +17,10 @@
 
 // Where the car's services (localization, planner) get their map and landmarks: the map service. The road map is loaded from the
 // file the map service reports (or a configured local path) and cached; the landmarks are mirrored
-// by a background WatchLandmarks stream (replayed from revision 0, then live), which reconnects
-// with backoff when the map service goes away, so sessions keep their last landmarks meanwhile.
+// by a background WatchLandmarks stream (replayed from revision 0, or from the revision of the
+// landmark cache file, then live), which reconnects with backoff when the map service goes away,
+// so sessions keep their last landmarks meanwhile. A map service whose store is older than the
+// mirror (a new or restored store) is mirrored again from 0.
 namespace altpilot::map::client {
 
 struct MapSourceOptions {
@@ -29,6 +31,12 @@ struct MapSourceOptions {
   std::chrono::milliseconds deadline{5000};
   // How long Landmarks() waits for the landmark mirror to catch up with the map service.
   std::chrono::milliseconds catch_up{5000};
+  // A file the mirrored landmarks are kept in (JSON, replaced atomically at most every
+  // cache_interval while they change, and at shutdown), so a car that starts without its edge
+  // has the landmarks it last saw; the change stream then resumes after the cached revision.
+  // Empty: memory only.
+  std::string landmarks_cache;
+  std::chrono::milliseconds cache_interval{2000};
 };
 
 // The mirrored landmarks at one revision (immutable; replaced on every change).
@@ -57,6 +65,9 @@ class MapSource {
  private:
   void Feed();
   void Apply(const v1::LandmarkChange& change) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void LoadCache() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  void PersistLoop();
+  void WriteCache(const LandmarkSnapshot& snapshot) const;
 
   const MapSourceOptions options_;
   std::shared_ptr<grpc::Channel> channel_;
@@ -70,7 +81,8 @@ class MapSource {
   LandmarkSnapshot snapshot_ ABSL_GUARDED_BY(mu_);
   bool stopping_ ABSL_GUARDED_BY(mu_) = false;
   grpc::ClientContext* watch_ctx_ ABSL_GUARDED_BY(mu_) = nullptr;
-  std::thread feed_;
+  bool dirty_ ABSL_GUARDED_BY(mu_) = false;  // changed since the cache was written
+  std::thread feed_, persist_;
 };
 
 }  // namespace altpilot::map::client
