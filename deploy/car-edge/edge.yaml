@@ -9,6 +9,6 @@ map:
   landmarks: {store: /var/lib/altpilot/landmarks.db}   # or postgresql://… for a fleet store
 goal_gateway:
   server: {address: 10.200.0.1:50055, metrics_address: 10.200.0.1:9155}
-  rest: {address: 10.200.0.1:8080}
+  rest: {address: 10.200.0.1:8080, tls: {cert: deploy/car-edge/certs/edge.pem, key: deploy/car-edge/certs/edge.key}}   # HTTPS
   vehicles: ["car-1=10.200.0.2:50057"]
   goals: {store: /var/lib/altpilot/goals.db}

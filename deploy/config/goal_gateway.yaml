@@ -8,6 +8,7 @@ rest:
   max_body_bytes: 65536             # larger bodies: 413
   threads: 32                       # workers; each open dashboard event stream holds one
   # dashboard_dir: clients/dashboard/dist   # default: the source tree's build of the dashboard
+  # tls: {cert: edge.pem, key: edge.key}   # HTTPS (PEM); unset: plain HTTP (loopback, or behind a TLS proxy)
 map_service: 127.0.0.1:50051        # landmarks by meaning and the road map
 vehicles: ["car-1=127.0.0.1:50057"] # id=host:port of each vehicle's pilot service
 default_vehicle: car-1              # when a request names none

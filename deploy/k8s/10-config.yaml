@@ -11,6 +11,7 @@ data:
       server: {address: 0.0.0.0:50051, metrics_address: 0.0.0.0:9151}
     goal_gateway:
       server: {address: 0.0.0.0:50055, metrics_address: 0.0.0.0:9155}
+      # Plain HTTP inside the cluster, TLS terminated at the Ingress; or rest.tls: {cert, key} for HTTPS here.
       rest: {address: 0.0.0.0:8080, dashboard_dir: /opt/altpilot/dashboard}
       goals: {store: /var/lib/altpilot/goals.db}
       vehicles: ["car-1=car-1.vehicles.example:50057"]

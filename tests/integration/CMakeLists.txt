@@ -31,7 +31,9 @@ altpilot_test(goal_gateway_test SRCS goal_gateway_test.cc
        nlohmann_json::nlohmann_json
   LABELS integration)
 altpilot_test(tls_test SRCS tls_test.cc
-  DEPS altpilot_map_server altpilot_map_test_fixtures altpilot_test_probes altpilot_rpc LABELS integration)
+  DEPS altpilot_map_server altpilot_goal_gateway_server altpilot_map_test_fixtures altpilot_test_probes altpilot_rpc
+       PkgConfig::HTTPLIB
+  LABELS integration)
 if(TARGET tls_test)
   target_compile_definitions(tls_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()

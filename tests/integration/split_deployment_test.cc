@@ -6,7 +6,7 @@
 // link comes back and the landmark must reach the car's localization. Bytes per tick and per-RPC
 // latency across the link are measured and written to tests/artifacts/split_deployment.json.
 //
-// Needs root and `ip netns` (iproute2). Where namespaces cannot be made the test says why and is
+// The REST API on the edge is HTTPS (rest.tls). Needs root and `ip netns` (iproute2). Where namespaces cannot be made the test says why and is
 // skipped, never passed.
 #include <fcntl.h>
 #include <sched.h>
@@ -202,6 +202,10 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
                                         "--set", "goal_gateway.goals.store=" + dir_ + "/edge/goals.db",
                                         "--set", "goal_gateway.auth.tokens_file=" + dir_ + "/tokens.yaml"};
   for (const std::string& a : tls("edge")) edge_argv.push_back(a);
+  for (const std::string& a : {"goal_gateway.rest.tls.cert=" + certs + "/edge.pem", "goal_gateway.rest.tls.key=" + certs + "/edge.key"}) {
+    edge_argv.push_back("--set");
+    edge_argv.push_back(a);
+  }
   testing::ChildProcess edge(edge_argv);
   ASSERT_FALSE(edge.WaitForLine("ready:", seconds(60)).empty()) << "the edge did not come up";
 
@@ -282,7 +286,9 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
   std::atomic<int> dashboard_events{0};
   std::thread dashboard([&] {
     if (!SplitNetwork::Enter(net.edge())) return;
-    httplib::Client cli(kEdgeAddress, 8080);
+    httplib::SSLClient cli(kEdgeAddress, 8080);
+    cli.set_ca_cert_path((certs + "/ca.pem").c_str());
+    cli.enable_server_certificate_verification(true);
     cli.set_read_timeout(5);
     (void)cli.Get(absl::StrCat("/v1/vehicles/car-1/events?access_token=", kOperatorToken), [&](const char* data, size_t n) {
       if (std::string_view(data, n).find("data:") != std::string_view::npos) ++dashboard_events;
@@ -339,9 +345,17 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
   uint64_t added_revision = 0;
   std::string added_body;
   int added_status = 0;
+  bool plain_http_answered = true;
   std::thread operator_desk([&] {
     if (!SplitNetwork::Enter(net.edge())) return;
-    httplib::Client cli(kEdgeAddress, 8080);
+    // The edge's REST API is HTTPS only: a plain HTTP request gets no answer.
+    httplib::Client plain(kEdgeAddress, 8080);
+    plain.set_connection_timeout(3);
+    plain.set_read_timeout(3);
+    plain_http_answered = static_cast<bool>(plain.Get("/v1/healthz"));
+    httplib::SSLClient cli(kEdgeAddress, 8080);
+    cli.set_ca_cert_path((certs + "/ca.pem").c_str());
+    cli.enable_server_certificate_verification(true);
     cli.set_connection_timeout(5);
     cli.set_read_timeout(10);
     httplib::Headers headers = {{"Authorization", std::string("Bearer ") + kOperatorToken}};
@@ -352,6 +366,7 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
     added_body = res->body;
   });
   operator_desk.join();
+  EXPECT_FALSE(plain_http_answered) << "the edge's REST API answered plain HTTP";
   ASSERT_EQ(added_status, 200) << added_body;
   const auto added = nlohmann::json::parse(added_body, nullptr, false);
   ASSERT_TRUE(added.is_object() && added.contains("revision")) << added_body;

@@ -13,7 +13,10 @@
 #include "common/rpc/tls.h"
 #include "services/map/server/map_server.h"
 #include "services/map/testing/osm_fixtures.h"
+#include "services/goal_gateway/server/goal_gateway_server.h"
 #include "tests/integration/grpc_probe.h"
+// After the headers that bring Eigen (resolv.h's `_res` macro).
+#include <httplib.h>
 
 namespace altpilot {
 namespace {
@@ -122,6 +125,56 @@ TEST_F(TlsTest, BadTlsConfigIsAClearError) {
   auto bad = rpc::TlsConfigFrom(*Config::FromYaml("tls: {ca: " + not_pem + ", cert: " + not_pem + ", key: " + not_pem + "}"));
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("not a PEM"), std::string::npos);
+}
+
+absl::StatusOr<std::unique_ptr<goal_gateway::server::GoalGatewayServer>> StartGateway(const std::string& cert,
+                                                                                      const std::string& key) {
+  goal_gateway::server::GoalGatewayServerConfig gc;
+  gc.server.address = "127.0.0.1:0";
+  gc.server.metrics_address = "";
+  gc.rest.address = "127.0.0.1:0";
+  gc.rest.tls_cert = cert;
+  gc.rest.tls_key = key;
+  gc.gateway.store_path = ":memory:";
+  gc.gateway.map_service = "127.0.0.1:1";  // not needed for health
+  return goal_gateway::server::GoalGatewayServer::Start(gc);
+}
+
+TEST_F(TlsTest, TheGatewaysRestApiSpeaksHttpsWithACertificate) {
+  auto gw = StartGateway(*dir_ + "/edge.pem", *dir_ + "/edge.key");
+  ASSERT_TRUE(gw.ok()) << gw.status();
+  const std::string url = (*gw)->rest_url();
+  ASSERT_EQ(url.rfind("https://127.0.0.1:", 0), 0u) << url;
+  const int port = std::stoi(url.substr(std::string("https://127.0.0.1:").size()));
+  httplib::SSLClient trusted("127.0.0.1", port);
+  trusted.set_ca_cert_path((*dir_ + "/ca.pem").c_str());
+  trusted.enable_server_certificate_verification(true);
+  auto ok = trusted.Get("/v1/healthz");
+  ASSERT_TRUE(ok) << httplib::to_string(ok.error());
+  EXPECT_EQ(ok->status, 200);
+  // A client that trusts another CA refuses the server; plain HTTP gets no answer.
+  httplib::SSLClient other("127.0.0.1", port);
+  other.set_ca_cert_path((*other_ + "/ca.pem").c_str());
+  other.enable_server_certificate_verification(true);
+  EXPECT_FALSE(other.Get("/v1/healthz"));
+  httplib::Client plain("127.0.0.1", port);
+  plain.set_read_timeout(3);
+  EXPECT_FALSE(plain.Get("/v1/healthz"));
+}
+
+TEST_F(TlsTest, BadRestTlsConfigIsAClearError) {
+  auto half = StartGateway(*dir_ + "/edge.pem", "");
+  ASSERT_FALSE(half.ok());
+  EXPECT_EQ(half.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(half.status().message().find("both cert and key"), std::string::npos) << half.status();
+  auto missing = StartGateway("/nonexistent/edge.pem", *dir_ + "/edge.key");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.status().message().find("/nonexistent/edge.pem"), std::string::npos) << missing.status();
+  const std::string not_pem = map::testing::TempPath("rest_not.pem");
+  std::ofstream(not_pem) << "hello";
+  auto bad = StartGateway(not_pem, not_pem);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("not a PEM"), std::string::npos) << bad.status();
 }
 
 }  // namespace

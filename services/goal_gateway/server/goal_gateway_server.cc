@@ -67,6 +67,8 @@ absl::StatusOr<GoalGatewayServerConfig> GoalGatewayServerConfigFrom(const Config
   if (n < 1024 || n > (16 << 20)) return absl::InvalidArgumentError("rest.max_body_bytes must be in [1 KiB, 16 MiB]");
   g.rest.max_body_bytes = static_cast<size_t>(n);
   ALTPILOT_ASSIGN_OR_RETURN(g.rest.dashboard_dir, c.GetString("rest.dashboard_dir", ALTPILOT_DEFAULT_DASHBOARD_DIR));
+  ALTPILOT_ASSIGN_OR_RETURN(g.rest.tls_cert, c.GetString("rest.tls.cert", g.rest.tls_cert));
+  ALTPILOT_ASSIGN_OR_RETURN(g.rest.tls_key, c.GetString("rest.tls.key", g.rest.tls_key));
   ALTPILOT_ASSIGN_OR_RETURN(n, c.GetInt("rest.threads", g.rest.threads));
   if (n < 2 || n > 1024) return absl::InvalidArgumentError("rest.threads must be in [2, 1024]");
   g.rest.threads = static_cast<int>(n);

@@ -1,5 +1,7 @@
 #include "services/goal_gateway/server/rest_server.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -130,7 +132,25 @@ absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions&
   s->options_ = options;
   s->gateway_ = gateway;
   s->host_ = hp->first;
-  s->http_ = std::make_unique<httplib::Server>();
+  if (options.tls_cert.empty() != options.tls_key.empty()) {
+    return absl::InvalidArgumentError("rest.tls needs both cert and key (PEM files), or neither for plain HTTP");
+  }
+  if (!options.tls_cert.empty()) {
+    for (const std::string* f : {&options.tls_cert, &options.tls_key}) {
+      if (access(f->c_str(), R_OK) != 0) {
+        return absl::InvalidArgumentError(absl::StrCat("rest.tls: cannot read '", *f, "'"));
+      }
+    }
+    auto https = std::make_unique<httplib::SSLServer>(options.tls_cert.c_str(), options.tls_key.c_str());
+    if (!https->is_valid()) {
+      return absl::InvalidArgumentError(absl::StrCat("rest.tls: '", options.tls_cert, "' and '", options.tls_key,
+                                                     "' are not a PEM certificate and its private key"));
+    }
+    s->scheme_ = "https";
+    s->http_ = std::move(https);
+  } else {
+    s->http_ = std::make_unique<httplib::Server>();
+  }
   s->http_->set_payload_max_length(options.max_body_bytes);
   const int threads = std::max(2, options.threads);
   s->http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
@@ -161,10 +181,10 @@ absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions&
   return s;
 }
 
-std::string RestServer::base_url() const { return absl::StrCat("http://", host_, ":", port_, "/v1/"); }
+std::string RestServer::base_url() const { return absl::StrCat(scheme_, "://", host_, ":", port_, "/v1/"); }
 
 std::string RestServer::dashboard_url() const {
-  return dashboard_ ? absl::StrCat("http://", host_, ":", port_, "/") : "";
+  return dashboard_ ? absl::StrCat(scheme_, "://", host_, ":", port_, "/") : "";
 }
 
 void RestServer::Shutdown() {

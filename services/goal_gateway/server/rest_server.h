@@ -24,10 +24,13 @@ struct RestOptions {
   std::string dashboard_dir;
   // Worker threads. Each open event stream (a dashboard watching a vehicle) holds one.
   int threads = 32;
+  // HTTPS with this certificate and key (PEM files); both empty: plain HTTP (loopback, or behind
+  // a TLS-terminating proxy). Clients authenticate with their bearer tokens, not certificates.
+  std::string tls_cert, tls_key;
 };
 
 // REST/JSON for the mobile app and the dashboard: the GoalService's messages in protobuf's JSON
-// mapping, over HTTP/1.1 (cpp-httplib). Routes (docs/goal_gateway.md):
+// mapping, over HTTP/1.1 or HTTPS (cpp-httplib). Routes (docs/goal_gateway.md):
 //   POST   /v1/goals               Submit      GET /v1/goals/{id}           Get
 //   POST   /v1/goals:resolve       Resolve
 //   GET    /v1/landmarks?bbox=min_lat,min_lon,max_lat,max_lon&limit=N    ListLandmarks
@@ -60,7 +63,8 @@ class RestServer {
 
   RestOptions options_;
   GoalGateway* gateway_ = nullptr;
-  std::unique_ptr<httplib::Server> http_;
+  std::unique_ptr<httplib::Server> http_;  // an httplib::SSLServer with rest.tls
+  std::string scheme_ = "http";
   bool dashboard_ = false;
   // Set by Shutdown: open event streams end (they hold the server's worker threads).
   std::shared_ptr<std::atomic<bool>> stopping_ = std::make_shared<std::atomic<bool>>(false);
