@@ -11,6 +11,7 @@ map::client::MapSourceOptions SourceOptions(const std::string& address, std::chr
   map::client::MapSourceOptions o;
   o.map_service = address;
   o.deadline = deadline;
+  o.mirror_landmarks = false;  // landmarks are searched on the map service; only the road map is needed here
   return o;
 }
 

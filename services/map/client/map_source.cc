@@ -39,8 +39,9 @@ MapSource::MapSource(MapSourceOptions options) : options_(std::move(options)) {
   {
     absl::MutexLock lock(&mu_);
     snapshot_.landmarks = std::make_shared<const std::map<std::string, map::Landmark>>();
-    if (!options_.landmarks_cache.empty()) LoadCache();
+    if (options_.mirror_landmarks && !options_.landmarks_cache.empty()) LoadCache();
   }
+  if (!options_.mirror_landmarks) return;
   feed_ = std::thread([this] { Feed(); });
   if (!options_.landmarks_cache.empty()) persist_ = std::thread([this] { PersistLoop(); });
 }
@@ -51,7 +52,7 @@ MapSource::~MapSource() {
     stopping_ = true;
     if (watch_ctx_ != nullptr) watch_ctx_->TryCancel();
   }
-  feed_.join();
+  if (feed_.joinable()) feed_.join();
   if (persist_.joinable()) persist_.join();
 }
 
@@ -165,6 +166,9 @@ absl::StatusOr<std::pair<std::shared_ptr<const RoadMap>, uint64_t>> MapSource::M
 }
 
 absl::StatusOr<LandmarkSnapshot> MapSource::Landmarks(uint64_t revision) {
+  if (!options_.mirror_landmarks) {
+    return absl::FailedPreconditionError("this map source does not mirror landmarks (mirror_landmarks is off)");
+  }
   absl::MutexLock lock(&mu_);
   const auto caught_up = [this, revision]() ABSL_SHARED_LOCKS_REQUIRED(mu_) { return snapshot_.revision >= revision; };
   if (!mu_.AwaitWithTimeout(absl::Condition(&caught_up), absl::FromChrono(options_.catch_up))) {

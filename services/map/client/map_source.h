@@ -37,6 +37,9 @@ struct MapSourceOptions {
   // Empty: memory only.
   std::string landmarks_cache;
   std::chrono::milliseconds cache_interval{2000};
+  // Mirror the landmarks at all (the planner and the goal gateway need only the road map: across
+  // a car/edge link every mirror is its own replay of the fleet's landmarks).
+  bool mirror_landmarks = true;
 };
 
 // The mirrored landmarks at one revision (immutable; replaced on every change).
@@ -57,7 +60,8 @@ class MapSource {
   // address when the map service does not answer and no local map is configured.
   absl::StatusOr<std::pair<std::shared_ptr<const RoadMap>, uint64_t>> Map();
 
-  // The landmarks once the mirror has seen `revision` (waits up to catch_up; UNAVAILABLE after).
+  // The landmarks once the mirror has seen `revision` (waits up to catch_up; UNAVAILABLE after;
+  // FAILED_PRECONDITION without mirror_landmarks).
   absl::StatusOr<LandmarkSnapshot> Landmarks(uint64_t revision);
   // The latest snapshot without waiting.
   LandmarkSnapshot Latest() const;

@@ -107,7 +107,9 @@ absl::StatusOr<PlannerServerConfig> PlannerServerConfigFrom(const Config& c) {
 
 absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const PlannerServerConfig& config) {
   std::unique_ptr<PlannerServer> s(new PlannerServer());
-  s->source_ = std::make_shared<map::client::MapSource>(config.source);
+  map::client::MapSourceOptions source = config.source;
+  source.mirror_landmarks = false;  // routes and trajectories need only the road map
+  s->source_ = std::make_shared<map::client::MapSource>(source);
   auto service = PlannerGrpcService::Create(s->source_, config.planner, config.limits);
   if (!service.ok()) return service.status();
   s->service_ = std::move(*service);
