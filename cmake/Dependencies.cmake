@@ -8,6 +8,8 @@ find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 # libpq (C client, libpq-dev) for the PostgreSQL landmark store: PostgreSQL::PostgreSQL.
 find_package(PostgreSQL REQUIRED)
+# libcrypto (libssl-dev) for token hashes; cpp-httplib's HTTPS uses the same OpenSSL.
+find_package(OpenSSL REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

@@ -24,5 +24,5 @@ altpilot_test(common_test SRCS geo/geodesy_test.cc geo/se2_test.cc config_test.c
 
 altpilot_library(altpilot_auth SRCS auth/token_auth.cc
   DEPS absl::status absl::statusor absl::synchronization absl::time
-  PRIVATE_DEPS yaml-cpp absl::strings)
+  PRIVATE_DEPS yaml-cpp absl::strings OpenSSL::Crypto)
 altpilot_test(auth_test SRCS auth/token_auth_test.cc DEPS altpilot_auth)

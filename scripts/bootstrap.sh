@@ -15,14 +15,15 @@ PACKAGES=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libpcl-dev libopencv-dev libosmium2-dev libprotozero-dev
   zlib1g-dev libbz2-dev libexpat1-dev
-  prometheus-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libpq-dev libcpp-httplib-dev
+  prometheus-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libpq-dev libcpp-httplib-dev libssl-dev
   libcli11-dev libyaml-cpp-dev libboost-dev
   wordnet-dev wordnet-base libgtest-dev libgmock-dev libbenchmark-dev libgeographiclib-dev
 )
 # Only for the test suite: the browser the dashboard's end-to-end test drives, and Debian's
 # docker-compose to validate docker-compose.yml (no Docker engine is needed for that), and the
-# PostgreSQL server the landmark store tests start (as the `postgres` user when run as root).
-TEST_PACKAGES=(chromium docker-compose python3-yaml postgresql)
+# PostgreSQL server the landmark store tests start (as the `postgres` user when run as root), and
+# iproute2 for the split car/edge run in network namespaces.
+TEST_PACKAGES=(chromium docker-compose python3-yaml postgresql iproute2)
 
 deps() {
   local missing=() wanted=("${PACKAGES[@]}")

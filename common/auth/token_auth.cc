@@ -1,5 +1,7 @@
 #include "common/auth/token_auth.h"
 
+#include <openssl/evp.h>
+
 #include <algorithm>
 #include <fstream>
 #include <random>
@@ -68,13 +70,17 @@ absl::StatusOr<std::unique_ptr<TokenAuthenticator>> TokenAuthenticator::FromYaml
   }
   for (size_t i = 0; i < list.size(); ++i) {
     const YAML::Node n = list[i];
-    if (!n.IsMap() || !n["token"] || !n["role"]) {
-      return absl::InvalidArgumentError(absl::StrCat("tokens[", i, "] needs token and role"));
+    if (!n.IsMap() || !n["role"] || (!n["token"] == !n["token_sha256"])) {
+      return absl::InvalidArgumentError(absl::StrCat("tokens[", i, "] needs a role and one of token, token_sha256"));
     }
     Entry e;
-    std::string token;
+    std::string token, hash;
     try {
-      token = n["token"].as<std::string>();
+      if (n["token"]) {
+        token = n["token"].as<std::string>();
+      } else {
+        hash = absl::AsciiStrToLower(n["token_sha256"].as<std::string>());
+      }
       auto role = ParseRole(n["role"].as<std::string>(), i);
       if (!role.ok()) return role.status();
       e.principal.role = *role;
@@ -88,13 +94,21 @@ absl::StatusOr<std::unique_ptr<TokenAuthenticator>> TokenAuthenticator::FromYaml
     } catch (const YAML::Exception& ex) {
       return absl::InvalidArgumentError(absl::StrCat("tokens[", i, "]: ", ex.what()));
     }
-    if (token.size() < kMinTokenChars || std::any_of(token.begin(), token.end(), [](char c) {
-          return !absl::ascii_isgraph(static_cast<unsigned char>(c));
-        })) {
+    if (hash.empty()) {
+      if (token.size() < kMinTokenChars || std::any_of(token.begin(), token.end(), [](char c) {
+            return !absl::ascii_isgraph(static_cast<unsigned char>(c));
+          })) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("tokens[", i, "].token must be at least ", kMinTokenChars, " printable characters, no spaces"));
+      }
+      hash = Sha256Hex(token);
+    } else if (hash.size() != 64 || !std::all_of(hash.begin(), hash.end(), [](char c) {
+                 return absl::ascii_isxdigit(static_cast<unsigned char>(c));
+               })) {
       return absl::InvalidArgumentError(
-          absl::StrCat("tokens[", i, "].token must be at least ", kMinTokenChars, " printable characters, no spaces"));
+          absl::StrCat("tokens[", i, "].token_sha256 must be 64 hex digits (printf %s TOKEN | sha256sum)"));
     }
-    if (!a->tokens_.emplace(token, e).second) {
+    if (!a->tokens_.emplace(hash, e).second) {
       return absl::InvalidArgumentError(absl::StrCat("tokens[", i, "] repeats an earlier token"));
     }
   }
@@ -107,15 +121,16 @@ std::unique_ptr<TokenAuthenticator> TokenAuthenticator::Ephemeral(const TokenAut
   std::unique_ptr<TokenAuthenticator> a(new TokenAuthenticator(options));
   *rider_token = RandomToken();
   *operator_token = RandomToken();
-  a->tokens_[*rider_token] = Entry{Principal{"rider (this run)", Role::kRider}, absl::InfiniteFuture()};
-  a->tokens_[*operator_token] = Entry{Principal{"operator (this run)", Role::kOperator}, absl::InfiniteFuture()};
+  a->tokens_[Sha256Hex(*rider_token)] = Entry{Principal{"rider (this run)", Role::kRider}, absl::InfiniteFuture()};
+  a->tokens_[Sha256Hex(*operator_token)] =
+      Entry{Principal{"operator (this run)", Role::kOperator}, absl::InfiniteFuture()};
   return a;
 }
 
-bool TokenAuthenticator::Take(const std::string& token) {
+bool TokenAuthenticator::Take(const std::string& token_hash) {
   const auto now = std::chrono::steady_clock::now();
   absl::MutexLock lock(&mu_);
-  auto [it, fresh] = buckets_.try_emplace(token, Bucket{options_.burst, now});
+  auto [it, fresh] = buckets_.try_emplace(token_hash, Bucket{options_.burst, now});
   Bucket& b = it->second;
   if (!fresh) {
     const double dt = std::chrono::duration<double>(now - b.at).count();
@@ -138,7 +153,9 @@ absl::StatusOr<Principal> TokenAuthenticator::Authorize(std::string_view authori
     return absl::UnauthenticatedError("the authorization header must be 'Bearer <token>'");
   }
   const std::string token(absl::StripAsciiWhitespace(header.substr(kBearer.size())));
-  const auto it = tokens_.find(token);
+  // Looked up by hash: the comparison never touches the secret itself.
+  const std::string hash = Sha256Hex(token);
+  const auto it = tokens_.find(hash);
   if (it == tokens_.end()) return absl::UnauthenticatedError("unknown token");
   const Entry& e = it->second;
   if (absl::Now() >= e.expires) {
@@ -149,11 +166,25 @@ absl::StatusOr<Principal> TokenAuthenticator::Authorize(std::string_view authori
     return absl::PermissionDeniedError(absl::StrCat("the ", RoleName(e.principal.role), " token '", e.principal.name,
                                                     "' may not do this: it needs the ", RoleName(needed), " role"));
   }
-  if (!Take(token)) {
+  if (!Take(hash)) {
     return absl::ResourceExhaustedError(absl::StrCat("too many requests for the token '", e.principal.name, "' (limit ",
                                                      options_.rate_per_s, "/s, burst ", options_.burst, "): retry later"));
   }
   return e.principal;
+}
+
+std::string Sha256Hex(std::string_view text) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  EVP_Digest(text.data(), text.size(), digest, &n, EVP_sha256(), nullptr);
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  out.reserve(2 * n);
+  for (unsigned int i = 0; i < n; ++i) {
+    out.push_back(kHex[digest[i] >> 4]);
+    out.push_back(kHex[digest[i] & 0xf]);
+  }
+  return out;
 }
 
 }  // namespace altpilot::auth

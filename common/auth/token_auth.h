@@ -17,8 +17,10 @@
 //
 //   tokens:
 //     - {token: "k7…", role: rider, name: phone-app}
-//     - {token: "q2…", role: operator, name: ops-desk, expires: "2027-06-30T00:00:00Z"}
+//     - {token_sha256: "9f86d0…", role: operator, name: ops-desk, expires: "2027-06-30T00:00:00Z"}
 //
+// `token_sha256` is the hex SHA-256 of the token (`printf %s TOKEN | sha256sum`), so the file
+// need not hold the secret; only hashes are kept in memory either way.
 // Roles are ordered: an operator may do everything a rider may.
 namespace altpilot::auth {
 
@@ -68,13 +70,16 @@ class TokenAuthenticator {
     std::chrono::steady_clock::time_point at;
   };
   explicit TokenAuthenticator(const TokenAuthOptions& options) : options_(options) {}
-  bool Take(const std::string& token);
+  bool Take(const std::string& token_hash);
 
   const TokenAuthOptions options_;
-  std::map<std::string, Entry, std::less<>> tokens_;  // immutable after construction
+  std::map<std::string, Entry, std::less<>> tokens_;  // by SHA-256 (hex); immutable after construction
   absl::Mutex mu_;
-  std::map<std::string, Bucket> buckets_ ABSL_GUARDED_BY(mu_);
+  std::map<std::string, Bucket> buckets_ ABSL_GUARDED_BY(mu_);  // by SHA-256 (hex)
 };
+
+// Lowercase hex SHA-256 of `text`.
+std::string Sha256Hex(std::string_view text);
 
 }  // namespace altpilot::auth
 

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "absl/strings/ascii.h"
+
 namespace altpilot::auth {
 namespace {
 
@@ -63,6 +65,33 @@ TEST(TokenAuth, BadFilesAreRefusedWithTheReason) {
   TokenAuthOptions bad;
   bad.rate_per_s = 0;
   EXPECT_FALSE(TokenAuthenticator::FromYaml(kTokens, bad).ok());
+}
+
+TEST(TokenAuth, HashedTokensWorkWithoutTheSecretInTheFile) {
+  // Known answer (FIPS 180-2 "abc").
+  EXPECT_EQ(Sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  const std::string secret = "ops-desk-secret-0123456789";
+  auto a = TokenAuthenticator::FromYaml(
+      "tokens:\n  - {token_sha256: " + Sha256Hex(secret) + ", role: operator, name: ops}\n"
+      "  - {token_sha256: " + absl::AsciiStrToUpper(Sha256Hex("rider-secret-0123456789")) + ", role: rider}\n", {});
+  ASSERT_TRUE(a.ok()) << a.status();
+  auto p = (*a)->Authorize("Bearer " + secret, Role::kOperator);
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_EQ(p->name, "ops");
+  EXPECT_TRUE((*a)->Authorize("Bearer rider-secret-0123456789", Role::kRider).ok());  // hex case does not matter
+  EXPECT_EQ((*a)->Authorize("Bearer " + Sha256Hex(secret), Role::kRider).status().code(),
+            absl::StatusCode::kUnauthenticated);  // the hash itself is not a token
+  auto short_hash = TokenAuthenticator::FromYaml("tokens: [{token_sha256: abc123, role: rider}]", {});
+  ASSERT_FALSE(short_hash.ok());
+  EXPECT_NE(short_hash.status().message().find("64 hex digits"), std::string::npos);
+  auto both = TokenAuthenticator::FromYaml(
+      "tokens: [{token: long-enough-token-123, token_sha256: " + Sha256Hex("x") + ", role: rider}]", {});
+  EXPECT_FALSE(both.ok());
+  // The same token given in the clear and hashed is a repeat.
+  EXPECT_FALSE(TokenAuthenticator::FromYaml("tokens: [{token: long-enough-token-123, role: rider}, {token_sha256: " +
+                                                Sha256Hex("long-enough-token-123") + ", role: operator}]",
+                                            {})
+                   .ok());
 }
 
 TEST(TokenAuth, EphemeralTokensAreDistinctAndWork) {
