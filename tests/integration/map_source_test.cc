@@ -140,5 +140,22 @@ TEST(MapSourceTest, ADamagedCacheIsIgnored) {
   EXPECT_TRUE(WaitForMirror(car, 1, r));
 }
 
+TEST(MapSourceTest, AnotherMapServicesCacheIsNotStartedFrom) {
+  auto edge = StartMapService("127.0.0.1:0", ":memory:");
+  ASSERT_NE(edge, nullptr);
+  uint64_t r = 0;
+  for (int i = 0; i < 6; ++i) r = AddLandmark(edge->address(), "bench", 48.0 + 0.01 * i);
+  const std::string cache = map::testing::TempPath("car_landmark_cache_other.json");
+  const nlohmann::json other = {
+      {"format", "altpilot-landmark-cache/1"},
+      {"map_service", "10.9.9.9:50051"},
+      {"revision", 5},
+      {"landmarks", {{{"id", "ghost"}, {"lat", 48.0}, {"lon", 11.5}, {"tag", "ghost"}, {"revision", 5}}}}};
+  std::ofstream(cache) << other.dump();
+  map::client::MapSource car(Options(edge->address(), cache));
+  ASSERT_TRUE(WaitForMirror(car, 6, r)) << car.Latest().landmarks->size() << " at " << car.Latest().revision;
+  EXPECT_EQ(car.Latest().landmarks->count("ghost"), 0u);
+}
+
 }  // namespace
 }  // namespace altpilot

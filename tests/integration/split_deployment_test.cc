@@ -83,7 +83,6 @@ class SplitNetwork {
     if (geteuid() != 0) return "needs root to create network namespaces";
     if (IpPath().empty()) return "needs iproute2's `ip`";
     if (Shell("ip netns add " + edge_) != 0) return "`ip netns add` failed (no network namespaces in this environment?)";
-    made_ = true;
     const std::vector<std::string> steps = {
         "ip netns add " + car_,
         "ip link add " + edge_if_ + " type veth peer name " + car_if_,
@@ -127,7 +126,6 @@ class SplitNetwork {
 
  private:
   std::string edge_, car_, edge_if_, car_if_;
-  bool made_ = false;
 };
 
 // What the test watches of the mission, from the pilot's Watch stream (read on its own thread).

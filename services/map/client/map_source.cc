@@ -66,6 +66,13 @@ void MapSource::LoadCache() {
   uint64_t revision = 0;
   try {
     if (!j.is_object() || j.value("format", "") != kCacheFormat) throw std::runtime_error("not a landmark cache");
+    if (j.value("map_service", "") != options_.map_service) {
+      // Another map service's landmarks (the car moved to another edge): not ours to start from.
+      ALTPILOT_LOG(WARNING) << "map source: landmark cache " << options_.landmarks_cache << " is of "
+                            << j.value("map_service", "") << ", not " << options_.map_service
+                            << "; mirroring from revision 0";
+      return;
+    }
     revision = j.at("revision").get<uint64_t>();
     for (const auto& l : j.at("landmarks")) {
       Landmark lm;
