@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iomanip>
 #include <map>
 #include <sstream>
 #include <unistd.h>
@@ -48,6 +50,39 @@ std::string StateName(v1::MissionState s) {
   std::string n = v1::MissionState_Name(s);
   const std::string prefix = "MISSION_STATE_";
   return n.rfind(prefix, 0) == 0 ? n.substr(prefix.size()) : n;
+}
+
+// The display subsample grouped greedily (within 10 m and 1 rad of a group's first pose), the
+// three largest groups as "share@distance-to-truth/heading-difference": what a trace needs to see
+// which hypotheses a global start keeps alive.
+std::string ClusterSummary(const v1::PoseEstimate& e, const v1::Pose2& truth) {
+  const auto& ps = e.particles();
+  std::vector<int> group(ps.size(), -1);
+  std::vector<std::pair<int, int>> sizes;  // (count, first member)
+  for (int i = 0; i < ps.size(); ++i) {
+    if (group[i] >= 0) continue;
+    int n = 0;
+    for (int j = i; j < ps.size(); ++j) {
+      if (group[j] >= 0) continue;
+      const double dth = std::remainder(ps[j].theta() - ps[i].theta(), 2 * M_PI);
+      if (std::hypot(ps[j].x() - ps[i].x(), ps[j].y() - ps[i].y()) < 10.0 && std::abs(dth) < 1.0) {
+        group[j] = i;
+        ++n;
+      }
+    }
+    sizes.push_back({n, i});
+  }
+  std::sort(sizes.begin(), sizes.end(), std::greater<>());
+  std::ostringstream out;
+  out << "[";
+  for (size_t k = 0; k < sizes.size() && k < 3; ++k) {
+    const auto& p = ps[sizes[k].second];
+    out << (k ? " " : "") << std::setprecision(2) << static_cast<double>(sizes[k].first) / ps.size() << "@"
+        << std::setprecision(4) << std::hypot(p.x() - truth.x(), p.y() - truth.y()) << "/"
+        << std::setprecision(2) << std::remainder(p.theta() - truth.theta(), 2 * M_PI);
+  }
+  out << "]";
+  return out.str();
 }
 
 }  // namespace
@@ -253,7 +288,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
             << st.truth_pose().x() << "," << st.truth_pose().y() << "," << st.truth_pose().theta() << ") est=("
             << e.x() << "," << e.y() << "," << e.theta() << ") rem=" << st.remaining_m() << " cmd=("
             << st.command().steer() << "," << st.command().throttle() << "," << st.command().brake() << ") "
-            << st.reason() << "\n";
+            << "clusters=" << ClusterSummary(st.estimate(), st.truth_pose()) << " " << st.reason() << "\n";
       }
       lat["vehicle"].push_back(st.latency().vehicle_ms());
       lat["perception"].push_back(st.latency().perception_ms());

@@ -86,13 +86,17 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
   if (use_esdf) {
     if (absl::Status s = internal::CheckGrid(*observation.esdf); !s.ok()) return s;
   }
-  std::vector<FlatLandmark> lms;
+  std::vector<FlatLandmark> lms, missed;
   lms.reserve(observation.landmarks.size());
   for (const LandmarkObservation& l : observation.landmarks) {
     if (!l.map_position.allFinite() || !l.matched_point.allFinite() || !std::isfinite(l.similarity)) {
       return absl::InvalidArgumentError("landmark observation has a non-finite position or similarity");
     }
+    if (options_.miss_penalty > 0.0 && !(l.matched && l.similarity >= options_.agreement_min_similarity)) {
+      missed.push_back({l.map_position.x(), l.map_position.y(), 0.0, 0.0, 0.0});
+    }
     if (!l.matched || l.similarity <= 0.0f) continue;  // c·d = 0: contributes nothing
+    if (!internal::WithinCameraRange(observation.camera, l.matched_point.cast<double>())) continue;
     lms.push_back({l.map_position.x(), l.map_position.y(), l.matched_point.x(), l.matched_point.y(),
                    std::clamp(static_cast<double>(l.similarity), 0.0, 1.0)});
   }
@@ -100,6 +104,8 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
   // A landmark visible from p is within max_range of the camera, so within range + |offset| of p.
   const double reach = observation.camera.max_range_m + observation.camera.position.norm();
   const LandmarkGrid grid(lms, std::max(reach, 1.0));
+  const LandmarkGrid miss_grid(missed, std::max(reach, 1.0));
+  const double miss_range_sq = options_.miss_range_m * options_.miss_range_m;
 
   const perception::Grid empty;
   const internal::EsdfView esdf_view(use_esdf ? *observation.esdf : empty);  // binds a reference, no copy
@@ -110,6 +116,9 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
     const ParticleFrame road(particles[i], /*scaled=*/false);
     const double w_lm = grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
       return internal::LandmarkTerm(pf, cam, l.kx, l.ky, l.lx, l.ly, l.c, options_);
+    });
+    const double w_miss = miss_grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
+      return internal::ExpectedInView(pf, cam, l.kx, l.ky, miss_range_sq) ? 1.0 : 0.0;
     });
     double w_yaw = 0.0;
     if (use_esdf) {
@@ -132,17 +141,18 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
         }
       }
     }
-    (*log_weights)[i] = (w_lm + options_.lambda * w_yaw) / options_.temperature;
+    (*log_weights)[i] = (w_lm - options_.miss_penalty * w_miss + options_.lambda * w_yaw) / options_.temperature;
   }
   return absl::OkStatus();
 }
 
-std::optional<double> AltPilotModel::Agreement(const Particle& state, const Observation& observation,
-                                               bool count_unmapped) const {
+std::optional<AgreementResult> AltPilotModel::Agreement(const Particle& state, const Observation& observation,
+                                                       bool count_unmapped) const {
   const ParticleFrame pf(state, /*scaled=*/true);
   const CameraFrame cam(observation.camera);
   const double range_sq = observation.camera.max_range_m * observation.camera.max_range_m;
   int evidence = 0, explained = 0;
+  AgreementResult result;
   for (size_t d = 0; d < observation.detections.size(); ++d) {
     const Detection& det = observation.detections[d];
     if (!det.found || !(det.similarity >= options_.agreement_min_similarity)) continue;
@@ -152,11 +162,14 @@ std::optional<double> AltPilotModel::Agreement(const Particle& state, const Obse
     // one in view but elsewhere. Neither: an object the map does not have here (unmapped, or
     // removed from the map: the paper's false negatives), evidence only with count_unmapped.
     bool hit = false, expected = false;
+    const double radius =
+        options_.agreement_radius_m + options_.agreement_radius_per_m * (point - observation.camera.position).norm();
     for (const LandmarkObservation& l : observation.landmarks) {
       if (l.detection != static_cast<int>(d)) continue;
       const Eigen::Vector2d q = pf.ToVehicle(l.map_position.x(), l.map_position.y());
-      if ((q - point).norm() <= options_.agreement_radius_m) {
+      if ((q - point).norm() <= radius) {
         hit = true;
+        result.explained.push_back(l.map_position);
         break;
       }
       expected = expected || cam.Sees(q);
@@ -165,7 +178,8 @@ std::optional<double> AltPilotModel::Agreement(const Particle& state, const Obse
     explained += hit;
   }
   if (evidence == 0) return std::nullopt;
-  return static_cast<double>(explained) / evidence;
+  result.fraction = static_cast<double>(explained) / evidence;
+  return result;
 }
 
 perception::LandmarkMatch BruteForceMatch(const Eigen::MatrixXf& landmark_features, int j,
@@ -213,12 +227,17 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
   for (size_t i = 0; i < particles.size(); ++i) {
     const ParticleFrame pf(particles[i], /*scaled=*/true);
     const ParticleFrame road(particles[i], /*scaled=*/false);
-    double w_lm = 0.0;
+    double w_lm = 0.0, w_miss = 0.0;
     for (int j = 0; j < static_cast<int>(landmark_positions.size()); ++j) {
       const Eigen::Vector2d& k = landmark_positions[j];
       if (!cam.Sees(pf.ToVehicle(k.x(), k.y()))) continue;  // step 1: k_j ∉ K̃
       const perception::LandmarkMatch m = BruteForceMatch(landmark_features, j, point_features, point_positions);
+      if (options.miss_penalty > 0.0 && !(m.point >= 0 && m.similarity >= options.agreement_min_similarity) &&
+          internal::ExpectedInView(pf, cam, k.x(), k.y(), options.miss_range_m * options.miss_range_m)) {
+        w_miss += 1.0;
+      }
       if (m.point < 0 || m.similarity <= 0.0f) continue;
+      if (!internal::WithinCameraRange(camera, m.position.head<2>().cast<double>())) continue;
       w_lm += internal::LandmarkTerm(pf, cam, k.x(), k.y(), m.position.x(), m.position.y(),
                                      static_cast<double>(m.similarity), options);
     }
@@ -232,7 +251,7 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
         w_yaw = internal::YawTerm(esdf_view, road, scratch.points.data(), static_cast<int>(scratch.points.size()));
       }
     }
-    out[i] = (w_lm + options.lambda * w_yaw) / options.temperature;
+    out[i] = (w_lm - options.miss_penalty * w_miss + options.lambda * w_yaw) / options.temperature;
   }
   return out;
 }

@@ -15,10 +15,12 @@
 namespace altpilot::localization {
 
 // "altpilot" / "altpilot-l": Algorithm 1 of DESIGN.md §4.
-//   w = Σ_{j ∈ K̃(p)} c_j·d_j + λ·Σ_{r ∈ R(p)} E(p⁻¹∘r),   log_weight = w / temperature.
+//   w = Σ_{j ∈ K̃(p)} c_j·d_j − μ·|M(p)| + λ·Σ_{r ∈ R(p)} E(p⁻¹∘r),   log_weight = w / temperature.
 // K̃(p): matched landmarks inside the camera's FOV and range seen from p. d_j = α + σ(β d̃_j),
 // d̃_j = 1/(‖p∘l_j − k_j‖ + ε). R(p): the v map road points nearest p (RoadPointCache). E: the
 // frame's ESDF (nearest cell; road points outside the grid add 0: no evidence either way).
+// M(p), μ: the negative information of ObservationOptions::miss_penalty (landmarks in view within
+// miss_range_m whose query perception did not detect), beyond the paper.
 // exp is strictly increasing, so the weight exp(w/T) orders particles exactly as w does; T sets
 // how sharply: one landmark's d changes by ≈ 0.3 between a 0 m and a 3 m miss (β = 1, ε = 0.5),
 // and T = 0.1 turns that into a factor e³ ≈ 20 per landmark, enough to converge in a few frames
@@ -42,8 +44,8 @@ class AltPilotModel : public ObservationModel {
   // with `count_unmapped`: counting it always made every landmark missing from the map (the
   // paper's false negatives) a reason to go LOST, and the recovery then jumped across the town
   // (APE > 100 m at 40 % FN); never counting it left a kidnapped car undetected.
-  std::optional<double> Agreement(const Particle& state, const Observation& observation,
-                                  bool count_unmapped) const override;
+  std::optional<AgreementResult> Agreement(const Particle& state, const Observation& observation,
+                                          bool count_unmapped) const override;
   bool judges_by_agreement() const override { return true; }
   bool observes_scale() const override { return true; }
 
@@ -64,7 +66,7 @@ perception::LandmarkMatch BruteForceMatch(const Eigen::MatrixXf& landmark_featur
                                           const Eigen::MatrixXf& point_features,
                                           const std::vector<Eigen::Vector3f>& point_positions);
 
-// The direct reference form of Algorithm 1: per particle, per visible landmark, a loop over every
+// The direct reference form of Algorithm 1 (with the miss term): per particle, per visible landmark, a loop over every
 // feature point computing its cosine; the v road points by exact k-NN (`road_points` null) or from
 // the given cache (the production road points). Same log weights as AltPilotModel.
 // lambda from `options` (0 for ALT-Pilot(L)). INVALID_ARGUMENT on mismatched sizes.

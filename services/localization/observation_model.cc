@@ -56,6 +56,13 @@ absl::Status ValidateObservationOptions(const ObservationOptions& o) {
   if (!(o.agreement_radius_m > 0.0 && o.agreement_radius_m <= 100.0)) {
     return OutOfRange("agreement_radius_m", o.agreement_radius_m, "in (0, 100]");
   }
+  if (!(o.agreement_radius_per_m >= 0.0 && o.agreement_radius_per_m <= 1.0)) {
+    return OutOfRange("agreement_radius_per_m", o.agreement_radius_per_m, "in [0, 1]");
+  }
+  if (!(o.miss_penalty >= 0.0 && o.miss_penalty <= 1.0)) return OutOfRange("miss_penalty", o.miss_penalty, "in [0, 1]");
+  if (!(o.miss_range_m >= 0.0 && o.miss_range_m <= 500.0)) {
+    return OutOfRange("miss_range_m", o.miss_range_m, "in [0, 500] m");
+  }
   if (!(o.temperature >= 1e-6 && o.temperature <= 1e6)) {
     return OutOfRange("temperature", o.temperature, "in [1e-6, 1e6]");
   }

@@ -12,6 +12,14 @@
 
 namespace altpilot::localization {
 
+// What ObservationModel::Agreement found in one frame.
+struct AgreementResult {
+  double fraction = 0;  // of the frame's confident evidence that agrees with the state, in [0, 1]
+  // Map positions of the landmarks that explained a detection (the filter confirms a pose only
+  // after FilterOptions::confirm_landmarks distinct ones).
+  std::vector<Eigen::Vector2d> explained;
+};
+
 // Scores particles against one frame's observation. Implementations: "altpilot" (Algorithm 1),
 // "altpilot-l" (landmarks only, λ = 0), "maplite" (road segmentation vs the OSM network),
 // "deadreck" (no observation). Each documents the monotone transform that turns its score into a
@@ -35,8 +43,8 @@ class ObservationModel {
   // `count_unmapped`: whether evidence the map has no opinion on (an object with no landmark of
   // its kind in view) counts against the state; the filter sets it once nothing has been
   // explained for a while (FilterOptions::unmapped_evidence_after_m).
-  virtual std::optional<double> Agreement(const Particle& /*state*/, const Observation& /*observation*/,
-                                          bool /*count_unmapped*/) const {
+  virtual std::optional<AgreementResult> Agreement(const Particle& /*state*/, const Observation& /*observation*/,
+                                                  bool /*count_unmapped*/) const {
     return std::nullopt;
   }
   // True when Agreement is this model's health test even on frames where it returns nullopt (the
@@ -73,9 +81,25 @@ struct ObservationOptions {
   int maplite_max_points = 200;
   // Agreement (the health test): a detection counts as evidence when its similarity is at least
   // this (related tags reach ≈ 0.5, the same tag ≈ 0.9), and agrees with a pose when a landmark of
-  // its query lies within this radius (m) of the detected point, seen from the pose.
+  // its query lies within this radius (m) of the detected point, seen from the pose ...
   double agreement_min_similarity = 0.7;
   double agreement_radius_m = 3.0;
+  // ... plus this much per meter of the detection's range from the camera (0.05: 5 m at the 40 m
+  // camera range). Perception's point is a LiDAR return on the object's near side: from a right
+  // pose 1.3 m behind the truth it lay 3.2 m short of its landmark at 40 m, and five such frames
+  // made an unconfirmed but right set LOST (demo seed 3). [0, 1].
+  double agreement_radius_per_m = 0.05;
+  // Negative information (beyond the paper): a landmark the map puts inside the camera's field of
+  // view and within miss_range_m of the camera, whose query perception did not detect (no point
+  // with similarity ≥ agreement_min_similarity anywhere in the frame), subtracts miss_penalty from
+  // the particle's w. Algorithm 1 alone scores a pose that expects three landmarks nobody sees
+  // like one that expects none (α = −0.5 makes an unconfirmed landmark add 0), so the road
+  // geometry alone chose between a street and its look-alike. On the true pose a landmark within
+  // 25 m is detected on ≥ 83 % of frames (buildings and the LiDAR's sparse far rings hide the
+  // rest; 43–57 % at 30–40 m): the range keeps the penalty to where a miss means something.
+  // w units (one confirmed landmark adds up to ≈ 0.45); 0 disables. [0, 1]; [0, 500] m.
+  double miss_penalty = 0.1;
+  double miss_range_m = 25.0;
 };
 
 absl::Status ValidateObservationOptions(const ObservationOptions& options);

@@ -127,6 +127,67 @@ TEST_F(ObservationModelTest, LandmarkOutsideTheFovContributesNothing) {
               0.9 * (o.alpha + 1.0 / (1.0 + std::exp(-o.beta / o.epsilon))) / o.temperature, 1e-5);
 }
 
+TEST_F(ObservationModelTest, AnExpectedLandmarkPerceptionDoesNotSeeCountsAgainstThePose) {
+  // The map has a landmark 15 m ahead of the truth and one 35 m ahead; perception's best point for
+  // their query is a poor match far to the side (nothing of the kind in the frame).
+  Observation o;
+  for (const Eigen::Vector2d& v : {Eigen::Vector2d(15, 4), Eigen::Vector2d(35, -3)}) {
+    LandmarkObservation l = Landmark(v);
+    l.similarity = 0.2f;
+    l.matched_point = Eigen::Vector2f(5, -30);
+    o.landmarks.push_back(l);
+  }
+  // The truth expects both in view, a pose facing the other way expects nothing.
+  const std::vector<Particle> ps = {At(0, 0, 0), At(0, 0, M_PI)};
+  const ObservationOptions on;
+  ObservationOptions off;
+  off.miss_penalty = 0;
+  const std::vector<double> with = Weights("altpilot-l", ps, o, on), without = Weights("altpilot-l", ps, o, off);
+  EXPECT_EQ(with[1], 0.0);
+  EXPECT_EQ(without[1], 0.0);
+  EXPECT_GE(without[0], 0.0);  // Algorithm 1 alone: no cost for what it expected and did not get
+  // Only the landmark within miss_range_m (25 m) counts: one miss_penalty, in log-weight units.
+  EXPECT_NEAR(with[0] - without[0], -on.miss_penalty / on.temperature, 1e-9);
+  EXPECT_LT(with[0], with[1] - 0.5);
+  // Detected (similarity ≥ agreement_min_similarity, at the right place): no cost.
+  Observation seen = o;
+  for (auto& l : seen.landmarks) l.similarity = 0.9f, l.matched_point = (truth_.inverse() * l.map_position).cast<float>();
+  EXPECT_GT(Weights("altpilot-l", ps, seen, on)[0], 0.5);
+  EXPECT_EQ(Weights("altpilot-l", ps, seen, on), Weights("altpilot-l", ps, seen, off));
+}
+
+TEST_F(ObservationModelTest, AgreementRadiusGrowsWithTheDetectionsRange) {
+  // A detection 33 m from the camera, its landmark on the map 3.6 m beyond it (the near side of an
+  // object): within 3 m + 0.05 · 33 m.
+  Observation o;
+  o.detections.push_back({0.9f, Eigen::Vector2f(34, -5), true});
+  LandmarkObservation l = Landmark({37.5, -6});
+  l.matched_point = Eigen::Vector2f(34, -5);
+  l.detection = 0;
+  o.landmarks.push_back(l);
+  ObservationOptions fixed;
+  fixed.agreement_radius_per_m = 0;
+  for (const auto& [opt, agrees] : {std::pair{ObservationOptions{}, true}, std::pair{fixed, false}}) {
+    auto model = MakeObservationModel("altpilot", opt, map_);
+    ASSERT_TRUE(model.ok());
+    const auto a = (*model)->Agreement(At(0, 0, 0), o, false);
+    ASSERT_TRUE(a.has_value());
+    EXPECT_EQ(a->fraction, agrees ? 1.0 : 0.0);
+    EXPECT_EQ(a->explained.size(), agrees ? 1u : 0u);
+  }
+  // Near the car the radius stays close to agreement_radius_m: 3.8 m off at 7 m contradicts.
+  Observation near;
+  near.detections.push_back({0.9f, Eigen::Vector2f(8, 2), true});
+  LandmarkObservation k = Landmark({11.8, 2});
+  k.detection = 0;
+  near.landmarks.push_back(k);
+  auto model = MakeObservationModel("altpilot", {}, map_);
+  ASSERT_TRUE(model.ok());
+  const auto a = (*model)->Agreement(At(0, 0, 0), near, false);
+  ASSERT_TRUE(a.has_value());
+  EXPECT_EQ(a->fraction, 0.0);
+}
+
 TEST_F(ObservationModelTest, MapLiteIsSharpAcrossAndFlatAlongAStraightRoad) {
   Observation o;
   std::mt19937_64 rng(4);

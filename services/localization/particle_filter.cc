@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/random.h"
+#include "services/localization/internal/filter_clusters.h"
 #include "services/localization/internal/filter_estimate.h"
 #include "services/localization/internal/filter_resampling.h"
 
@@ -64,6 +65,26 @@ absl::Status ValidateFilterOptions(const FilterOptions& o) {
   }
   if (o.lost_after_updates < 1) return OutOfRange("lost_after_updates", o.lost_after_updates, ">= 1");
   if (o.confirm_agreements < 1) return OutOfRange("confirm_agreements", o.confirm_agreements, ">= 1");
+  if (o.confirm_landmarks < 1) return OutOfRange("confirm_landmarks", o.confirm_landmarks, ">= 1");
+  if (!(o.confirm_landmark_separation_m > 0) || !std::isfinite(o.confirm_landmark_separation_m)) {
+    return OutOfRange("confirm_landmark_separation_m", o.confirm_landmark_separation_m, "> 0");
+  }
+  if (!(o.unconfirmed_tempering > 0 && o.unconfirmed_tempering <= 1)) {
+    return OutOfRange("unconfirmed_tempering", o.unconfirmed_tempering, "in (0, 1]");
+  }
+  if (o.hypotheses < 0 || o.hypotheses > 1000) return OutOfRange("hypotheses", o.hypotheses, "in [0, 1000]");
+  if (!(o.hypothesis_min_share >= 0 && o.hypothesis_min_share * o.hypotheses <= 1)) {
+    return OutOfRange("hypothesis_min_share", o.hypothesis_min_share, "in [0, 1 / hypotheses]");
+  }
+  if (!(o.hypothesis_min_mass > 0 && o.hypothesis_min_mass <= 1)) {
+    return OutOfRange("hypothesis_min_mass", o.hypothesis_min_mass, "in (0, 1]");
+  }
+  if (!(o.hypothesis_cell_m > 0) || !std::isfinite(o.hypothesis_cell_m)) {
+    return OutOfRange("hypothesis_cell_m", o.hypothesis_cell_m, "> 0");
+  }
+  if (o.hypothesis_heading_bins < 3 || o.hypothesis_heading_bins > 360) {
+    return OutOfRange("hypothesis_heading_bins", o.hypothesis_heading_bins, "in [3, 360]");
+  }
   if (!(o.unmapped_evidence_after_m >= 0)) return OutOfRange("unmapped_evidence_after_m", o.unmapped_evidence_after_m, ">= 0");
   if (!(o.lost_agreement_threshold >= 0 && o.lost_agreement_threshold <= 1)) {
     return OutOfRange("lost_agreement_threshold", o.lost_agreement_threshold, "in [0, 1]");
@@ -120,6 +141,7 @@ void ParticleFilter::ResetAfterInit() {
   unlikely_streak_ = 0;
   recovering_ = motion_only_ = false;
   confirmed_ = true;  // InitializeAround: the caller's pose is the confirmation; Global clears it
+  global_start_ = false;
   UpdateHealth();
 }
 
@@ -135,7 +157,9 @@ absl::Status ParticleFilter::InitializeGlobal() {
   }
   ResetAfterInit();
   confirmed_ = false;  // nothing is known yet
+  global_start_ = true;
   agreeing_streak_ = 0;
+  streak_landmarks_.clear();
   UpdateHealth();
   return absl::OkStatus();
 }
@@ -199,7 +223,11 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
       return absl::InternalError(absl::StrCat("observation model ", model_->name(), " returned a NaN or +inf weight"));
     }
   }
+  if (Unconfirmed() && options_.unconfirmed_tempering != 1.0) {
+    for (double& lw : log_likelihood_) lw *= options_.unconfirmed_tempering;
+  }
   ++updates_;
+  const bool was_unconfirmed = Unconfirmed();
   // Table 8.3: w_avg is the weighted mean likelihood; compared against w_slow before it moves.
   const double log_avg = internal::ReweightLogSumExp(log_likelihood_, &particles_);
   bool unlikely = false;
@@ -225,7 +253,9 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
     const internal::Moments m = internal::ComputeMoments(particles_);
     const Particle mean{m.mean.x(), m.mean.y(), m.mean.theta(), 1.0, m.scale};
     const bool count_unmapped = since_explained_m_ > options_.unmapped_evidence_after_m;
-    const std::optional<double> agreement = model_->Agreement(mean, *observation, count_unmapped);
+    const std::optional<AgreementResult> result = model_->Agreement(mean, *observation, count_unmapped);
+    const std::optional<double> agreement =
+        result.has_value() ? std::optional<double>(result->fraction) : std::nullopt;
     if (agreement.has_value() && *agreement > 0) since_explained_m_ = 0;
     agreement_ = agreement.value_or(std::nan(""));
     if (agreement.has_value() || model_->judges_by_agreement()) {
@@ -237,8 +267,17 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
       // judged at a tight set, on confirm_agreements frames in a row since the last global start
       // or LOST (a featureless road collapses a set anywhere, and one look-alike landmark agrees).
       if (have_evidence) {
-        agreeing_streak_ = *agreement >= options_.lost_agreement_threshold ? agreeing_streak_ + 1 : 0;
-        if (agreeing_streak_ >= options_.confirm_agreements) confirmed_ = true;
+        if (*agreement >= options_.lost_agreement_threshold) {
+          ++agreeing_streak_;
+          NoteExplained(result->explained);
+        } else {
+          agreeing_streak_ = 0;
+          streak_landmarks_.clear();
+        }
+        if (agreeing_streak_ >= options_.confirm_agreements &&
+            static_cast<int>(streak_landmarks_.size()) >= options_.confirm_landmarks) {
+          confirmed_ = true;
+        }
       }
     }
   }
@@ -248,9 +287,14 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
     unlikely_streak_ = unlikely ? unlikely_streak_ + 1 : 0;
   }
   const bool lost = unlikely_streak_ >= options_.lost_after_updates;
+  // A pose just confirmed: commit to it. The other hypotheses the mixture kept hold only their
+  // small masses but many particles, so ESS would not trigger a resampling that drops them, and
+  // road geometry alone then grew one 168 m off past the confirmed pose (demo seed 6).
+  const bool commit = was_unconfirmed && confirmed_;
+  if (confirmed_) global_start_ = false;
 
   ess_ = internal::EffectiveSampleSize(particles_);
-  if (lost || ess_ < options_.resample_ess_fraction * static_cast<double>(particles_.size())) Resample();
+  if (lost || commit || ess_ < options_.resample_ess_fraction * static_cast<double>(particles_.size())) Resample();
   if (lost && model_->supports_relocalization()) {
     const double thrun = have_averages_ ? 1.0 - std::exp(log_w_fast_ - log_w_slow_) : 1.0;
     if (absl::Status s = Inject(std::min(kMaxInjectedFraction, std::max(options_.recovery_fraction, thrun)));
@@ -262,6 +306,15 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   return absl::OkStatus();
 }
 
+void ParticleFilter::NoteExplained(const std::vector<Eigen::Vector2d>& landmarks) {
+  for (const Eigen::Vector2d& k : landmarks) {
+    const bool known = std::any_of(streak_landmarks_.begin(), streak_landmarks_.end(), [&](const Eigen::Vector2d& s) {
+      return (s - k).norm() <= options_.confirm_landmark_separation_m;
+    });
+    if (!known) streak_landmarks_.push_back(k);
+  }
+}
+
 void ParticleFilter::Resample() {
   if (options_.kld_sampling) {
     internal::KldOptions k;
@@ -269,12 +322,26 @@ void ParticleFilter::Resample() {
     k.bin_m = options_.kld_bin_m, k.bin_rad = options_.kld_bin_rad;
     k.epsilon = options_.kld_epsilon, k.z = options_.kld_z;
     particles_ = internal::KldResample(particles_, k, rng_);
-  } else {
-    particles_ = internal::LowVarianceResample(particles_, options_.particles, rng_);
+    return;
   }
+  if (options_.hypotheses > 0 && Unconfirmed()) {
+    const std::vector<internal::Cluster> clusters =
+        internal::ClusterParticles(particles_, {options_.hypothesis_cell_m, options_.hypothesis_heading_bins});
+    int protect = 0;
+    while (protect < std::min<int>(options_.hypotheses, static_cast<int>(clusters.size())) &&
+           clusters[protect].mass >= options_.hypothesis_min_mass * clusters[0].mass) {
+      ++protect;
+    }
+    if (protect >= 2) {
+      const int floor_count = static_cast<int>(std::floor(options_.hypothesis_min_share * options_.particles));
+      particles_ = internal::MixtureResample(particles_, clusters, protect, floor_count, options_.particles, rng_);
+      return;
+    }
+  }
+  particles_ = internal::LowVarianceResample(particles_, options_.particles, rng_);
 }
 
-// Replaces a random `fraction` of the (uniformly weighted, just resampled) set with global poses.
+// Replaces a random `fraction` of the (just resampled) set with global poses of weight 1/N.
 absl::Status ParticleFilter::Inject(double fraction) {
   const int n = static_cast<int>(particles_.size());
   const int k = static_cast<int>(std::lround(fraction * n));
@@ -285,6 +352,10 @@ absl::Status ParticleFilter::Inject(double fraction) {
   for (size_t i = 0; i < poses.size() && i < order.size(); ++i) {
     particles_[order[i]] = {poses[i].x(), poses[i].y(), poses[i].theta(), 1.0 / n, SampleScale(options_.motion, rng_)};
   }
+  // The kept particles may carry their hypotheses' masses (MixtureResample): normalize again.
+  double total = 0;
+  for (const Particle& p : particles_) total += p.weight;
+  for (Particle& p : particles_) p.weight /= total;
   recovering_ = !poses.empty();
   return absl::OkStatus();
 }
@@ -294,6 +365,7 @@ void ParticleFilter::UpdateHealth() {
     health_ = Health::kLost;
     confirmed_ = false;
     agreeing_streak_ = 0;
+    streak_landmarks_.clear();
     return;
   }
   if (model_->judges_by_agreement() && !confirmed_) {

@@ -48,10 +48,43 @@ struct FilterOptions {
   // LOST; LOCALIZED needs the confirmation. One was not enough: a look-alike corner of the demo
   // town confirmed a set 173 m off after relocalizing, and the car planned from there.
   int confirm_agreements = 3;
+  // ... and those frames must have explained at least this many distinct landmarks (map positions
+  // more than confirm_landmark_separation_m apart): three frames of one landmark are one piece of evidence, and
+  // a town has look-alikes of any single landmark (a wrong pose 280–400 m off was confirmed by
+  // three frames of one look-alike on the demo town, seed 4). ≥ 1.
+  int confirm_landmarks = 2;
+  double confirm_landmark_separation_m = 3.0;  // distinct: farther apart than this (m); > 0
   // A detected object the map has no landmark of its kind for in view is evidence against the
   // pose only after this far (m) without any explained detection: a landmark missing from the map
   // must not make a localized car LOST, a kidnapped car must still find out.
   double unmapped_evidence_after_m = 60;
+  // Hypotheses kept through resampling (beyond Thrun's MCL; the mixture tracking of Vermaak, Doucet
+  // and Pérez, ICCV 2003). At each resampling the set is clustered (connected (x, y, θ) cells of
+  // hypothesis_cell_m and 2π/hypothesis_heading_bins, so both headings of one street are two
+  // hypotheses); each of the `hypotheses` heaviest clusters whose mass is at least
+  // hypothesis_min_mass × the heaviest's gets hypothesis_min_share·N particles plus its share of
+  // the rest, resampled within itself, and every cluster keeps its posterior mass in the weights;
+  // from a global start until the first confirmation (not while LOST: see Unconfirmed()).
+  // Plain resampling let a tight wrong mode starve the right one within a few frames of ambiguous
+  // road geometry: after a global start the right pose had 99 % of the set at 6 m and none at
+  // 14 m (demo seed 3), with no landmark in its view to tell. With one cluster above the mass
+  // bound, once a pose is confirmed (tracking), and for models without an innovation test
+  // (ObservationModel::judges_by_agreement), this is plain low-variance resampling: kept
+  // alive after the confirmation, a look-alike 168 m off outgrew the right pose on road geometry
+  // within 20 m (demo seed 6); the update that confirms a pose resamples plainly at once. With
+  // kld_sampling the set is resampled by KLD instead. 0 disables; hypotheses·min_share ≤ 1.
+  int hypotheses = 8;
+  double hypothesis_min_share = 0.04;
+  double hypothesis_min_mass = 1e-6;  // (0, 1]
+  double hypothesis_cell_m = 5.0;     // > 0
+  int hypothesis_heading_bins = 8;    // ≥ 3 (opposite headings must not be adjacent bins)
+  // While no pose is confirmed after a global start, each update's log-likelihood is
+  // multiplied by this (likelihood tempering). Consecutive frames overlap almost entirely (the
+  // filter runs every 0.2 m, the BEV reaches 30 m ahead), so treating them as independent made
+  // road geometry alone, with no landmark in view, collapse a uniform start onto a few look-alike
+  // streets within 2 m of driving (demo seed 1). Tracking a confirmed pose, and models without
+  // an innovation test (ObservationModel::judges_by_agreement), are unaffected. (0, 1].
+  double unconfirmed_tempering = 0.3;
   double alpha_slow = 0.001;  // α_slow of Table 8.3: w_slow += α_slow (w_avg − w_slow)
   double alpha_fast = 0.1;    // α_fast of Table 8.3 (0 < α_slow < α_fast ≤ 1)
   // While LOST, each update replaces max(recovery_fraction, 1 − w_fast/w_slow) of the set (at most
@@ -121,7 +154,14 @@ class ParticleFilter {
   ParticleFilter(FilterOptions options, std::unique_ptr<ObservationModel> model,
                  std::shared_ptr<const map::RoadMap> map);
   void ResetAfterInit();
+  // A model with an innovation test whose pose is not yet confirmed after a global start: the
+  // set's hypotheses are kept and the likelihood tempered. After LOST the recovery stays plain
+  // augmented MCL: the heaviest hypothesis is then the wrong pose, and keeping it (and tempering
+  // the injected poses' evidence) left a kidnapped car unrecovered for 270 m (localizer_test).
+  // Models without the test are never "confirmed" and keep plain MCL.
+  bool Unconfirmed() const { return model_->judges_by_agreement() && !confirmed_ && global_start_; }
   void Resample();
+  void NoteExplained(const std::vector<Eigen::Vector2d>& landmarks);  // into streak_landmarks_
   absl::Status Inject(double fraction);
   void UpdateHealth();
 
@@ -142,7 +182,9 @@ class ParticleFilter {
   bool recovering_ = false, motion_only_ = false;
   double agreement_ = std::nan("");
   bool confirmed_ = false;  // agreeing evidence since the last global start or LOST
+  bool global_start_ = false;  // since InitializeGlobal, until the first confirmation
   int agreeing_streak_ = 0;
+  std::vector<Eigen::Vector2d> streak_landmarks_;  // distinct landmarks the agreeing streak explained
   double since_explained_m_ = 0;  // driven since a detection was last explained
 };
 

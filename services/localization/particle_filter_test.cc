@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -270,6 +271,111 @@ TEST(ParticleFilter, KldKeepsCountWithinBoundsAndShrinksWhenConverged) {
   std::printf("KLD: %d particles after the first update, %d when converged\n", first, f->estimate().particle_count);
   EXPECT_LT(f->estimate().particle_count, 2000);
   EXPECT_TRUE(Converged(drive, *f));
+}
+
+// Two places the evidence cannot tell apart at first (a street and its look-alike): the
+// likelihood is GaussianModel's around each, log w = log(e^{a − q_right} + e^{b − q_wrong}).
+struct TwoPlaces {
+  geo::Pose2 right, wrong;
+  double wrong_offset = 0;  // b; a = 0
+};
+
+class TwoPlaceModel : public ObservationModel {
+ public:
+  explicit TwoPlaceModel(std::shared_ptr<TwoPlaces> places) : places_(std::move(places)) {}
+  std::string name() const override { return "test-two-places"; }
+  bool uses_observations() const override { return true; }
+  bool judges_by_agreement() const override { return true; }  // never confirmed: no evidence
+  absl::Status LogWeights(const std::vector<Particle>& particles, const Observation&,
+                          std::vector<double>* out) const override {
+    out->resize(particles.size());
+    const auto q = [](const Particle& p, const geo::Pose2& at) {
+      const double dt = geo::WrapAngle(p.theta - at.theta());
+      return ((p.x - at.x()) * (p.x - at.x()) + (p.y - at.y()) * (p.y - at.y())) / (2 * 2.0 * 2.0) +
+             dt * dt / (2 * 0.2 * 0.2);
+    };
+    for (size_t i = 0; i < particles.size(); ++i) {
+      const double a = -q(particles[i], places_->right), b = places_->wrong_offset - q(particles[i], places_->wrong);
+      const double m = std::max(a, b);
+      (*out)[i] = m + std::log(std::exp(a - m) + std::exp(b - m));
+    }
+    return absl::OkStatus();
+  }
+
+ private:
+  std::shared_ptr<TwoPlaces> places_;
+};
+
+// A global start on the ladder: the right place (south road, heading east) looks e¹ times less
+// likely than a look-alike on the north road heading west for 12 updates (24 m), then e² times
+// more likely for 10. Returns the final distance of the estimate from the right place.
+double TwoPlacesFinalError(int hypotheses) {
+  auto places = std::make_shared<TwoPlaces>();
+  const Eigen::Vector2d origin = Ladder()->stats().bbox_map.min;
+  const auto on_road = [&](const Eigen::Vector2d& p, bool east) {
+    const auto rp = Ladder()->index().Nearest(origin + p);
+    return geo::Pose2(rp->point, (std::cos(rp->heading) > 0) == east ? rp->heading : rp->heading + M_PI);
+  };
+  places->right = on_road({100, 0}, true);
+  places->wrong = on_road({700, 200}, false);
+  FilterOptions o;
+  o.hypotheses = hypotheses;
+  o.global_particles = 20000;
+  o.unconfirmed_tempering = 1;  // the resampling alone
+  auto f = ParticleFilter::Create(o, std::make_unique<TwoPlaceModel>(places), Ladder());
+  EXPECT_TRUE(f.ok()) << f.status();
+  if (!f.ok()) return 0;
+  EXPECT_TRUE((*f)->InitializeGlobal().ok());
+  const Observation obs;
+  const geo::Pose2 step(2, 0, 0);
+  for (int i = 0; i < 22; ++i) {
+    places->right = places->right * step;
+    places->wrong = places->wrong * step;
+    places->wrong_offset = i < 12 ? 1.0 : -2.0;
+    EXPECT_TRUE((*f)->Predict(step).ok());
+    EXPECT_TRUE((*f)->Update(&obs).ok());
+  }
+  return ((*f)->estimate().mean.translation() - places->right.translation()).norm();
+}
+
+TEST(ParticleFilter, TheRightHypothesisSurvivesALookAlikeThatLooksBetterForAWhile) {
+  const double kept = TwoPlacesFinalError(FilterOptions().hypotheses);
+  const double plain = TwoPlacesFinalError(0);
+  std::printf("two places: final error %.2f m with hypotheses kept, %.1f m with plain resampling\n", kept, plain);
+  EXPECT_LT(kept, 3.0);
+  EXPECT_GT(plain, 100.0) << "plain resampling starves the right place (what the test relies on)";
+}
+
+// GaussianModel with ALT-Pilot's kind of health test: every frame agrees, explained by `landmarks`.
+class AgreeingModel : public GaussianModel {
+ public:
+  AgreeingModel(std::shared_ptr<Measured> m, std::shared_ptr<std::vector<Eigen::Vector2d>> landmarks)
+      : GaussianModel(std::move(m)), landmarks_(std::move(landmarks)) {}
+  std::optional<AgreementResult> Agreement(const Particle&, const Observation&, bool) const override {
+    return AgreementResult{1.0, *landmarks_};
+  }
+  bool judges_by_agreement() const override { return true; }
+
+ private:
+  std::shared_ptr<std::vector<Eigen::Vector2d>> landmarks_;
+};
+
+TEST(ParticleFilter, ConfirmationNeedsDistinctLandmarks) {
+  for (int needed : {1, 2}) {
+    Drive drive(Ladder(), {100, 0});
+    auto seen = std::make_shared<std::vector<Eigen::Vector2d>>(1, Eigen::Vector2d(0, 0));
+    FilterOptions o;
+    o.confirm_landmarks = needed;
+    auto f = ParticleFilter::Create(o, std::make_unique<AgreeingModel>(drive.measured(), seen), Ladder());
+    ASSERT_TRUE(f.ok()) << f.status();
+    ASSERT_TRUE((*f)->InitializeGlobal().ok());
+    for (int i = 0; i < 30; ++i) drive.Step(**f);  // 60 m, one landmark agreeing all along
+    ASSERT_TRUE(Converged(drive, **f));
+    EXPECT_EQ((*f)->estimate().health == Health::kLocalized, needed == 1) << needed;
+    seen->front() = Eigen::Vector2d(50, 0);  // a second landmark, 50 m from the first
+    for (int i = 0; i < 3; ++i) drive.Step(**f);
+    EXPECT_EQ((*f)->estimate().health, Health::kLocalized) << needed;
+  }
 }
 
 TEST(FilterInternals, EssAndLowVarianceResampling) {

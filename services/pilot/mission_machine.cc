@@ -124,6 +124,15 @@ TickDecision MissionMachine::Step(const TickInput& in) {
     d.drive = DriveMode::kStop;
     d.safe_stop = true;
     d.reason = "localization too uncertain to drive: holding until it is LOCALIZED";
+    if (standing) {
+      // The filter only runs while the car moves: a car holding still would wait forever (demo
+      // seed 6 held for 585 s at a spread of 18.6 m²). Relocalize by creeping, then re-plan.
+      state_ = MissionState::kLocalizing;
+      localizing_since_m_ = in.distance_m;
+      d.state = state_;
+      d.drop_route = true;
+      d.reason = "localization too uncertain while stopped: relocalizing";
+    }
     return d;
   }
   const double to_goal = (in.estimate - in.goal_on_road).norm();

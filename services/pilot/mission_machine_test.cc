@@ -81,6 +81,28 @@ TEST(MissionMachine, FailSafeStopsAndResumes) {
   EXPECT_EQ(m.Step(in).drive, DriveMode::kCreep);
 }
 
+TEST(MissionMachine, AnUncertainEstimateAtAStandstillCreepsToRelocalize) {
+  MissionMachine m({});
+  m.Start();
+  TickInput in = Tick(0, 5, Health::kLocalized);
+  in.have_route = true;
+  in.goal_on_road = {500, 0};
+  ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.health = Health::kLocalizing;  // the spread grew past the LOCALIZED bound
+  TickDecision d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kDriving) << "at speed: hold (stop) first";
+  EXPECT_EQ(d.drive, DriveMode::kStop);
+  EXPECT_FALSE(d.drop_route);
+  in.speed_m_s = 0.0;  // stopped, still uncertain: the filter needs motion to get better
+  d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kLocalizing);
+  EXPECT_TRUE(d.drop_route);
+  in.have_route = false;
+  EXPECT_EQ(m.Step(in).drive, DriveMode::kCreep);
+  in.health = Health::kLocalized;
+  EXPECT_TRUE(m.Step(in).plan_route);
+}
+
 TEST(MissionMachine, FailsForGoodOnRouteErrorsAndTimeouts) {
   MissionMachine m({});
   m.Start();

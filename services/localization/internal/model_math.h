@@ -49,6 +49,16 @@ struct CameraFrame {
   }
 };
 
+// Is a vehicle-frame point (perception's match l̃) within the camera's range? A match beyond it
+// is no evidence for any particle (beyond the paper): K̃(p) holds only landmarks within range of
+// p, so a landmark matched 47 m ahead rewarded only the particles that put it within 40 m, a few
+// meters ahead of the truth, and none that put it where it was: a pull ahead on every such frame
+// (on demo seed 6 a confirmed set was 8 m ahead of the truth after 160 m, with matches at
+// 41–48 m in most frames).
+inline bool WithinCameraRange(const CameraView& camera, const Eigen::Vector2d& point) {
+  return (point - camera.position).squaredNorm() <= camera.max_range_m * camera.max_range_m;
+}
+
 // Step 3: d = α + σ(β d̃), d̃ = 1/(dist + ε). σ(β d̃) ∈ (0.5, 1) for β, d̃ > 0, and the options
 // require α ∈ [-0.5, 0], so d ∈ [0, 1] without clamping; the clamp only guards rounding.
 inline double DistanceFactor(double dist_m, const ObservationOptions& o) {
@@ -65,6 +75,14 @@ inline double LandmarkTerm(const ParticleFrame& pf, const CameraFrame& cam, doub
   if (!cam.Sees(q)) return 0.0;
   const double ex = q.x() - lx, ey = q.y() - ly;
   return similarity * DistanceFactor(std::sqrt(ex * ex + ey * ey), o);
+}
+
+// The negative-information test of ObservationOptions::miss_penalty: is map landmark k inside the
+// camera's field of view and within sqrt(range_sq) of the camera, seen from the particle?
+inline bool ExpectedInView(const ParticleFrame& pf, const CameraFrame& cam, double kx, double ky, double range_sq) {
+  const Eigen::Vector2d q = pf.ToVehicle(kx, ky);
+  const double ux = q.x() - cam.px, uy = q.y() - cam.py;
+  return ux * ux + uy * uy <= range_sq && cam.Sees(q);
 }
 
 // The frame's ESDF prepared for look-ups (the grid must outlive the view).
