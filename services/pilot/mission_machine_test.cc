@@ -21,6 +21,15 @@ TickInput Tick(double t, double speed, Health h, Eigen::Vector2d est = {0, 0}) {
   return in;
 }
 
+// A started mission, localized at 5 m/s with a route to a goal 500 m ahead: the next Step drives.
+TickInput StartDriving(MissionMachine& m) {
+  m.Start();
+  TickInput in = Tick(0, 5, Health::kLocalized);
+  in.have_route = true;
+  in.goal_on_road = {500, 0};
+  return in;
+}
+
 TEST(MissionMachine, LocalizesThenPlansThenDrivesThenArrivesOnTheEstimate) {
   MissionMachine m({});
   EXPECT_EQ(m.Step(Tick(0, 0, Health::kLocalizing)).state, MissionState::kIdle);
@@ -52,10 +61,7 @@ TEST(MissionMachine, LocalizesThenPlansThenDrivesThenArrivesOnTheEstimate) {
 
 TEST(MissionMachine, FailSafeStopsAndResumes) {
   MissionMachine m({});
-  m.Start();
-  TickInput in = Tick(0, 5, Health::kLocalized);
-  in.have_route = true;
-  in.goal_on_road = {500, 0};
+  TickInput in = StartDriving(m);
   ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
   in.service_failure = "perception at 127.0.0.1:1 did not answer";
   TickDecision d = m.Step(in);
@@ -83,10 +89,7 @@ TEST(MissionMachine, FailSafeStopsAndResumes) {
 
 TEST(MissionMachine, AnUncertainEstimateAtAStandstillCreepsToRelocalize) {
   MissionMachine m({});
-  m.Start();
-  TickInput in = Tick(0, 5, Health::kLocalized);
-  in.have_route = true;
-  in.goal_on_road = {500, 0};
+  TickInput in = StartDriving(m);
   ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
   in.health = Health::kLocalizing;  // the spread grew past the LOCALIZED bound
   TickDecision d = m.Step(in);

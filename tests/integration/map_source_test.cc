@@ -100,6 +100,8 @@ TEST(MapSourceTest, CacheCarriesTheLandmarksOverARestartWithoutTheEdge) {
     // after the cached revision (no replay needed for it to be complete).
     edge = StartMapService(address, store);
     ASSERT_NE(edge, nullptr);
+    // A server just restarted on a reused port can refuse for a moment (seen once under load).
+    ASSERT_TRUE(rpc::WaitForChannel(rpc::MakeChannel(address), milliseconds(10000)).ok());
     const uint64_t r3 = AddLandmark(address, "kiosk", 48.3);
     EXPECT_GT(r3, r2);
     EXPECT_TRUE(WaitForMirror(car, 3, r3)) << car.Latest().landmarks->size() << " at " << car.Latest().revision;
@@ -123,6 +125,7 @@ TEST(MapSourceTest, AStoreBehindTheMirrorIsMirroredAgainFromZero) {
   edge.reset();
   edge = StartMapService(address, ":memory:");
   ASSERT_NE(edge, nullptr);
+  ASSERT_TRUE(rpc::WaitForChannel(rpc::MakeChannel(address), milliseconds(10000)).ok());
   const uint64_t r = AddLandmark(address, "post box", 48.5);
   ASSERT_LT(r, 3u);
   map::client::MapSource car(Options(address, cache));
