@@ -10,7 +10,7 @@ landmarks_cache: ""                 # a file the mirrored landmarks are kept in 
 max_sessions: 64                    # one per vehicle; idle sessions are closed when room is needed
 idle_timeout_s: 600
 # Session defaults (each Initialize may override them in its SessionConfig):
-method: altpilot                    # altpilot | altpilot-l | maplite | deadreck
+method: altpilot                    # altpilot | altpilot-l | maplite | deadreck (ablations: altpilot-noscale | altpilot-noneg | altpilot-plain)
 particles: 2000                     # N while tracking; a global start uses 40000 for its first update
 max_landmark_queries: 64            # one per distinct landmark tag; perception matches each once per frame
 text_encoder:

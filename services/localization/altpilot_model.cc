@@ -92,7 +92,8 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
     if (!l.map_position.allFinite() || !l.matched_point.allFinite() || !std::isfinite(l.similarity)) {
       return absl::InvalidArgumentError("landmark observation has a non-finite position or similarity");
     }
-    if (options_.miss_penalty > 0.0 && !(l.matched && l.similarity >= options_.agreement_min_similarity)) {
+    if (options_.negative_information && options_.miss_penalty > 0.0 &&
+        !(l.matched && l.similarity >= options_.agreement_min_similarity)) {
       missed.push_back({l.map_position.x(), l.map_position.y(), 0.0, 0.0, 0.0});
     }
     if (!l.matched || l.similarity <= 0.0f) continue;  // c·d = 0: contributes nothing
@@ -174,7 +175,7 @@ std::optional<AgreementResult> AltPilotModel::Agreement(const Particle& state, c
       }
       expected = expected || cam.Sees(q);
     }
-    evidence += hit || expected || count_unmapped;
+    evidence += hit || expected || (count_unmapped && options_.negative_information);
     explained += hit;
   }
   if (evidence == 0) return std::nullopt;
@@ -232,7 +233,7 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
       const Eigen::Vector2d& k = landmark_positions[j];
       if (!cam.Sees(pf.ToVehicle(k.x(), k.y()))) continue;  // step 1: k_j ∉ K̃
       const perception::LandmarkMatch m = BruteForceMatch(landmark_features, j, point_features, point_positions);
-      if (options.miss_penalty > 0.0 && !(m.point >= 0 && m.similarity >= options.agreement_min_similarity) &&
+      if (options.negative_information && options.miss_penalty > 0.0 && !(m.point >= 0 && m.similarity >= options.agreement_min_similarity) &&
           internal::ExpectedInView(pf, cam, k.x(), k.y(), options.miss_range_m * options.miss_range_m)) {
         w_miss += 1.0;
       }

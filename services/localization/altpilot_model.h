@@ -47,7 +47,7 @@ class AltPilotModel : public ObservationModel {
   std::optional<AgreementResult> Agreement(const Particle& state, const Observation& observation,
                                           bool count_unmapped) const override;
   bool judges_by_agreement() const override { return true; }
-  bool observes_scale() const override { return true; }
+  bool observes_scale() const override { return options_.scale_state; }
 
   const RoadPointCache& road_points() const { return cache_; }
 

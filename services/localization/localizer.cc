@@ -77,9 +77,15 @@ absl::StatusOr<std::unique_ptr<Localizer>> Localizer::Create(const LocalizerOpti
                                                              std::shared_ptr<const map::RoadMap> map) {
   if (auto s = ValidateLocalizerOptions(options); !s.ok()) return s;
   if (map == nullptr) return absl::InvalidArgumentError("Localizer needs a map");
-  auto model = MakeObservationModel(options.method, options.observation, map);
+  const bool plain = options.method == "altpilot-plain";
+  auto model = MakeObservationModel(plain ? "altpilot" : options.method, options.observation, map);
   if (!model.ok()) return model.status();
-  auto filter = ParticleFilter::Create(options.filter, std::move(*model), map);
+  FilterOptions filter_options = options.filter;
+  if (plain) {  // the ablation of the mixture resampling and the tempering while unconfirmed
+    filter_options.hypotheses = 0;
+    filter_options.unconfirmed_tempering = 1.0;
+  }
+  auto filter = ParticleFilter::Create(filter_options, std::move(*model), map);
   if (!filter.ok()) return filter.status();
   return std::unique_ptr<Localizer>(new Localizer(options, std::move(*filter), std::move(map)));
 }
@@ -202,7 +208,7 @@ int Localizer::wanted_ground_samples() const { return options_.method == "maplit
 std::vector<LandmarkQueryItem> Localizer::LandmarkQueries() const {
   std::vector<LandmarkQueryItem> out;
   const std::string& m = options_.method;
-  if ((m != "altpilot" && m != "altpilot-l") || options_.max_landmark_queries == 0 || landmarks_.empty() ||
+  if (!MethodUsesLandmarks(m) || options_.max_landmark_queries == 0 || landmarks_.empty() ||
       !filter_->initialized()) {
     return out;
   }

@@ -78,6 +78,12 @@ absl::Status MapLiteModel::LogWeights(const std::vector<Particle>& particles, co
   const double inv_2s2 = 1.0 / (2.0 * options_.maplite_sigma_m * options_.maplite_sigma_m);
   auto log_p = [&](double s) { return std::log(rho + (1.0 - rho) * std::exp(-s * s * inv_2s2)); };
 
+  // The scan's evidence counted as maplite_effective_points independent points (see
+  // ObservationOptions); 0 keeps the untempered sum.
+  const size_t scored = road.size() + off.size();
+  const double tempering = options_.maplite_effective_points > 0 && scored > 0
+                               ? options_.maplite_effective_points / static_cast<double>(scored)
+                               : 1.0;
   log_weights->resize(particles.size());
   for (size_t i = 0; i < particles.size(); ++i) {
     const geo::Pose2 pose = particles[i].pose();
@@ -92,7 +98,7 @@ absl::Status MapLiteModel::LogWeights(const std::vector<Particle>& particles, co
       const double s = EdgeDistance(r * q + pose.translation());
       sum += s >= 0.0 ? 0.0 : log_p(s);
     }
-    (*log_weights)[i] = sum;
+    (*log_weights)[i] = tempering * sum;
   }
   return absl::OkStatus();
 }

@@ -19,7 +19,9 @@ namespace altpilot::localization {
 // floor ρ = maplite_outlier:
 //   road point:     P = ρ + (1−ρ)·(s ≤ 0 ? 1 : exp(−s²/2σ²))
 //   off-road point: P = ρ + (1−ρ)·(s ≥ 0 ? 1 : exp(−s²/2σ²))
-//   log_weight = Σ log P over an evenly strided subsample of ≤ maplite_max_points points per class.
+//   log_weight = (n_eff / n)·Σ log P over an evenly strided subsample of n ≤ 2·maplite_max_points
+//   points (≤ maplite_max_points per class), n_eff = maplite_effective_points (the scan's points
+//   are correlated: counted as n_eff independent ones; 0 = the untempered sum).
 // Like MapLite it only sees the road's geometry: it pins the car laterally and in heading but is
 // nearly flat along a straight road. s comes from a lazily built raster (maplite_grid_m, bilinear
 // between lattice nodes; exact RoadIndex::Nearest outside the map's box + 30 m).

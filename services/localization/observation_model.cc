@@ -6,6 +6,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "services/localization/altpilot_model.h"
 #include "services/localization/internal/model_checks.h"
 #include "services/localization/maplite_model.h"
@@ -81,7 +82,21 @@ absl::Status ValidateObservationOptions(const ObservationOptions& o) {
   if (!(o.maplite_max_points >= 1 && o.maplite_max_points <= 100000)) {
     return OutOfRange("maplite_max_points", o.maplite_max_points, "in [1, 100000]");
   }
+  if (!(o.maplite_effective_points >= 0.0 && o.maplite_effective_points <= 100000.0)) {
+    return OutOfRange("maplite_effective_points", o.maplite_effective_points, "in [0, 100000]");
+  }
   return absl::OkStatus();
+}
+
+const std::vector<std::string>& MethodNames() {
+  static const std::vector<std::string>* const names = new std::vector<std::string>{
+      "altpilot", "altpilot-l", "maplite", "deadreck", "altpilot-noscale", "altpilot-noneg", "altpilot-plain"};
+  return *names;
+}
+
+bool MethodUsesLandmarks(const std::string& method) {
+  return method == "altpilot" || method == "altpilot-l" || method == "altpilot-noscale" ||
+         method == "altpilot-noneg" || method == "altpilot-plain";
 }
 
 absl::StatusOr<std::unique_ptr<ObservationModel>> MakeObservationModel(const std::string& name,
@@ -89,14 +104,16 @@ absl::StatusOr<std::unique_ptr<ObservationModel>> MakeObservationModel(const std
                                                                        std::shared_ptr<const map::RoadMap> map) {
   if (absl::Status s = ValidateObservationOptions(options); !s.ok()) return s;
   if (name == "deadreck") return std::unique_ptr<ObservationModel>(std::make_unique<DeadReckModel>());
-  if (name != "altpilot" && name != "altpilot-l" && name != "maplite") {
-    return absl::InvalidArgumentError(
-        absl::StrCat("unknown observation model '", name, "': use altpilot, altpilot-l, maplite or deadreck"));
+  if (name != "maplite" && !MethodUsesLandmarks(name)) {
+    return absl::InvalidArgumentError(absl::StrCat("unknown observation model '", name, "': use ",
+                                                   absl::StrJoin(MethodNames(), ", ")));
   }
   if (map == nullptr) return absl::InvalidArgumentError(absl::StrCat("observation model ", name, " needs a map"));
   if (name == "maplite") return std::unique_ptr<ObservationModel>(std::make_unique<MapLiteModel>(options, map));
   ObservationOptions o = options;
   if (name == "altpilot-l") o.lambda = 0.0;  // ALT-Pilot(L): landmarks only
+  if (name == "altpilot-noscale") o.scale_state = false;
+  if (name == "altpilot-noneg") o.negative_information = false;
   return std::unique_ptr<ObservationModel>(std::make_unique<AltPilotModel>(name, o, std::move(map)));
 }
 

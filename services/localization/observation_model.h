@@ -100,7 +100,27 @@ struct ObservationOptions {
   // w units (one confirmed landmark adds up to ≈ 0.45); 0 disables. [0, 1]; [0, 500] m.
   double miss_penalty = 0.1;
   double miss_range_m = 25.0;
+  // Ablation switches of ALT-Pilot's additions to Algorithm 1 (the "altpilot-noscale" and
+  // "altpilot-noneg" methods set them): the particles' odometry-scale state (observes_scale), and
+  // negative information (the miss penalty, and unexplained detections as evidence against the
+  // pose in the innovation test).
+  bool scale_state = true;
+  bool negative_information = true;
+  // MapLite's evidence per frame as this many independent points: the log-likelihood summed over
+  // the n scored points is multiplied by maplite_effective_points / n. The points of one scan
+  // are far from independent (neighbouring returns see the same curb), so the untempered sum (0
+  // here) is hundreds of nats per frame and collapses the posterior onto one frame's noise.
+  // 0 = the untempered sum; else (0, 100000].
+  double maplite_effective_points = 8.0;
 };
+
+// The localization methods, by name: "altpilot", "altpilot-l", "maplite", "deadreck", and the
+// ablations of ALT-Pilot's additions "altpilot-noscale", "altpilot-noneg", "altpilot-plain"
+// (plain low-variance resampling: no hypotheses, no tempering while unconfirmed — a filter
+// setting the Localizer applies; the observation model is "altpilot").
+const std::vector<std::string>& MethodNames();
+// Whether the method's observation model matches landmarks (so it wants landmark queries).
+bool MethodUsesLandmarks(const std::string& method);
 
 absl::Status ValidateObservationOptions(const ObservationOptions& options);
 

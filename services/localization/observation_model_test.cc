@@ -198,13 +198,65 @@ TEST_F(ObservationModelTest, MapLiteIsSharpAcrossAndFlatAlongAStraightRoad) {
     o.offroad_points.emplace_back(along(rng), side * (0.5 * width_ + off(rng)));
   }
   const std::vector<Particle> ps = {At(0, 0, 0), At(0, 2, 0), At(0, -2, 0), At(5, 0, 0), At(-5, 0, 0)};
-  const std::vector<double> lw = Weights("maplite", ps, o);
+  ObservationOptions untempered;
+  untempered.maplite_effective_points = 0;
+  const std::vector<double> lw = Weights("maplite", ps, o, untempered);
   const double across_drop = std::min(lw[0] - lw[1], lw[0] - lw[2]);
   EXPECT_GT(across_drop, 10.0);
   for (int i : {3, 4}) {
     EXPECT_NEAR(std::exp(lw[i] - lw[0]), 1.0, 0.05);  // along-track weight ratio ≈ 1
     EXPECT_LT(std::abs(lw[i] - lw[0]), 0.01 * across_drop);
   }
+}
+
+TEST_F(ObservationModelTest, MapLiteCountsAScanAsEffectivePointsWhateverItsSize) {
+  // The same scan geometry sampled with 100 and with 400 points per class: untempered, the
+  // evidence grows with the count; tempered, it is the effective count's whatever the sampling.
+  auto scan = [&](int n) {
+    Observation o;
+    for (int i = 0; i < n; ++i) {
+      const double along = -10 + 40.0 * i / n;
+      o.road_points.emplace_back(along, 0.4 * width_ * std::sin(i));
+      o.offroad_points.emplace_back(along, (i % 2 ? 1.0 : -1.0) * (0.5 * width_ + 3.0));
+    }
+    return o;
+  };
+  const std::vector<Particle> ps = {At(0, 0, 0), At(0, 2.5, 0)};
+  ObservationOptions untempered, tempered;
+  untempered.maplite_effective_points = 0;
+  untempered.maplite_max_points = tempered.maplite_max_points = 1000;
+  tempered.maplite_effective_points = 8;
+  const auto drop = [&](int n, const ObservationOptions& o) {
+    const std::vector<double> lw = Weights("maplite", ps, scan(n), o);
+    return lw[0] - lw[1];
+  };
+  EXPECT_GT(drop(400, untempered), 3.0 * drop(100, untempered));
+  EXPECT_NEAR(drop(400, tempered), drop(400, untempered) * 8.0 / 800.0, 1e-9);
+  EXPECT_NEAR(drop(400, tempered), drop(100, tempered), 0.25 * drop(100, tempered));
+  EXPECT_GT(drop(400, tempered), 0.5);  // still prefers the lane
+  ObservationOptions bad;
+  bad.maplite_effective_points = -1;
+  EXPECT_EQ(ValidateObservationOptions(bad).code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST_F(ObservationModelTest, AblationMethodsSwitchOffOneAdditionEach) {
+  for (const std::string& name : MethodNames()) {
+    auto m = MakeObservationModel(name == "altpilot-plain" ? "altpilot" : name, {}, map_);
+    ASSERT_TRUE(m.ok()) << name << ": " << m.status();
+  }
+  EXPECT_TRUE((*MakeObservationModel("altpilot", {}, map_))->observes_scale());
+  EXPECT_FALSE((*MakeObservationModel("altpilot-noscale", {}, map_))->observes_scale());
+  EXPECT_TRUE((*MakeObservationModel("altpilot-noneg", {}, map_))->observes_scale());
+  EXPECT_TRUE(MethodUsesLandmarks("altpilot-plain"));
+  EXPECT_FALSE(MethodUsesLandmarks("maplite"));
+  // No negative information: a landmark expected in view and not detected costs nothing.
+  Observation o;
+  LandmarkObservation l = Landmark(Eigen::Vector2d(15, 4));
+  l.similarity = 0.2f;
+  l.matched_point = Eigen::Vector2f(5, -30);
+  o.landmarks.push_back(l);
+  const std::vector<Particle> ps = {At(0, 0, 0)};
+  EXPECT_LT(Weights("altpilot", ps, o)[0], Weights("altpilot-noneg", ps, o)[0] - 0.5);
 }
 
 TEST_F(ObservationModelTest, DeadReckIsMotionOnly) {

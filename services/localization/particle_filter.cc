@@ -281,6 +281,11 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
       }
     }
   }
+  if (!model_->judges_by_agreement() && std::isfinite(log_avg) && !confirmed_) {
+    const bool tight = internal::ComputeMoments(particles_).position_variance_m2 < options_.localized_variance_m2;
+    agreeing_streak_ = tight ? agreeing_streak_ + 1 : 0;
+    if (agreeing_streak_ >= options_.confirm_agreements) confirmed_ = true;
+  }
   if (!have_evidence) {
     // Neither evidence of being lost nor of being right: the streak stands.
   } else {
@@ -386,6 +391,7 @@ Estimate ParticleFilter::estimate() const {
   e.position_variance_m2 = m.position_variance_m2;
   e.heading_sd_rad = m.heading_sd_rad;
   e.odometry_scale = m.scale;
+  e.median_position = internal::WeightedMedianPosition(particles_);
   e.ess = ess_;
   e.health = health_;
   e.recovering = recovering_;

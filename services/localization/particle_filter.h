@@ -68,11 +68,12 @@ struct FilterOptions {
   // Plain resampling let a tight wrong mode starve the right one within a few frames of ambiguous
   // road geometry: after a global start the right pose had 99 % of the set at 6 m and none at
   // 14 m (demo seed 3), with no landmark in its view to tell. With one cluster above the mass
-  // bound, once a pose is confirmed (tracking), and for models without an innovation test
-  // (ObservationModel::judges_by_agreement), this is plain low-variance resampling: kept
+  // bound, and once a pose is confirmed (tracking), this is plain low-variance resampling: kept
   // alive after the confirmation, a look-alike 168 m off outgrew the right pose on road geometry
-  // within 20 m (demo seed 6); the update that confirms a pose resamples plainly at once. With
-  // kld_sampling the set is resampled by KLD instead. 0 disables; hypotheses·min_share ≤ 1.
+  // within 20 m (demo seed 6); the update that confirms a pose resamples plainly at once. Models
+  // without an innovation test get the same mixture until their set has stayed tight for
+  // confirm_agreements updates (see Unconfirmed()). With kld_sampling the set is resampled by KLD
+  // instead. 0 disables; hypotheses·min_share ≤ 1.
   int hypotheses = 8;
   double hypothesis_min_share = 0.04;
   double hypothesis_min_mass = 1e-6;  // (0, 1]
@@ -82,8 +83,8 @@ struct FilterOptions {
   // multiplied by this (likelihood tempering). Consecutive frames overlap almost entirely (the
   // filter runs every 0.2 m, the BEV reaches 30 m ahead), so treating them as independent made
   // road geometry alone, with no landmark in view, collapse a uniform start onto a few look-alike
-  // streets within 2 m of driving (demo seed 1). Tracking a confirmed pose, and models without
-  // an innovation test (ObservationModel::judges_by_agreement), are unaffected. (0, 1].
+  // streets within 2 m of driving (demo seed 1). Tracking a confirmed pose is unaffected; every
+  // model gets it after a global start (see Unconfirmed()). (0, 1].
   double unconfirmed_tempering = 0.3;
   double alpha_slow = 0.001;  // α_slow of Table 8.3: w_slow += α_slow (w_avg − w_slow)
   double alpha_fast = 0.1;    // α_fast of Table 8.3 (0 < α_slow < α_fast ≤ 1)
@@ -110,6 +111,7 @@ struct Estimate {
   double position_variance_m2 = 0;  // covariance(0,0) + covariance(1,1)
   double heading_sd_rad = 0;        // circular standard deviation of θ
   double odometry_scale = 1;        // weighted mean of the particles' map-per-odometry scale
+  Eigen::Vector2d median_position = Eigen::Vector2d::Zero();  // component-wise weighted median (m)
   Health health = Health::kLocalizing;
   bool recovering = false;   // particles from the global distribution were injected in this update
   bool motion_only = false;  // no observation was used in this update
@@ -158,8 +160,10 @@ class ParticleFilter {
   // set's hypotheses are kept and the likelihood tempered. After LOST the recovery stays plain
   // augmented MCL: the heaviest hypothesis is then the wrong pose, and keeping it (and tempering
   // the injected poses' evidence) left a kidnapped car unrecovered for 270 m (localizer_test).
-  // Models without the test are never "confirmed" and keep plain MCL.
-  bool Unconfirmed() const { return model_->judges_by_agreement() && !confirmed_ && global_start_; }
+  // Models without the test get the same machinery after a global start; their pose counts as
+  // confirmed once the set has stayed tight (localized_variance_m2) for confirm_agreements updates
+  // in a row, since they have no landmark evidence to confirm it with.
+  bool Unconfirmed() const { return !confirmed_ && global_start_; }
   void Resample();
   void NoteExplained(const std::vector<Eigen::Vector2d>& landmarks);  // into streak_landmarks_
   absl::Status Inject(double fraction);

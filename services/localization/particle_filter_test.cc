@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "common/random.h"
+#include "services/localization/internal/filter_estimate.h"
 #include "services/localization/internal/filter_resampling.h"
 #include "services/map/road_map.h"
 #include "services/map/testing/osm_fixtures.h"
@@ -376,6 +377,21 @@ TEST(ParticleFilter, ConfirmationNeedsDistinctLandmarks) {
     for (int i = 0; i < 3; ++i) drive.Step(**f);
     EXPECT_EQ((*f)->estimate().health, Health::kLocalized) << needed;
   }
+}
+
+TEST(FilterInternals, WeightedMedianIgnoresAFewFarParticles) {
+  // 90 % of the mass at x ≈ 10 and a heavy outlier 500 m off: the mean moves 50 m, the median not.
+  std::vector<Particle> ps;
+  for (int i = 0; i < 9; ++i) ps.push_back({10.0 + 0.1 * i, -3.0 + 0.1 * i, 0, 0.1});
+  ps.push_back({510, 497, 0, 0.1});
+  const Eigen::Vector2d median = internal::WeightedMedianPosition(ps);
+  EXPECT_NEAR(median.x(), 10.4, 1e-9);
+  EXPECT_NEAR(median.y(), -2.6, 1e-9);
+  EXPECT_GT(internal::ComputeMoments(ps).mean.x(), 55.0);
+  // Weights count: one particle with 60 % of the mass is the median.
+  const std::vector<Particle> heavy = {{0, 0, 0, 0.2}, {5, 7, 0, 0.6}, {9, 9, 0, 0.2}};
+  EXPECT_EQ(internal::WeightedMedianPosition(heavy), Eigen::Vector2d(5, 7));
+  EXPECT_EQ(internal::WeightedMedianPosition({}), Eigen::Vector2d::Zero());
 }
 
 TEST(FilterInternals, EssAndLowVarianceResampling) {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace altpilot::localization::internal {
 
@@ -28,6 +30,32 @@ Moments ComputeMoments(const std::vector<Particle>& particles) {
   const double r = std::clamp(std::hypot(ss, sc), 1e-300, 1.0);
   m.heading_sd_rad = std::sqrt(-2.0 * std::log(r));
   return m;
+}
+
+namespace {
+double WeightedMedian(std::vector<std::pair<double, double>>& value_weight, double total) {
+  std::sort(value_weight.begin(), value_weight.end());
+  double c = 0;
+  for (const auto& [v, w] : value_weight) {
+    c += w;
+    if (c >= 0.5 * total) return v;
+  }
+  return value_weight.back().first;
+}
+}  // namespace
+
+Eigen::Vector2d WeightedMedianPosition(const std::vector<Particle>& particles) {
+  std::vector<std::pair<double, double>> xs, ys;
+  xs.reserve(particles.size()), ys.reserve(particles.size());
+  double total = 0;
+  for (const Particle& p : particles) {
+    if (!(p.weight > 0)) continue;
+    xs.emplace_back(p.x, p.weight);
+    ys.emplace_back(p.y, p.weight);
+    total += p.weight;
+  }
+  if (xs.empty()) return Eigen::Vector2d::Zero();
+  return Eigen::Vector2d(WeightedMedian(xs, total), WeightedMedian(ys, total));
 }
 
 std::vector<Particle> SystematicSubsample(const std::vector<Particle>& particles, int count) {

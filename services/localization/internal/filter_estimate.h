@@ -20,6 +20,11 @@ struct Moments {
 };
 Moments ComputeMoments(const std::vector<Particle>& particles);
 
+// Component-wise weighted median of the particle positions (x and y each the smallest value whose
+// cumulative weight reaches half the total): the paper's convergence statistic, robust to a few far
+// particles where the mean is not. (0, 0) for an empty or weightless set.
+Eigen::Vector2d WeightedMedianPosition(const std::vector<Particle>& particles);
+
 // `count` particles chosen by systematic sampling of the weights with a fixed offset (so it is
 // deterministic and const); the whole set when it has at most `count` particles.
 std::vector<Particle> SystematicSubsample(const std::vector<Particle>& particles, int count);

@@ -140,6 +140,8 @@ absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& c, const Loc
             &oo.maplite_sigma_m));
   chain(Set(b.has_maplite_outlier(), b.maplite_outlier(), "observation.maplite_outlier", "finite", kAny,
             &oo.maplite_outlier));
+  chain(Set(b.has_maplite_effective_points(), b.maplite_effective_points(), "observation.maplite_effective_points",
+            "finite", kAny, &oo.maplite_effective_points));
 
   const v1::CameraViewSettings& v = c.camera();
   CameraView& cv = o.camera;
@@ -205,6 +207,8 @@ v1::PoseEstimate ToProto(const Localizer& loc, const std::string& session_id, do
   out.set_position_variance_m2(e.position_variance_m2);
   out.set_heading_sd_rad(e.heading_sd_rad);
   out.set_odometry_scale(e.odometry_scale);
+  out.mutable_median_position()->set_x(e.median_position.x());
+  out.mutable_median_position()->set_y(e.median_position.y());
   out.set_ess(e.ess);
   out.set_particle_count(static_cast<uint32_t>(e.particle_count));
   out.set_health(ToProto(e.health));
