@@ -1,18 +1,23 @@
-// `altpilot eval`: the paper's tables for any OSM map (DESIGN.md §5), with plots.
+// `altpilot eval`: the paper's tables for any OSM map (docs/evaluation.md), with plots; `--shard
+// I/N` runs one slice of the run list, `altpilot eval merge` joins the slices.
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <cstdio>
 #include <iostream>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "clients/cli/commands.h"
 #include "clients/eval/evaluation.h"
 #include "clients/eval/report.h"
+#include "clients/eval/run_records.h"
 #include "common/logging.h"
+#include "services/localization/observation_model.h"
 
 namespace altpilot::cli {
 namespace {
@@ -20,10 +25,15 @@ namespace {
 struct EvalFlags {
   std::vector<std::string> maps;
   std::string methods = "deadreck,maplite,altpilot-l,altpilot", noise = "0,10,15,20", fp = "0", fn = "0",
-              landmark_noise = "0", modes, out;
-  int scenarios = 3, seeds = 1, jobs = 0, particles = 0;
+              landmark_noise = "0", warp = "0", modes, out, shard = "1/1";
+  int scenarios = 10, seeds = 3, jobs = 0, particles = 0, max_ticks = 0;
   uint64_t seed = 1;
   bool closed_loop = false, no_global = false, via_grpc = false, traces = false;
+};
+
+struct MergeFlags {
+  std::string out;
+  std::vector<std::string> dirs;
 };
 
 absl::StatusOr<std::vector<double>> ParseList(const std::string& text, const char* flag) {
@@ -39,6 +49,21 @@ absl::StatusOr<std::vector<double>> ParseList(const std::string& text, const cha
   }
   if (out.empty()) return absl::InvalidArgumentError(absl::StrCat(flag, ": give at least one value"));
   return out;
+}
+
+// "I/N" → (I, N); the range is checked by ValidateEvalOptions.
+absl::Status ParseShard(const std::string& text, int* index, int* count) {
+  const std::vector<std::string> parts = absl::StrSplit(text, '/');
+  try {
+    if (parts.size() != 2) throw std::invalid_argument(text);
+    size_t a = 0, b = 0;
+    *index = std::stoi(parts[0], &a);
+    *count = std::stoi(parts[1], &b);
+    if (a != parts[0].size() || b != parts[1].size()) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    return absl::InvalidArgumentError(absl::StrCat("--shard: '", text, "' is not I/N (e.g. 2/8)"));
+  }
+  return absl::OkStatus();
 }
 
 std::string Duration(double s) {
@@ -61,10 +86,14 @@ absl::Status Run(const EvalFlags& f) {
   if (!fn.ok()) return fn.status();
   auto lm = ParseList(f.landmark_noise, "--landmark-noise");
   if (!lm.ok()) return lm.status();
+  auto warp = ParseList(f.warp, "--warp");
+  if (!warp.ok()) return warp.status();
+  if (auto s = ParseShard(f.shard, &o.shard_index, &o.shard_count); !s.ok()) return s;
   o.noise_pct = *noise;
   o.fp_pct = *fp;
   o.fn_pct = *fn;
   o.landmark_noise_m = *lm;
+  o.warp_m = *warp;
   o.scenarios = f.scenarios;
   o.seeds = f.seeds;
   o.seed = f.seed;
@@ -83,15 +112,18 @@ absl::Status Run(const EvalFlags& f) {
   o.via_grpc = f.via_grpc;
   o.out_dir = f.out;
   o.open_loop.particles = f.particles;
+  o.open_loop.max_ticks = f.max_ticks;
   if (auto s = eval::ValidateEvalOptions(o); !s.ok()) return s;
 
   auto plan = eval::PlanEvaluation(o);
   if (!plan.ok()) return plan.status();
   for (const std::string& n : plan->notes) std::cerr << "note: " << n << "\n";
   std::cerr << plan->runs.size() << " runs on " << o.maps.size() << " map(s)";
+  if (o.shard_count > 1) std::cerr << " (shard " << o.shard_index << "/" << o.shard_count << " of " << plan->total_runs << ")";
   if (o.open_loop_runs || o.global) std::cerr << ", open-loop runs " << (o.via_grpc ? "through gRPC" : "in-process");
   if (o.closed_loop) std::cerr << ", closed-loop runs through gRPC";
-  std::cerr << "\n";
+  const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::cerr << ", " << jobs << " in parallel\n";
   const bool tty = isatty(fileno(stderr));
   const auto t0 = std::chrono::steady_clock::now();
   int failed = 0;
@@ -108,26 +140,50 @@ absl::Status Run(const EvalFlags& f) {
       if (done == total) std::cerr << "\n";
     } else {
       std::cerr << "run " << done << "/" << total << "  " << r.spec.map << " " << r.spec.method << " " << r.spec.mode
-                << " noise " << r.spec.condition.noise_pct << " fp " << r.spec.condition.fp_pct << " fn "
-                << r.spec.condition.fn_pct << " scenario " << r.spec.scenario << " seed " << r.spec.seed << ": "
-                << (r.error.empty() ? "" : "FAILED " + r.error)
+                << " noise " << r.spec.condition.noise_pct << " warp " << r.spec.condition.warp_m << " fp "
+                << r.spec.condition.fp_pct << " fn " << r.spec.condition.fn_pct << " scenario " << r.spec.scenario
+                << " seed " << r.spec.seed << ": " << (r.error.empty() ? "" : "FAILED " + r.error)
                 << (r.ape_m ? absl::StrFormat("APE %.2f m", *r.ape_m) : "")
                 << (r.converge_m ? absl::StrFormat(", converged after %.1f m", *r.converge_m) : "")
                 << (r.reach_m ? absl::StrFormat(", %s %.2f m from the goal", r.state, *r.reach_m) : "") << " ("
                 << absl::StrFormat("%.1f", r.wall_s) << " s), ETA " << Duration(eta) << std::endl;
     }
   });
-  const std::string csv = f.out + "/results.csv";
-  if (auto s = eval::WriteResultsCsv(records, csv); !s.ok()) return s;
-  if (auto s = eval::WriteReports(records, f.out); !s.ok()) return s;
+  const eval::ShardInfo info{o.shard_index, o.shard_count, plan->total_runs, plan->fingerprint};
+  if (auto s = eval::WriteEvaluationOutputs(info, records, f.out); !s.ok()) return s;
   if (f.traces) {
     if (auto s = eval::WriteTraces(records, f.out + "/traces"); !s.ok()) return s;
   }
   std::cout << eval::TablesMarkdown(records) << "\n";
-  std::cout << "wrote " << csv << ", " << f.out << "/tables.md, " << f.out << "/report.html (" << records.size()
+  std::cout << "wrote " << f.out << "/results.csv, runs.jsonl, tables.md, report.html (" << records.size()
             << " runs, " << failed << " failed, "
-            << Duration(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) << ")\n";
-  if (failed == static_cast<int>(records.size())) return absl::AbortedError("every run failed; see results.csv");
+            << Duration(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) << ")";
+  if (o.shard_count > 1) {
+    std::cout << "; shard " << o.shard_index << "/" << o.shard_count << ": join with altpilot eval merge";
+  }
+  std::cout << "\n";
+  if (!records.empty() && failed == static_cast<int>(records.size())) {
+    return absl::AbortedError("every run failed; see results.csv");
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Merge(const MergeFlags& f) {
+  if (f.out.empty()) return absl::InvalidArgumentError("give --out DIR");
+  if (f.dirs.empty()) return absl::InvalidArgumentError("give the shards' output directories");
+  std::vector<eval::ShardRecords> shards;
+  for (const std::string& d : f.dirs) {
+    auto s = eval::ReadRunRecords(d);
+    if (!s.ok()) return s.status();
+    shards.push_back(std::move(*s));
+  }
+  auto records = eval::MergeShards(shards);
+  if (!records.ok()) return records.status();
+  const eval::ShardInfo& first = shards.front().info;
+  const eval::ShardInfo info{1, 1, first.total_runs, first.fingerprint};
+  if (auto s = eval::WriteEvaluationOutputs(info, *records, f.out); !s.ok()) return s;
+  std::cout << "merged " << shards.size() << " shards, " << records->size() << " runs: wrote " << f.out
+            << "/results.csv, runs.jsonl, tables.md, report.html\n";
   return absl::OkStatus();
 }
 
@@ -136,24 +192,42 @@ absl::Status Run(const EvalFlags& f) {
 void RegisterEvalCommand(CLI::App& app) {
   auto f = std::make_shared<EvalFlags>();
   auto* cmd = app.add_subcommand("eval", "Reproduce the paper's tables on OSM maps: results.csv, tables.md, report.html");
-  cmd->add_option("--map", f->maps, "OSM file of a world (repeatable)")->required();
-  cmd->add_option("--methods", f->methods, "Comma list of deadreck, maplite, altpilot-l, altpilot");
+  // --map and --out are checked by the command itself: `eval merge` needs neither.
+  cmd->add_option("--map", f->maps, "OSM file of a world (repeatable; required)");
+  cmd->add_option("--methods", f->methods,
+                  absl::StrCat("Comma list of ", absl::StrJoin(localization::MethodNames(), ", "),
+                               " (default deadreck,maplite,altpilot-l,altpilot)"));
   cmd->add_option("--noise", f->noise, "Map scale noise sweep, % (comma list; default 0,10,15,20)");
+  cmd->add_option("--warp", f->warp, "Map warp sweep: amplitude of a smooth road displacement, m (comma list; default 0)");
   cmd->add_option("--fp", f->fp, "False-positive landmark sweep, % (e.g. 0,10,20,...,80)");
   cmd->add_option("--fn", f->fn, "False-negative landmark sweep, % (e.g. 0,10,20,...,80)");
   cmd->add_option("--landmark-noise", f->landmark_noise, "Landmark position noise sweep, sigma in m");
-  cmd->add_option("--scenarios", f->scenarios, "Start/goal pairs per map (default 3)");
-  cmd->add_option("--seeds", f->seeds, "Repetitions of every run with seeds SEED, SEED+1, ... (default 1)");
+  cmd->add_option("--scenarios", f->scenarios, "Start/goal pairs per map (default 10)");
+  cmd->add_option("--seeds", f->seeds, "Repetitions of every run with seeds SEED, SEED+1, ... (default 3)");
   cmd->add_option("--seed", f->seed, "Seed of the scenarios and of the first repetition (default 1)");
   cmd->add_flag("--closed-loop", f->closed_loop, "Also drive every scenario on the car's own estimate (Table III)");
   cmd->add_flag("--no-global", f->no_global, "Skip the global-start runs (distance to converge)");
   cmd->add_option("--modes", f->modes, "Exactly these modes: open-loop,global,closed-loop (overrides the two flags)");
   cmd->add_flag("--via-grpc", f->via_grpc, "Run the open-loop runs through the services over loopback gRPC");
   cmd->add_option("--jobs", f->jobs, "Runs in parallel (default: the number of cores)");
+  cmd->add_option("--shard", f->shard,
+                  "Run only slice I of N of the run list (runs with index % N = I-1; default 1/1); join with eval merge");
   cmd->add_option("--particles", f->particles, "Particles while tracking (default: the localization service's)");
+  cmd->add_option("--max-ticks", f->max_ticks, "Stop every open-loop run after N ticks (quick checks; default: the route)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--traces", f->traces, "Also write every run's per-tick trace to DIR/traces/<run>.csv");
-  cmd->add_option("--out", f->out, "Output directory")->required();
-  cmd->callback([f] { Exit(Run(*f)); });
+  cmd->add_option("--out", f->out, "Output directory (required)");
+
+  auto m = std::make_shared<MergeFlags>();
+  auto* merge = cmd->add_subcommand(
+      "merge", "Merge the output directories of the shards of one evaluation into its results.csv, tables.md, report.html");
+  merge->add_option("--out", m->out, "Output directory")->required();
+  merge->add_option("dirs", m->dirs, "The shards' output directories (any order)")->required();
+  merge->callback([m] { Exit(Merge(*m)); });
+  cmd->callback([f, merge] {
+    if (merge->parsed()) return;
+    Exit(Run(*f));
+  });
 }
 
 }  // namespace altpilot::cli

@@ -4,6 +4,8 @@
 
 #include "clients/cli/mission_runner.h"
 #include "clients/cli/stack.h"
+#include "clients/eval/metrics.h"
+#include "clients/eval/tick_sample.h"
 
 namespace altpilot::eval {
 
@@ -28,6 +30,12 @@ absl::StatusOr<RunRecord> RunClosedLoop(const RunSpec& spec, const Scenario& sce
   // Time enough for the route at a crawl, not for wandering the town.
   m.max_sim_s = 120 + scenario.route_length_m / 2.0;
   m.work_dir = work_dir;
+  // Scored tick by tick with the open-loop runs' definitions (no landmarks: Recall/DCLR are
+  // open-loop metrics).
+  RunMetrics metrics({});
+  m.on_status = [&metrics](const v1::MissionStatus& st) {
+    metrics.Add(MakeTickSample(st.estimate(), st.truth_pose(), st.truth_distance_m()));
+  };
   std::ostringstream log;  // the mission's progress lines are not the evaluation's output
   auto r = cli::RunMission(m, **stack, log);
   (*stack)->Shutdown();
@@ -36,8 +44,9 @@ absl::StatusOr<RunRecord> RunClosedLoop(const RunSpec& spec, const Scenario& sce
   record.spec = spec;
   record.goal_category = scenario.goal_category;
   record.route_length_m = scenario.route_length_m;
+  metrics.Fill(false, &record);
+  record.trace.clear();  // the figures plot open-loop runs only
   record.distance_m = r->distance_m;
-  record.ape_m = r->ape_mean_m;
   record.reach_m = r->final_goal_error_m;
   record.state = r->state;
   record.wall_s = r->wall_s;

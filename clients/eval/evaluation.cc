@@ -15,20 +15,19 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
 #include "clients/eval/closed_loop_run.h"
+#include "clients/eval/report.h"
 #include "clients/eval/run_backend.h"
+#include "clients/eval/run_records.h"
 #include "common/atomic_file.h"
+#include "services/localization/observation_model.h"
 #include "services/map/road_map.h"
 
 namespace altpilot::eval {
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::set<std::string>& KnownMethods() {
-  static const std::set<std::string> m = {"deadreck", "maplite", "altpilot-l", "altpilot"};
-  return m;
-}
 
 absl::Status CheckPercentages(const std::vector<double>& values, const char* flag) {
   if (values.empty()) return absl::InvalidArgumentError(absl::StrCat(flag, ": give at least one value"));
@@ -45,7 +44,7 @@ std::vector<Condition> Conditions(const EvalOptions& o) {
   const auto add = [&out](Condition c) {
     for (const Condition& e : out) {
       if (e.noise_pct == c.noise_pct && e.fp_pct == c.fp_pct && e.fn_pct == c.fn_pct &&
-          e.landmark_noise_m == c.landmark_noise_m) {
+          e.landmark_noise_m == c.landmark_noise_m && e.warp_m == c.warp_m) {
         return;
       }
     }
@@ -55,11 +54,13 @@ std::vector<Condition> Conditions(const EvalOptions& o) {
   for (double v : o.fp_pct) add({0, v, 0, 0});
   for (double v : o.fn_pct) add({0, 0, v, 0});
   for (double v : o.landmark_noise_m) add({0, 0, 0, v});
+  for (double v : o.warp_m) add({0, 0, 0, 0, v});
   return out;
 }
 
-bool UsesLandmarks(const std::string& method) { return method == "altpilot" || method == "altpilot-l"; }
+bool UsesLandmarks(const std::string& method) { return localization::MethodUsesLandmarks(method); }
 
+// A sweep of the map's geometry (scale or warp) with error-free landmarks.
 bool IsNoiseSweep(const Condition& c) { return c.fp_pct == 0 && c.fn_pct == 0 && c.landmark_noise_m == 0; }
 
 std::string Cell(const std::optional<double>& v) { return v ? absl::StrFormat("%.4f", *v) : std::string(); }
@@ -82,10 +83,11 @@ absl::Status ValidateEvalOptions(const EvalOptions& o) {
     if (!probe) return absl::PermissionDeniedError(absl::StrCat("map file '", m, "' is not readable"));
   }
   if (o.methods.empty()) return absl::InvalidArgumentError("give at least one method");
+  const std::vector<std::string>& known = localization::MethodNames();
   for (const std::string& m : o.methods) {
-    if (!KnownMethods().count(m)) {
+    if (std::find(known.begin(), known.end(), m) == known.end()) {
       return absl::InvalidArgumentError(
-          absl::StrCat("unknown method '", m, "' (known: deadreck, maplite, altpilot-l, altpilot)"));
+          absl::StrCat("unknown method '", m, "' (known: ", absl::StrJoin(known, ", "), ")"));
     }
   }
   if (auto s = CheckPercentages(o.noise_pct, "--noise"); !s.ok()) return s;
@@ -95,6 +97,14 @@ absl::Status ValidateEvalOptions(const EvalOptions& o) {
     if (!(v >= 0 && v <= 100)) {
       return absl::InvalidArgumentError(absl::StrCat("--landmark-noise: ", v, " m is not in [0, 100]"));
     }
+  }
+  if (o.warp_m.empty()) return absl::InvalidArgumentError("--warp: give at least one value");
+  for (double v : o.warp_m) {
+    if (!(v >= 0 && v <= 100)) return absl::InvalidArgumentError(absl::StrCat("--warp: ", v, " m is not in [0, 100]"));
+  }
+  if (o.shard_count < 1 || o.shard_index < 1 || o.shard_index > o.shard_count) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--shard ", o.shard_index, "/", o.shard_count, ": want I/N with 1 ≤ I ≤ N"));
   }
   if (!o.open_loop_runs && !o.global && !o.closed_loop) return absl::InvalidArgumentError("no mode to run");
   if (o.scenarios < 1 || o.scenarios > 100) return absl::InvalidArgumentError("--scenarios must be in [1, 100]");
@@ -137,6 +147,7 @@ absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& o) {
             // Landmark errors cannot change a method that uses no landmarks: not run for them.
             if (!IsNoiseSweep(c) && !UsesLandmarks(method)) continue;
             RunSpec r{name, o.maps[mi], method, kModeOpenLoop, c, si, o.seed + static_cast<uint64_t>(k)};
+            // (index is set below, over the whole list)
             if (o.open_loop_runs) plan.runs.push_back(r);
             // Dead reckoning cannot localize from nothing and is not in the paper's Tables II/III.
             if (method == "deadreck" || !IsNoiseSweep(c)) continue;
@@ -144,7 +155,8 @@ absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& o) {
               r.mode = kModeGlobal;
               plan.runs.push_back(r);
             }
-            if (o.closed_loop) {
+            // The closed-loop mission has no warp setting: warp is an open-loop sweep.
+            if (o.closed_loop && c.warp_m == 0) {
               r.mode = kModeClosedLoop;
               plan.runs.push_back(r);
             }
@@ -153,6 +165,17 @@ absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& o) {
       }
     }
     plan.scenarios.push_back(std::move(*scenarios));
+  }
+  for (size_t i = 0; i < plan.runs.size(); ++i) plan.runs[i].index = static_cast<int>(i);
+  plan.total_runs = static_cast<int>(plan.runs.size());
+  plan.fingerprint = PlanFingerprint(plan.runs);
+  if (o.shard_count > 1) {
+    // Round robin: every shard gets a share of every map, method and mode (similar run times).
+    std::vector<RunSpec> mine;
+    for (const RunSpec& r : plan.runs) {
+      if (r.index % o.shard_count == o.shard_index - 1) mine.push_back(r);
+    }
+    plan.runs = std::move(mine);
   }
   return plan;
 }
@@ -215,25 +238,38 @@ std::vector<RunRecord> RunEvaluation(const EvalOptions& o, const EvalPlan& plan,
 
 std::string ResultsCsv(const std::vector<RunRecord>& records) {
   std::ostringstream out;
-  out << "map,method,mode,noise_pct,fp_pct,fn_pct,landmark_noise_m,seed,scenario,goal_category,route_length_m,"
-         "distance_m,ape_m,recall_at_1,recall_at_3,recall_at_5,dclr_5_m,dclr_10_m,dclr_20_m,variance_m2,converge_m,"
-         "reach_m,state,error,wall_s\n";
+  out << "map,method,mode,noise_pct,warp_m,fp_pct,fn_pct,landmark_noise_m,seed,scenario,goal_category,"
+         "route_length_m,distance_m,ape_m,ape_median_m,max_error_m,recall_at_1,recall_at_3,recall_at_5,dclr_5_m,"
+         "dclr_10_m,dclr_20_m,truth_dclr_10_m,variance_m2,inside_95_pct,confident_wrong_ticks,lost,converged,"
+         "converge_m,reach_m,state,error,wall_s\n";
   for (const RunRecord& r : records) {
     const RunSpec& s = r.spec;
+    const bool measured = r.error.empty();
     out << CsvText(s.map) << ',' << s.method << ',' << s.mode << ',' << s.condition.noise_pct << ','
-        << s.condition.fp_pct << ',' << s.condition.fn_pct << ',' << s.condition.landmark_noise_m << ',' << s.seed
-        << ',' << s.scenario << ',' << CsvText(r.goal_category) << ',' << absl::StrFormat("%.1f", r.route_length_m)
-        << ',' << absl::StrFormat("%.1f", r.distance_m) << ',' << Cell(r.ape_m) << ',' << Cell(r.recall_at_1) << ','
-        << Cell(r.recall_at_3) << ',' << Cell(r.recall_at_5) << ',' << Cell(r.dclr_5_m) << ',' << Cell(r.dclr_10_m)
-        << ',' << Cell(r.dclr_20_m) << ',' << Cell(r.variance_m2) << ',' << Cell(r.converge_m) << ','
-        << Cell(r.reach_m) << ',' << CsvText(r.state) << ',' << CsvText(r.error) << ','
-        << absl::StrFormat("%.1f", r.wall_s) << '\n';
+        << s.condition.warp_m << ',' << s.condition.fp_pct << ',' << s.condition.fn_pct << ','
+        << s.condition.landmark_noise_m << ',' << s.seed << ',' << s.scenario << ',' << CsvText(r.goal_category)
+        << ',' << absl::StrFormat("%.1f", r.route_length_m) << ',' << absl::StrFormat("%.1f", r.distance_m) << ','
+        << Cell(r.ape_m) << ',' << Cell(r.ape_median_m) << ',' << Cell(r.max_error_m) << ',' << Cell(r.recall_at_1)
+        << ',' << Cell(r.recall_at_3) << ',' << Cell(r.recall_at_5) << ',' << Cell(r.dclr_5_m) << ','
+        << Cell(r.dclr_10_m) << ',' << Cell(r.dclr_20_m) << ',' << Cell(r.truth_dclr_10_m) << ','
+        << Cell(r.variance_m2) << ',' << Cell(r.inside_95_pct) << ','
+        << (r.confident_wrong_ticks ? absl::StrCat(static_cast<int64_t>(*r.confident_wrong_ticks)) : "") << ','
+        << (measured ? (r.went_lost ? "1" : "0") : "") << ','
+        << (r.converged ? (*r.converged ? "1" : "0") : "") << ',' << Cell(r.converge_m) << ',' << Cell(r.reach_m)
+        << ',' << CsvText(r.state) << ',' << CsvText(r.error) << ',' << absl::StrFormat("%.1f", r.wall_s) << '\n';
   }
   return out.str();
 }
 
 absl::Status WriteResultsCsv(const std::vector<RunRecord>& records, const std::string& path) {
   return WriteFileAtomically(path, ResultsCsv(records));
+}
+
+absl::Status WriteEvaluationOutputs(const ShardInfo& info, const std::vector<RunRecord>& records,
+                                    const std::string& dir) {
+  if (auto s = WriteResultsCsv(records, (fs::path(dir) / "results.csv").string()); !s.ok()) return s;
+  if (auto s = WriteRunRecords(info, records, dir); !s.ok()) return s;
+  return WriteReports(records, dir);
 }
 
 absl::Status WriteTraces(const std::vector<RunRecord>& records, const std::string& dir) {

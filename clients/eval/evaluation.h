@@ -9,6 +9,7 @@
 #include "absl/status/statusor.h"
 #include "clients/eval/eval_types.h"
 #include "clients/eval/open_loop_run.h"
+#include "clients/eval/run_records.h"
 #include "clients/eval/scenarios.h"
 
 // The evaluation of DESIGN.md §5 on a set of maps: which runs (maps × scenarios × methods ×
@@ -18,6 +19,8 @@ namespace altpilot::eval {
 
 struct EvalOptions {
   std::vector<std::string> maps;
+  // Localization method names (localization::MethodNames(), e.g. the ablations
+  // altpilot-noscale, altpilot-noneg, altpilot-plain).
   std::vector<std::string> methods = {"deadreck", "maplite", "altpilot-l", "altpilot"};
   // Each sweep varies one thing with the others at 0 (the paper's tables do the same); the
   // condition with everything at 0 is run once.
@@ -25,14 +28,19 @@ struct EvalOptions {
   std::vector<double> fp_pct = {0};
   std::vector<double> fn_pct = {0};
   std::vector<double> landmark_noise_m = {0};
-  int scenarios = 3;   // start/goal pairs per map
-  int seeds = 1;       // repetitions of each run with seeds seed, seed + 1, ...
+  std::vector<double> warp_m = {0};  // amplitude (m) of the road network's smooth displacement
+  int scenarios = 10;  // start/goal pairs per map
+  int seeds = 3;       // repetitions of each run with seeds seed, seed + 1, ...
   uint64_t seed = 1;   // of the scenarios and the first repetition
   bool open_loop_runs = true;  // open-loop runs from a known start (Tables I, IV, Recall/DCLR)
   bool global = true;       // global-start runs (distance to converge) for the noise sweep
   bool closed_loop = false; // closed-loop runs (reachability) for the noise sweep
   bool via_grpc = false;    // open-loop runs through the services on loopback gRPC
   int jobs = 0;             // parallel runs; 0 = the number of cores
+  // This process runs shard shard_index (1-based) of shard_count disjoint slices of the run list:
+  // the runs whose index % shard_count == shard_index − 1. The list is the same on every machine.
+  int shard_index = 1;
+  int shard_count = 1;
   std::string out_dir;
   ScenarioOptions scenario;
   OpenLoopOptions open_loop;
@@ -44,7 +52,9 @@ absl::Status ValidateEvalOptions(const EvalOptions& options);
 
 // The runs of an evaluation, in a fixed order, and the scenarios they refer to (per map).
 struct EvalPlan {
-  std::vector<RunSpec> runs;
+  std::vector<RunSpec> runs;  // this shard's runs, in plan order (RunSpec::index into the full list)
+  int total_runs = 0;         // runs of the whole evaluation (every shard)
+  std::string fingerprint;    // of the whole run list (PlanFingerprint): shards of one evaluation share it
   std::vector<std::vector<Scenario>> scenarios;  // [map index][scenario]
   std::vector<std::string> notes;                // e.g. a map with fewer scenarios than asked
 };
@@ -53,14 +63,19 @@ absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& options);
 // Called after every run (from worker threads, serialized).
 using ProgressFn = std::function<void(int done, int total, const RunRecord& record)>;
 
-// Runs the plan; a run that fails is recorded with its error (the others go on). The records come
-// back in plan order.
+// Runs the plan's runs; a run that fails is recorded with its error (the others go on). The
+// records come back in plan order.
 std::vector<RunRecord> RunEvaluation(const EvalOptions& options, const EvalPlan& plan, const ProgressFn& progress);
 
 // One row per run (the columns of results.csv, README "Evaluation"); empty cells where a metric
 // does not apply. Written atomically.
 std::string ResultsCsv(const std::vector<RunRecord>& records);
 absl::Status WriteResultsCsv(const std::vector<RunRecord>& records, const std::string& path);
+
+// Everything an evaluation (or a merge of its shards) writes to `dir`: results.csv, runs.jsonl
+// (the records in full, for `altpilot eval merge`), tables.md and report.html.
+absl::Status WriteEvaluationOutputs(const ShardInfo& info, const std::vector<RunRecord>& records,
+                                    const std::string& dir);
 
 // Every run's trace as `dir`/<plan index>-<map>-<method>-<mode>.csv (distance_m, true_x, true_y,
 // est_x, est_y, error_m, sigma_m), for plots of one's own.

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <numeric>
 
+#include <Eigen/LU>
+
+#include "clients/eval/statistics.h"
+
 namespace altpilot::eval {
 namespace {
 
@@ -50,38 +54,64 @@ std::optional<double> Dclr(const std::vector<Eigen::Vector2d>& landmarks, const 
   return std::max(0.0, (estimate - landmarks[l]).norm() - r);
 }
 
-void RunMetrics::Add(double distance_m, const Eigen::Vector2d& truth, const Eigen::Vector2d& estimate,
-                     double variance_m2) {
+bool InsideEllipse95(const Eigen::Vector2d& truth, const Eigen::Vector2d& mean, const Eigen::Matrix2d& covariance) {
+  Eigen::Matrix2d c = 0.5 * (covariance + covariance.transpose());
+  if (!(c.determinant() > 0 && c(0, 0) > 0)) c += 1e-9 * Eigen::Matrix2d::Identity();
+  const double det = c.determinant();
+  if (!(det > 0) || !std::isfinite(det)) return (truth - mean).norm() < 1e-4;
+  const Eigen::Vector2d d = truth - mean;
+  const Eigen::Matrix2d inv = c.inverse();
+  return d.dot(inv * d) <= kChi2Two95;
+}
+
+void RunMetrics::Add(const TickSample& s) {
+  const auto round = [](double v) { return std::round(v * kTraceResolution) / kTraceResolution; };
   Tick t;
-  t.point.distance_m = distance_m;
-  t.point.true_x = truth.x();
-  t.point.true_y = truth.y();
-  t.point.est_x = estimate.x();
-  t.point.est_y = estimate.y();
-  t.point.error_m = (estimate - truth).norm();
-  t.point.sigma_m = std::sqrt(std::max(0.0, variance_m2));
+  t.point.distance_m = round(s.distance_m);
+  t.point.true_x = round(s.truth.x());
+  t.point.true_y = round(s.truth.y());
+  t.point.est_x = round(s.mean.x());
+  t.point.est_y = round(s.mean.y());
+  const double error = (s.mean - s.truth).norm();
+  t.point.error_m = round(error);
+  t.point.sigma_m = round(std::sqrt(std::max(0.0, s.variance_m2)));
   for (int i = 0; i < 3; ++i) {
-    t.recall[i] = RecallAtK(landmarks_, truth, estimate, kRecallK[i]);
-    t.dclr[i] = Dclr(landmarks_, truth, estimate, kDclrR[i]);
+    t.recall[i] = RecallAtK(landmarks_, s.truth, s.mean, kRecallK[i]);
+    t.dclr[i] = Dclr(landmarks_, s.truth, s.mean, kDclrR[i]);
   }
-  const bool good = t.point.error_m <= convergence_.max_error_m && variance_m2 <= convergence_.max_variance_m2;
-  if (!good) {
-    streak_ = 0;
-  } else if (streak_++ == 0) {
-    streak_start_ = ticks_.size();
+  t.truth_dclr_10 = Dclr(landmarks_, s.truth, s.truth, 10);
+  const Eigen::Matrix2d cov =
+      s.covariance ? *s.covariance : Eigen::Matrix2d(0.5 * std::max(0.0, s.variance_m2) * Eigen::Matrix2d::Identity());
+  inside_95_ += InsideEllipse95(s.truth, s.mean, cov) ? 1 : 0;
+  confident_wrong_ += s.health == Health::kLocalized && error > kConfidentWrongM ? 1 : 0;
+  went_lost_ = went_lost_ || s.health == Health::kLost;
+  const Eigen::Vector2d center = s.median ? *s.median : s.mean;
+  const bool converged = (center - s.truth).norm() <= convergence_.max_error_m &&
+                         s.variance_m2 < convergence_.max_variance_m2 && s.updates >= convergence_.min_updates &&
+                         s.distance_m >= convergence_.min_distance_m;
+  if (!converged_at_ && converged) {
+    converged_at_ = ticks_.size();
+    converge_m_ = t.point.distance_m;
   }
   ticks_.push_back(t);
-  if (!converged_at_ && streak_ >= convergence_.consecutive) {
-    converged_at_ = streak_start_;
-    converge_m_ = ticks_[streak_start_].point.distance_m;
-  }
 }
 
 void RunMetrics::Fill(bool after_convergence, RunRecord* record) const {
+  record->converged = converged_at_.has_value();
   record->converge_m = converge_m_;
   record->distance_m = ticks_.empty() ? 0.0 : ticks_.back().point.distance_m;
+  record->went_lost = went_lost_;
+  if (!ticks_.empty()) {
+    record->inside_95_pct = 100.0 * inside_95_ / static_cast<double>(ticks_.size());
+    record->confident_wrong_ticks = confident_wrong_;
+  }
   record->trace.clear();
   for (const Tick& t : ticks_) record->trace.push_back(t.point);
+  std::vector<double> truth_dclr;
+  for (const Tick& t : ticks_) {
+    if (t.truth_dclr_10) truth_dclr.push_back(*t.truth_dclr_10);
+  }
+  record->truth_dclr_10_m = Mean(truth_dclr);
   size_t from = 0;
   if (after_convergence) {
     if (!converged_at_) return;
@@ -98,6 +128,8 @@ void RunMetrics::Fill(bool after_convergence, RunRecord* record) const {
     }
   }
   record->ape_m = Mean(ape);
+  record->ape_median_m = Median(ape);
+  record->max_error_m = ape.empty() ? std::nullopt : std::optional<double>(*std::max_element(ape.begin(), ape.end()));
   record->variance_m2 = Mean(var);
   record->recall_at_1 = Mean(recall[0]);
   record->recall_at_3 = Mean(recall[1]);

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "clients/eval/metrics.h"
+#include "clients/eval/tick_sample.h"
 
 namespace altpilot::eval {
 namespace {
@@ -21,6 +22,7 @@ v1::ResetRequest MakeReset(const RunSpec& spec, const Scenario& scenario, const 
   c->set_landmark_noise_sigma_m(spec.condition.landmark_noise_m);
   c->set_false_negative_pct(spec.condition.fn_pct);
   c->set_false_positive_pct(spec.condition.fp_pct);
+  c->set_warp_m(spec.condition.warp_m);
   r.set_given_map_dir(work_dir);
   return r;
 }
@@ -71,9 +73,7 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
   v1::ResetResponse world;
   if (auto s = backend.Reset(MakeReset(spec, scenario, work_dir), &world); !s.ok()) return s;
   if (auto s = backend.LoadMap(world.given_osm_path()); !s.ok()) return s;
-  std::vector<Eigen::Vector2d> landmarks;
-  for (const auto& l : world.given_landmarks()) landmarks.emplace_back(l.position().x(), l.position().y());
-  RunMetrics metrics(landmarks);
+  RunMetrics metrics(ScoringLandmarks(world));
 
   v1::PoseEstimate estimate;
   if (auto s = backend.Initialize(MakeInitialize(spec, world, options.particles), &estimate); !s.ok()) return s;
@@ -105,12 +105,9 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
     update.set_time_s(perceive.frame().time_s());
     if (auto s = backend.Update(update, &estimate); !s.ok()) return s;
     if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
-    const auto& e = estimate.pose().pose();
-    metrics.Add(truth.distance_m(), Eigen::Vector2d(truth.pose_given().x(), truth.pose_given().y()),
-                Eigen::Vector2d(e.x(), e.y()), estimate.position_variance_m2());
+    metrics.Add(MakeTickSample(estimate, truth.pose_given(), truth.distance_m()));
   }
   metrics.Fill(spec.mode == kModeGlobal, &record);
-  if (spec.mode != kModeGlobal) record.converge_m.reset();  // convergence is measured from a global start
   record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return record;
 }

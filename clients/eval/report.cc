@@ -25,7 +25,9 @@ using internal::TableRow;
 
 constexpr const char* kArrived = "ARRIVED";
 constexpr const char* kTitle = "altpilot evaluation";
-constexpr const char* kLegend = "Cells: mean ± sample std (n=runs); — where nothing was measured.";
+constexpr const char* kLegend =
+    "Cells: median over runs (CI lo–hi: the 95 % bootstrap interval of the median, 2,000 seeded resamples; "
+    "n=runs; fail: share of runs with APE > 10 m or that went LOST); — where nothing was measured.";
 // Failed runs are listed, not dumped: a sweep where everything failed should still read as a report.
 constexpr size_t kMaxFailuresListed = 50;
 constexpr size_t kMaxErrorChars = 200;
@@ -33,7 +35,7 @@ constexpr size_t kMaxErrorChars = 200;
 bool SameCondition(const Condition& a, const Condition& b) {
   const auto same = [](double x, double y) { return std::abs(x - y) < 1e-9; };
   return same(a.noise_pct, b.noise_pct) && same(a.fp_pct, b.fp_pct) && same(a.fn_pct, b.fn_pct) &&
-         same(a.landmark_noise_m, b.landmark_noise_m);
+         same(a.landmark_noise_m, b.landmark_noise_m) && same(a.warp_m, b.warp_m);
 }
 
 std::string OneLine(std::string text) {
@@ -213,6 +215,8 @@ Tally ConvergedOf(const std::vector<RunRecord>& records, const RunFilter& filter
   }
   return t;
 }
+
+bool IsFailedRun(const RunRecord& run) { return run.went_lost || (run.ape_m && *run.ape_m > kFailureApeM); }
 
 Tally ArrivedOf(const std::vector<RunRecord>& records, const RunFilter& filter) {
   Tally t;

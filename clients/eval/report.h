@@ -13,7 +13,7 @@
 namespace altpilot::eval {
 
 // Which runs enter one number. Unset fields match every run; only completed runs (empty `error`)
-// are ever selected. Conditions compare all four fields (to 1e-9).
+// are ever selected. Conditions compare every field (to 1e-9).
 struct RunFilter {
   std::optional<std::string> mode = std::nullopt;  // kMode*
   std::optional<std::string> map = std::nullopt;
@@ -47,6 +47,10 @@ struct Tally {
 // Runs with a converge_m (an empty one never converged). The mean distance to converge over the
 // runs that did is MeanOf(records, filter, &RunRecord::converge_m).
 Tally ConvergedOf(const std::vector<RunRecord>& records, const RunFilter& filter);
+// A failed run: it went LOST at some tick, or its APE exceeds kFailureApeM.
+inline constexpr double kFailureApeM = 10;
+bool IsFailedRun(const RunRecord& run);
+
 // Runs whose final state is "ARRIVED".
 Tally ArrivedOf(const std::vector<RunRecord>& records, const RunFilter& filter);
 
@@ -54,10 +58,12 @@ Tally ArrivedOf(const std::vector<RunRecord>& records, const RunFilter& filter);
 // in name order.
 std::vector<std::string> MethodsIn(const std::vector<RunRecord>& records);
 
-// tables.md: Table I (APE vs map noise), II (distance to converge), III (closed-loop
-// reachability), IV (erroneous landmarks), Recall@K/DCLR and the failed runs. Cells read
-// "mean ± sample std (n=runs)" with two decimals; "—" where nothing was measured; sections of a
-// mode that was not run say so. Map names are escaped for Markdown.
+// tables.md: Table I (APE vs map noise and warp), II (convergence from a global start, censored:
+// shares converged within 50/100/200 m and the Kaplan–Meier median), III (closed-loop
+// reachability), IV (erroneous landmarks), Recall@K/DCLR with the truth's own DCLR, consistency,
+// paired comparisons (Wilcoxon signed-rank), ablations, and the failed runs. Cells read
+// "median [95 % bootstrap CI] (n=runs, fail F %)" with two decimals; "—" where nothing was
+// measured; sections of a mode that was not run say so. Map names are escaped for Markdown.
 std::string TablesMarkdown(const std::vector<RunRecord>& records);
 
 // report.html: one self-contained page (inline CSS and SVG; no script, font or network reference)

@@ -76,7 +76,7 @@ TEST(ReportTest, ApeTableAveragesRunsIntoTheirMapNoiseAndMethodCell) {
 
   const std::string md = TablesMarkdown(records);
   EXPECT_THAT(md, HasSubstr("| map | noise | DeadReck | ALT-Pilot |\n"));
-  EXPECT_THAT(md, HasSubstr("| town.osm | 0 % | 10.00 (n=1) | 3.00 ± 1.41 (n=2) |\n"));
+  EXPECT_THAT(md, HasSubstr("| town.osm | 0 % | 10.00 (n=1; fail 0 %) | 3.00 (CI 2.00–4.00; n=2; fail 0 %) |\n"));
   EXPECT_THAT(md, HasSubstr("| paper (CARLA) | 0 % | 10.2–23.2 | 2.3–4.5 |\n"));
 }
 
@@ -85,18 +85,19 @@ TEST(ReportTest, ApeTableHasAnAllMapsRowPerNoiseLevelAndThePaperAtTwentyPercent)
       OpenLoop("a.osm", "maplite", 6.0), OpenLoop("b.osm", "maplite", 8.0),
       OpenLoop("a.osm", "maplite", 12.0, Condition{20, 0, 0, 0}), OpenLoop("b.osm", "maplite", 16.0, Condition{20, 0, 0, 0})};
   const std::string md = TablesMarkdown(records);
-  EXPECT_THAT(md, HasSubstr("| all maps | 0 % | 7.00 ± 1.41 (n=2) |\n"));
-  EXPECT_THAT(md, HasSubstr("| b.osm | 20 % | 16.00 (n=1) |\n"));
-  EXPECT_THAT(md, HasSubstr("| all maps | 20 % | 14.00 ± 2.83 (n=2) |\n"));
+  EXPECT_THAT(md, HasSubstr("| all maps | 0 % | 7.00 (CI 6.00–8.00; n=2; fail 0 %) |\n"));
+  EXPECT_THAT(md, HasSubstr("| b.osm | 20 % | 16.00 (n=1; fail 100 %) |\n"));
+  EXPECT_THAT(md, HasSubstr("| all maps | 20 % | 14.00 (CI 12.00–16.00; n=2; fail 100 %) |\n"));
   EXPECT_THAT(md, HasSubstr("| paper (CARLA) | 20 % | 11.9–40.8 |\n"));
 }
 
-TEST(ReportTest, NeverConvergedRunsAreCountedButNotAveraged) {
+TEST(ReportTest, ConvergenceIsReportedCensoredNotAveragedOverTheRunsThatConverged) {
   std::vector<RunRecord> records;
-  for (const std::optional<double> converge : {std::optional<double>(30.0), std::optional<double>(50.0),
+  for (const std::optional<double> converge : {std::optional<double>(30.0), std::optional<double>(150.0),
                                                std::optional<double>()}) {
     records.push_back(MakeRun("town.osm", "altpilot", kModeGlobal));
     records.back().converge_m = converge;
+    records.back().distance_m = 400;
   }
   records.push_back(MakeRun("town.osm", "altpilot", kModeGlobal));
   records.back().error = "simulator crashed";  // a failed run is neither converged nor not
@@ -105,10 +106,14 @@ TEST(ReportTest, NeverConvergedRunsAreCountedButNotAveraged) {
   const Tally converged = ConvergedOf(records, f);
   EXPECT_EQ(converged.count, 2);
   EXPECT_EQ(converged.of, 3);
-  EXPECT_DOUBLE_EQ(MeanOf(records, f, &RunRecord::converge_m).mean, 40.0);
+  // Kaplan–Meier: S(30) = 2/3, S(150) = 1/3 ≤ 0.5: the median is 150 m (the third run is censored
+  // at the 400 m it drove).
   const std::string md = TablesMarkdown(records);
-  EXPECT_THAT(md, HasSubstr("| town.osm | 40.00 ± 14.14, converged 2/3 |\n"));
-  EXPECT_THAT(md, HasSubstr("| paper (CARLA) | 23.3–32.2 |\n"));
+  EXPECT_THAT(md, HasSubstr("| town.osm | 0 % | ALT-Pilot | 3 | 1/3 (33 %) | 1/3 (33 %) | 2/3 (67 %) | 150.0 |\n"));
+  EXPECT_THAT(md, HasSubstr("| paper (CARLA) | 0 % | ALT-Pilot | — | — | — | — | 23.3–32.2 |\n"));
+  // One of three converging early is not a good convergence distance: no median at all.
+  records[1].converge_m.reset();
+  EXPECT_THAT(TablesMarkdown(records), HasSubstr("| town.osm | 0 % | ALT-Pilot | 3 | 1/3 (33 %) | 1/3 (33 %) | 1/3 (33 %) | — |\n"));
 }
 
 TEST(ReportTest, ReachabilityIsSplitNearAndNotNearWithArrivals) {
@@ -129,9 +134,9 @@ TEST(ReportTest, ReachabilityIsSplitNearAndNotNearWithArrivals) {
   EXPECT_EQ(arrived.count, 2);
   EXPECT_EQ(arrived.of, 3);
   const std::string md = TablesMarkdown(records);
-  EXPECT_THAT(md, HasSubstr("| map | method | near | not near | arrived |\n"));
-  EXPECT_THAT(md, HasSubstr("| town.osm | ALT-Pilot | 2.00 ± 1.41 (n=2) | 10.00 (n=1) | 2/3 |\n"));
-  EXPECT_THAT(md, HasSubstr("| paper (CARLA) | ALT-Pilot | 1.49–1.53 | 1.57–1.76 | — |\n"));
+  EXPECT_THAT(md, HasSubstr("| map | method | near | not near | arrived | fail |\n"));
+  EXPECT_THAT(md, HasSubstr("| town.osm | ALT-Pilot | 2.00 (CI 1.00–3.00; n=2) | 10.00 (n=1) | 2/3 | 0/3 (0 %) |\n"));
+  EXPECT_THAT(md, HasSubstr("| paper (CARLA) | ALT-Pilot | 1.49–1.53 | 1.57–1.76 | — | — |\n"));
 }
 
 TEST(ReportTest, ErroneousLandmarkTableSweepsFpAndFnWithVariance) {
@@ -142,20 +147,22 @@ TEST(ReportTest, ErroneousLandmarkTableSweepsFpAndFnWithVariance) {
   records[2].variance_m2 = 0.5;
   const std::string md = TablesMarkdown(records);
   EXPECT_THAT(md, HasSubstr("| erroneous | MapLite APE (m) | ALT-Pilot APE (m) | ALT-Pilot σ² (m²) |\n"));
-  EXPECT_THAT(md, HasSubstr("| FP 0 % | 6.00 (n=1) | 3.50 (n=1) | 0.25 |\n"));
-  EXPECT_THAT(md, HasSubstr("| FP 40 % | — | 3.70 (n=1) | 0.50 |\n"));
-  EXPECT_THAT(md, HasSubstr("| FN 80 % | — | 9.00 (n=1) | — |\n"));
+  EXPECT_THAT(md, HasSubstr("| FP 0 % | 6.00 (n=1; fail 0 %) | 3.50 (n=1; fail 0 %) | 0.25 |\n"));
+  EXPECT_THAT(md, HasSubstr("| FP 40 % | — | 3.70 (n=1; fail 0 %) | 0.50 |\n"));
+  EXPECT_THAT(md, HasSubstr("| FN 80 % | — | 9.00 (n=1; fail 0 %) | — |\n"));
   EXPECT_THAT(md, HasSubstr("ALT-Pilot APE ≈ 3.7 m up to 40 %"));
 }
 
-TEST(ReportTest, RecallAndDclrAreMeansPerMethod) {
+TEST(ReportTest, RecallAndDclrAreMediansPerMethodWithTheTruthsOwnDclr) {
   std::vector<RunRecord> records = {OpenLoop("a.osm", "altpilot", 3), OpenLoop("b.osm", "altpilot", 3)};
   records[0].recall_at_1 = 0.5;
   records[1].recall_at_1 = 1.0;
   records[0].dclr_20_m = 0.0;
   records[1].dclr_20_m = 2.0;
+  records[0].truth_dclr_10_m = 4.0;
+  records[1].truth_dclr_10_m = 6.0;
   const std::string md = TablesMarkdown(records);
-  EXPECT_THAT(md, HasSubstr("| ALT-Pilot | 2 | 0.75 | — | — | — | — | 1.00 |\n"));
+  EXPECT_THAT(md, HasSubstr("| ALT-Pilot | 2 | 0.75 | — | — | — | — | 1.00 | 5.00 |\n"));
 }
 
 TEST(ReportTest, FailedRunsAreCountedListedAndLeftOutOfTheNumbers) {
@@ -164,8 +171,39 @@ TEST(ReportTest, FailedRunsAreCountedListedAndLeftOutOfTheNumbers) {
   const std::string md = TablesMarkdown(records);
   EXPECT_THAT(md, HasSubstr("Failed runs: 1 of 2."));
   EXPECT_THAT(md, HasSubstr("open-loop, scenario 0, seed 1, 0 %: localization service unavailable\n"));
-  EXPECT_THAT(md, HasSubstr("| town.osm | 0 % | 2.00 (n=1) |"));
+  EXPECT_THAT(md, HasSubstr("| town.osm | 0 % | 2.00 (n=1; fail 0 %) |"));
   EXPECT_THAT(ReportHtml(records), HasSubstr("localization service unavailable"));
+}
+
+TEST(ReportTest, PairedComparisonsUseTheWilcoxonSignedRankTest) {
+  std::vector<RunRecord> records;
+  for (int k = 0; k < 10; ++k) {
+    RunRecord a = OpenLoop("town.osm", "altpilot", 2.0), b = OpenLoop("town.osm", "maplite", 2.0 + (k + 1));
+    a.spec.seed = b.spec.seed = 1000 + k;
+    if (k == 0) b.ape_m = 1.0;  // one pair where MapLite is better, by the smallest difference
+    records.push_back(a);
+    records.push_back(b);
+  }
+  records.push_back(OpenLoop("other.osm", "maplite", 50.0));  // no partner: not a pair
+  const std::string md = TablesMarkdown(records);
+  // Differences −2 … −10 and +1: W+ = 1, exact p = 2 · 2/1024 = 0.0039.
+  EXPECT_THAT(md, HasSubstr("| 0 % | MapLite | 10 | -5.50 (CI "));
+  EXPECT_THAT(md, HasSubstr("| 9/10 | 0.004 (exact) |\n"));
+}
+
+TEST(ReportTest, AblationsAreRowsOfTheirOwnTableAndConsistencyIsReported) {
+  std::vector<RunRecord> records = {OpenLoop("town.osm", "altpilot", 2.0), OpenLoop("town.osm", "altpilot-noscale", 4.0),
+                                    OpenLoop("town.osm", "altpilot", 12.0, Condition{0, 0, 0, 0, 5})};
+  records[0].inside_95_pct = 90;
+  records[1].inside_95_pct = 40;
+  records[1].confident_wrong_ticks = 7;
+  records[1].went_lost = true;
+  const std::string md = TablesMarkdown(records);
+  EXPECT_THAT(md, HasSubstr("| map | noise | ALT-Pilot |\n")) << "ablations are not columns of Table I";
+  EXPECT_THAT(md, HasSubstr("| town.osm | warp 5 m | 12.00 (n=1; fail 100 %) |\n"));
+  EXPECT_THAT(md, HasSubstr("| method | APE 0 % | APE warp 5 m | inside 95 % (%) |\n"));
+  EXPECT_THAT(md, HasSubstr("| ALT-Pilot w/o scale state | 4.00 (n=1; fail 100 %) | — | 40.00 (n=1) |\n"));
+  EXPECT_THAT(md, HasSubstr("| open-loop | ALT-Pilot w/o scale state | 1 | 40.00 (n=1) | 7 (1 runs) | 1/1 (100 %) | 1/1 (100 %) |\n"));
 }
 
 TEST(ReportTest, ModesThatWereNotRunSaySo) {
@@ -228,7 +266,7 @@ TEST(ReportTest, MapNamesAreEscapedInHtmlAndMarkdown) {
   EXPECT_THAT(html, Not(HasSubstr("<b>")));
   EXPECT_THAT(html, HasSubstr("&lt;b&gt;&amp;&quot;x&#39;|.osm"));
   const std::string md = TablesMarkdown({r});
-  EXPECT_THAT(md, HasSubstr("| \\<b\\>&\"x'\\|.osm | 0 % | 2.00 (n=1) |\n"));
+  EXPECT_THAT(md, HasSubstr("| \\<b\\>&\"x'\\|.osm | 0 % | 2.00 (n=1; fail 0 %) |\n"));
 }
 
 TEST(ReportTest, MethodsComeInThePapersOrder) {
@@ -247,7 +285,7 @@ TEST(ReportTest, WriteReportsWritesBothFilesAndNothingElse) {
   EXPECT_EQ(ReadFile(std::filesystem::path(dir) / "report.html"), ReportHtml(records));
   const std::vector<RunRecord> rerun = {OpenLoop("town.osm", "altpilot", 8.0)};
   ASSERT_TRUE(WriteReports(rerun, dir).ok());  // replaces the previous reports
-  EXPECT_THAT(ReadFile(std::filesystem::path(dir) / "tables.md"), HasSubstr("| town.osm | 0 % | 8.00 (n=1) |"));
+  EXPECT_THAT(ReadFile(std::filesystem::path(dir) / "tables.md"), HasSubstr("| town.osm | 0 % | 8.00 (n=1; fail 0 %) |"));
   int files = 0;
   for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 2);  // no temporary file left behind

@@ -13,6 +13,7 @@
 #include "clients/eval/open_loop_run.h"
 #include "clients/eval/report.h"
 #include "clients/eval/run_backend.h"
+#include "clients/eval/run_records.h"
 #include "clients/eval/scenarios.h"
 #include "services/map/testing/osm_fixtures.h"
 #include "services/map/town_generator.h"
@@ -88,6 +89,7 @@ TEST(Eval, ASmallEvaluationWritesItsResultsAndReports) {
   o.methods = {"deadreck", "altpilot"};
   o.noise_pct = {0};
   o.scenarios = 1;
+  o.seeds = 1;
   o.jobs = 2;
   o.open_loop.max_ticks = 60;
   o.out_dir = TempDir("eval_out");
@@ -106,7 +108,7 @@ TEST(Eval, ASmallEvaluationWritesItsResultsAndReports) {
   EXPECT_EQ(records[2].spec.mode, kModeGlobal);
   ASSERT_TRUE(records[1].ape_m.has_value());
   EXPECT_LT(*records[1].ape_m, 3.0);
-  EXPECT_FALSE(records[0].converge_m.has_value()) << "convergence is measured from a global start only";
+  for (const RunRecord& r : records) EXPECT_TRUE(r.converged.has_value()) << "one convergence test in every mode";
   ASSERT_TRUE(WriteResultsCsv(records, o.out_dir + "/results.csv").ok());
   ASSERT_TRUE(WriteReports(records, o.out_dir).ok());
   std::ifstream csv(o.out_dir + "/results.csv");
@@ -156,6 +158,106 @@ TEST(Eval, BadInputIsRefusedBeforeAnyRun) {
   testing::ChildProcess pct_child({testing::BinDir() + "/altpilot", "eval", "--map", Town(), "--noise", "0,101",
                                    "--out", TempDir("eval_cli2")});
   EXPECT_EQ(pct_child.Wait(std::chrono::seconds(30)), 2);
+}
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// results.csv without its last column (wall_s: the measured wall time, the one value two
+// executions of the same runs do not share).
+std::string WithoutWallTime(const std::string& csv) {
+  std::string out;
+  for (const std::string& line : std::vector<std::string>(absl::StrSplit(csv, '\n'))) {
+    out += line.substr(0, line.rfind(',')) + "\n";
+  }
+  return out;
+}
+
+int RunCli(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {testing::BinDir() + "/altpilot"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  testing::ChildProcess child(argv);
+  EXPECT_TRUE(child.started());
+  return child.Wait(std::chrono::seconds(300));
+}
+
+// `--shard I/N` and `eval merge` through the command line: the merged shards are the unsharded
+// evaluation (results.csv identical but for the wall times, tables.md and report.html
+// identical), and a merge of one run's records split in two is byte-identical in every file.
+// The new columns are there and within their ranges. Four short runs, one job: not accuracy.
+TEST(Eval, ShardsMergeIntoTheUnshardedEvaluation) {
+  const std::vector<std::string> common = {"eval", "--map", Town(), "--methods", "deadreck,altpilot", "--noise", "0",
+                                           "--scenarios", "1", "--seeds", "2", "--modes", "open-loop",
+                                           "--max-ticks", "30", "--jobs", "1"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = common;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  const std::string whole = TempDir("eval_whole"), s1 = TempDir("eval_s1"), s2 = TempDir("eval_s2"),
+                    merged = TempDir("eval_merged");
+  ASSERT_EQ(RunCli(with({"--out", whole})), 0);
+  ASSERT_EQ(RunCli(with({"--shard", "1/2", "--out", s1})), 0);
+  ASSERT_EQ(RunCli(with({"--shard", "2/2", "--out", s2})), 0);
+  ASSERT_EQ(RunCli({"eval", "merge", "--out", merged, s2, s1}), 0);
+  const std::string csv = Slurp(whole + "/results.csv");
+  EXPECT_EQ(WithoutWallTime(Slurp(merged + "/results.csv")), WithoutWallTime(csv));
+  EXPECT_EQ(Slurp(merged + "/tables.md"), Slurp(whole + "/tables.md"));
+  EXPECT_EQ(Slurp(merged + "/report.html"), Slurp(whole + "/report.html"));
+  EXPECT_NE(RunCli({"eval", "merge", "--out", TempDir("eval_half"), s1}), 0) << "a missing shard is refused";
+  EXPECT_EQ(RunCli(with({"--shard", "3/2", "--out", TempDir("eval_bad_shard")})), 2);
+
+  // The unsharded run's own records split in two and merged: every byte the same.
+  auto all = ReadRunRecords(whole);
+  ASSERT_TRUE(all.ok()) << all.status();
+  ASSERT_EQ(all->records.size(), 4u);
+  ShardInfo half = all->info;
+  half.shard_count = 2;
+  std::vector<RunRecord> even, odd;
+  for (const RunRecord& r : all->records) (r.spec.index % 2 == 0 ? even : odd).push_back(r);
+  const std::string split1 = TempDir("eval_split1"), split2 = TempDir("eval_split2"), again = TempDir("eval_again");
+  ASSERT_TRUE(WriteRunRecords(half, even, split1).ok());
+  half.shard_index = 2;
+  ASSERT_TRUE(WriteRunRecords(half, odd, split2).ok());
+  ASSERT_EQ(RunCli({"eval", "merge", "--out", again, split2, split1}), 0);
+  for (const char* file : {"results.csv", "tables.md", "report.html", "runs.jsonl"}) {
+    EXPECT_EQ(Slurp(again + "/" + file), Slurp(whole + "/" + file)) << file;
+  }
+
+  // The new columns, present and sane.
+  std::istringstream rows(csv);
+  std::string line;
+  std::getline(rows, line);
+  const std::vector<std::string> header = absl::StrSplit(line, ',');
+  const auto col = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return it - header.begin();
+  };
+  int n = 0;
+  while (std::getline(rows, line)) {
+    if (line.empty()) continue;
+    ++n;
+    const std::vector<std::string> v = absl::StrSplit(line, ',');
+    ASSERT_EQ(v.size(), header.size()) << line;
+    const double median = std::stod(v[col("ape_median_m")]), max = std::stod(v[col("max_error_m")]);
+    const double mean = std::stod(v[col("ape_m")]);
+    EXPECT_LE(median, max);
+    EXPECT_LE(mean, max + 1e-4);
+    const double inside = std::stod(v[col("inside_95_pct")]);
+    EXPECT_GE(inside, 0.0);
+    EXPECT_LE(inside, 100.0);
+    EXPECT_GE(std::stoi(v[col("confident_wrong_ticks")]), 0);
+    EXPECT_TRUE(v[col("converged")] == "0" || v[col("converged")] == "1") << v[col("converged")];
+    EXPECT_EQ(v[col("warp_m")], "0");
+    EXPECT_GE(std::stod(v[col("truth_dclr_10_m")]), 0.0);
+    EXPECT_TRUE(v[col("lost")] == "0" || v[col("lost")] == "1");
+  }
+  EXPECT_EQ(n, 4);
 }
 
 }  // namespace

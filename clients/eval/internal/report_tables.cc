@@ -7,15 +7,16 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "clients/eval/report.h"
+#include "clients/eval/statistics.h"
 
 namespace altpilot::eval::internal {
 namespace {
 
-constexpr const char* kMissing = "—";
 constexpr const char* kPaperLabel = "paper (CARLA)";
 constexpr const char* kAllMaps = "all maps";
+constexpr double kConvergeWithin[] = {50, 100, 200};
 
-// The paper's ranges over its four CARLA scenes (DESIGN.md §5), one per method.
+// The paper's ranges over its four CARLA scenes, one per method.
 struct PaperNumbers {
   const char* deadreck;
   const char* maplite;
@@ -38,29 +39,29 @@ std::string Paper(const PaperNumbers& p, const std::string& method) {
 
 bool Same(double a, double b) { return std::abs(a - b) < 1e-9; }
 
-std::string MeanStd(const Summary& s) {
-  if (s.n == 0) return kMissing;
-  if (s.n == 1) return absl::StrFormat("%.2f", s.mean);
-  return absl::StrFormat("%.2f ± %.2f", s.mean, s.stddev);
-}
-std::string Cell(const Summary& s) { return s.n == 0 ? kMissing : absl::StrCat(MeanStd(s), " (n=", s.n, ")"); }
-std::string MeanCell(const Summary& s) { return s.n == 0 ? kMissing : absl::StrFormat("%.2f", s.mean); }
 std::string Ratio(const Tally& t) { return t.of == 0 ? kMissing : absl::StrCat(t.count, "/", t.of); }
+std::string Share(int count, int of) {
+  return of == 0 ? kMissing : absl::StrFormat("%d/%d (%.0f %%)", count, of, 100.0 * count / of);
+}
 
 RunFilter Filter(const char* mode, std::optional<std::string> map, std::optional<std::string> method,
                  std::optional<Condition> condition) {
   return RunFilter{mode, std::move(map), std::move(method), condition, std::nullopt};
 }
 
-// Maps (sorted) or methods (in the paper's order) of the completed runs of one mode.
+// Maps (sorted) or methods (in the paper's order; ablations only where asked) of the completed
+// runs of one mode.
 std::vector<std::string> MapsOfMode(const std::vector<RunRecord>& records, const char* mode) {
   std::set<std::string> maps;
   for (const RunRecord* r : SelectRuns(records, RunFilter{mode})) maps.insert(r->spec.map);
   return {maps.begin(), maps.end()};
 }
-std::vector<std::string> MethodsOfMode(const std::vector<RunRecord>& records, const char* mode) {
+std::vector<std::string> MethodsOfMode(const std::vector<RunRecord>& records, const char* mode,
+                                       bool ablations = false) {
   std::vector<std::string> methods;
-  for (const RunRecord* r : SelectRuns(records, RunFilter{mode})) methods.push_back(r->spec.method);
+  for (const RunRecord* r : SelectRuns(records, RunFilter{mode})) {
+    if (ablations || !IsAblation(r->spec.method)) methods.push_back(r->spec.method);
+  }
   return OrderMethods(std::move(methods));
 }
 
@@ -79,28 +80,30 @@ std::vector<std::pair<std::string, std::optional<std::string>>> MapRows(const st
 
 Table ApeTable(const std::vector<RunRecord>& records) {
   const std::vector<std::string> methods = MethodsOfMode(records, kModeOpenLoop);
-  Table t{.title = "Table I: APE (m) vs map noise, open loop",
-          .caption = "Landmarks without errors; mean ± sample std over runs (n=runs).",
+  Table t{.title = "Table I: APE (m) vs map noise and warp, open loop",
+          .caption = "Landmarks without errors; per run the mean error over its ticks; cells: the median over "
+                     "runs (CI: its 95 % bootstrap interval; n=runs; fail = APE > 10 m or went LOST).",
           .label_columns = 2};
-  const std::vector<double> noises = DistinctValues(records, kModeOpenLoop, &Condition::noise_pct);
-  if (noises.empty()) {
+  const std::vector<GeometryLevel> levels = GeometryLevels(records, kModeOpenLoop);
+  if (levels.empty() || methods.empty()) {
     t.not_run = NotRun(records, kModeOpenLoop, "with error-free landmarks");
     return t;
   }
   t.header = {"map", "noise"};
   for (const std::string& m : methods) t.header.push_back(MethodLabel(m));
   const std::vector<std::string> maps = MapsOfMode(records, kModeOpenLoop);
-  for (const double noise : noises) {
+  for (const GeometryLevel& level : levels) {
     for (const auto& [label, map] : MapRows(maps)) {
-      TableRow row{{label, Percent(noise)}};
+      TableRow row{{label, level.label}};
       for (const std::string& m : methods) {
-        row.cells.push_back(Cell(MeanOf(records, Filter(kModeOpenLoop, map, m, CleanCondition(noise)),
-                                        &RunRecord::ape_m)));
+        row.cells.push_back(
+            MedianCell(SelectRuns(records, Filter(kModeOpenLoop, map, m, level.condition)), &RunRecord::ape_m, true));
       }
       t.rows.push_back(std::move(row));
     }
-    if (Same(noise, 0) || Same(noise, 20)) {
-      TableRow row{{kPaperLabel, Percent(noise)}, true};
+    const double noise = level.condition.noise_pct;
+    if (level.condition.warp_m == 0 && (Same(noise, 0) || Same(noise, 20))) {
+      TableRow row{{kPaperLabel, level.label}, true};
       for (const std::string& m : methods) row.cells.push_back(Paper(Same(noise, 0) ? kPaperApe0 : kPaperApe20, m));
       t.rows.push_back(std::move(row));
     }
@@ -108,49 +111,64 @@ Table ApeTable(const std::vector<RunRecord>& records) {
   return t;
 }
 
+std::vector<Censored> ConvergenceSamples(const std::vector<const RunRecord*>& runs) {
+  std::vector<Censored> out;
+  for (const RunRecord* r : runs) {
+    if (r->converge_m) out.push_back({*r->converge_m, true});
+    else out.push_back({r->distance_m, false});
+  }
+  return out;
+}
+
 Table ConvergeTable(const std::vector<RunRecord>& records) {
-  const std::vector<std::string> methods = MethodsOfMode(records, kModeGlobal);
-  Table t{.title = "Table II: distance to converge (m), global start",
-          .caption = "Mean over the runs that converged ± sample std; \"converged k/n\" counts the runs "
-                     "that converged at all (landmarks without errors)."};
-  const std::vector<double> noises = DistinctValues(records, kModeGlobal, &Condition::noise_pct);
-  if (noises.empty()) {
+  const std::vector<std::string> methods = MethodsOfMode(records, kModeGlobal, true);
+  Table t{.title = "Table II: convergence from a global start",
+          .caption = "Converged: the particles' median within 5 m of the truth with position variance < 10 m², "
+                     "after at least 5 updates and 10 m. Shares of all runs converged within 50 / 100 / 200 m "
+                     "driven, and the Kaplan–Meier median distance to converge (runs that never converged are "
+                     "censored at the distance they drove; — when fewer than half can be said to converge). "
+                     "Landmarks without errors."};
+  const std::vector<GeometryLevel> levels = GeometryLevels(records, kModeGlobal);
+  if (levels.empty() || methods.empty()) {
     t.not_run = NotRun(records, kModeGlobal, "with error-free landmarks");
     return t;
   }
-  const bool by_noise = noises.size() > 1;
-  t.header = {"map"};
-  if (by_noise) t.header.push_back("noise");
-  t.label_columns = static_cast<int>(t.header.size());
-  for (const std::string& m : methods) t.header.push_back(MethodLabel(m));
-  for (const double noise : noises) {
+  t.header = {"map", "noise", "method"};
+  t.label_columns = 3;
+  t.header.insert(t.header.end(), {"runs", "≤ 50 m", "≤ 100 m", "≤ 200 m", "KM median (m)"});
+  for (const GeometryLevel& level : levels) {
     for (const auto& [label, map] : MapRows(MapsOfMode(records, kModeGlobal))) {
-      TableRow row{{label}};
-      if (by_noise) row.cells.push_back(Percent(noise));
       for (const std::string& m : methods) {
-        const RunFilter f = Filter(kModeGlobal, map, m, CleanCondition(noise));
-        const Tally converged = ConvergedOf(records, f);
-        row.cells.push_back(converged.of == 0 ? kMissing
-                                              : absl::StrCat(MeanStd(MeanOf(records, f, &RunRecord::converge_m)),
-                                                             ", converged ", Ratio(converged)));
+        const std::vector<const RunRecord*> runs = SelectRuns(records, Filter(kModeGlobal, map, m, level.condition));
+        if (runs.empty()) continue;
+        const std::vector<Censored> samples = ConvergenceSamples(runs);
+        TableRow row{{label, level.label, MethodLabel(m), absl::StrCat(runs.size())}};
+        for (const double within : kConvergeWithin) {
+          const int n = static_cast<int>(std::lround(*ShareWithin(samples, within) * samples.size()));
+          row.cells.push_back(Share(n, static_cast<int>(samples.size())));
+        }
+        const std::optional<double> km = KaplanMeierMedian(samples);
+        row.cells.push_back(km ? absl::StrFormat("%.1f", *km) : std::string(kMissing));
+        t.rows.push_back(std::move(row));
       }
-      t.rows.push_back(std::move(row));
     }
   }
-  TableRow paper{{kPaperLabel}, true};
-  if (by_noise) paper.cells.push_back(Percent(0));
-  for (const std::string& m : methods) paper.cells.push_back(Paper(kPaperConverge, m));
-  t.rows.push_back(std::move(paper));
+  for (const std::string& m : methods) {
+    if (Paper(kPaperConverge, m) == kMissing) continue;
+    t.rows.push_back(TableRow{{kPaperLabel, "0 %", MethodLabel(m), kMissing, kMissing, kMissing, kMissing,
+                               Paper(kPaperConverge, m)},
+                              true});
+  }
   return t;
 }
 
 Table ReachTable(const std::vector<RunRecord>& records) {
-  const std::vector<std::string> methods = MethodsOfMode(records, kModeClosedLoop);
+  const std::vector<std::string> methods = MethodsOfMode(records, kModeClosedLoop, true);
   Table t{.title = "Table III: closed-loop reachability (m)",
           .caption = "Distance from the final position to the goal, for goals near (within 30 m of) an "
-                     "intersection and not near; mean ± sample std (n=runs); arrived = state ARRIVED."};
-  const std::vector<double> noises =
-      DistinctValues(records, kModeClosedLoop, &Condition::noise_pct);
+                     "intersection and not near; median (95 % bootstrap CI; n=runs); arrived = state ARRIVED; "
+                     "fail = APE > 10 m or went LOST."};
+  const std::vector<double> noises = DistinctValues(records, kModeClosedLoop, &Condition::noise_pct);
   if (noises.empty()) {
     t.not_run = NotRun(records, kModeClosedLoop, "with error-free landmarks");
     return t;
@@ -160,7 +178,7 @@ Table ReachTable(const std::vector<RunRecord>& records) {
   if (by_noise) t.header.push_back("noise");
   t.header.push_back("method");
   t.label_columns = static_cast<int>(t.header.size());
-  t.header.insert(t.header.end(), {"near", "not near", "arrived"});
+  t.header.insert(t.header.end(), {"near", "not near", "arrived", "fail"});
   const auto labels = [&](const std::string& map, double noise, const std::string& method) {
     std::vector<std::string> cells{map};
     if (by_noise) cells.push_back(Percent(noise));
@@ -171,14 +189,18 @@ Table ReachTable(const std::vector<RunRecord>& records) {
     for (const auto& [label, map] : MapRows(MapsOfMode(records, kModeClosedLoop))) {
       for (const std::string& m : methods) {
         RunFilter f = Filter(kModeClosedLoop, map, m, CleanCondition(noise));
-        if (SelectRuns(records, f).empty()) continue;
+        const std::vector<const RunRecord*> all = SelectRuns(records, f);
+        if (all.empty()) continue;
         TableRow row{labels(label, noise, m)};
         const Tally arrived = ArrivedOf(records, f);
         f.goal_category = kNearIntersection;
-        row.cells.push_back(Cell(MeanOf(records, f, &RunRecord::reach_m)));
+        row.cells.push_back(MedianCell(SelectRuns(records, f), &RunRecord::reach_m, false));
         f.goal_category = kNotNearIntersection;
-        row.cells.push_back(Cell(MeanOf(records, f, &RunRecord::reach_m)));
+        row.cells.push_back(MedianCell(SelectRuns(records, f), &RunRecord::reach_m, false));
         row.cells.push_back(Ratio(arrived));
+        const int failed = static_cast<int>(
+            std::count_if(all.begin(), all.end(), [](const RunRecord* r) { return IsFailedRun(*r); }));
+        row.cells.push_back(Share(failed, static_cast<int>(all.size())));
         t.rows.push_back(std::move(row));
       }
     }
@@ -186,7 +208,7 @@ Table ReachTable(const std::vector<RunRecord>& records) {
   for (const std::string& m : methods) {
     if (Paper(kPaperReachNear, m) == kMissing) continue;
     TableRow row{labels(kPaperLabel, 0, m), true};
-    row.cells.insert(row.cells.end(), {Paper(kPaperReachNear, m), Paper(kPaperReachNotNear, m), kMissing});
+    row.cells.insert(row.cells.end(), {Paper(kPaperReachNear, m), Paper(kPaperReachNotNear, m), kMissing, kMissing});
     t.rows.push_back(std::move(row));
   }
   return t;
@@ -195,14 +217,12 @@ Table ReachTable(const std::vector<RunRecord>& records) {
 Table ErroneousLandmarksTable(const std::vector<RunRecord>& records) {
   const std::vector<std::string> methods = MethodsOfMode(records, kModeOpenLoop);
   Table t{.title = "Table IV: erroneous landmarks, open loop at 0 % map noise",
-          .caption = "FP: tags replaced, FN: tags removed from the map. APE mean ± sample std (n=runs); "
-                     "σ² = mean posterior position variance. Paper: ALT-Pilot APE ≈ 3.7 m up to 40 % "
-                     "erroneous landmarks, reaching MapLite's level (10.3 m) only near 80 %."};
+          .caption = "FP: tags replaced, FN: tags removed from the map. APE median (95 % bootstrap CI; n=runs; fail %); "
+                     "σ² = median over runs of the mean posterior position variance. Paper: ALT-Pilot APE ≈ "
+                     "3.7 m up to 40 % erroneous landmarks, reaching MapLite's level (10.3 m) only near 80 %."};
   const std::vector<double> fps = SweepValues(records, &Condition::fp_pct);
   const std::vector<double> fns = SweepValues(records, &Condition::fn_pct);
-  const bool fp_sweep = !fps.empty();
-  const bool fn_sweep = !fns.empty();
-  if (!fp_sweep && !fn_sweep) {
+  if (fps.empty() && fns.empty()) {
     t.not_run = "Not run: no completed open-loop runs with false-positive or false-negative landmarks.";
     return t;
   }
@@ -211,16 +231,13 @@ Table ErroneousLandmarksTable(const std::vector<RunRecord>& records) {
     Condition condition;
   };
   std::vector<Point> points;
-  if (fp_sweep) {
-    for (const double fp : fps) points.push_back({absl::StrCat("FP ", Percent(fp)), Condition{0, fp, 0, 0}});
-  }
-  if (fn_sweep) {
-    for (const double fn : fns) points.push_back({absl::StrCat("FN ", Percent(fn)), Condition{0, 0, fn, 0}});
-  }
+  for (const double fp : fps) points.push_back({absl::StrCat("FP ", Percent(fp)), Condition{0, fp, 0, 0}});
+  for (const double fn : fns) points.push_back({absl::StrCat("FN ", Percent(fn)), Condition{0, 0, fn, 0}});
   std::vector<std::string> with_variance;
   for (const std::string& m : methods) {
     for (const Point& p : points) {
-      if (MeanOf(records, Filter(kModeOpenLoop, std::nullopt, m, p.condition), &RunRecord::variance_m2).n > 0) {
+      if (!Values(SelectRuns(records, Filter(kModeOpenLoop, std::nullopt, m, p.condition)), &RunRecord::variance_m2)
+               .empty()) {
         with_variance.push_back(m);
         break;
       }
@@ -232,52 +249,137 @@ Table ErroneousLandmarksTable(const std::vector<RunRecord>& records) {
   for (const Point& p : points) {
     TableRow row{{p.label}};
     for (const std::string& m : methods) {
-      row.cells.push_back(Cell(MeanOf(records, Filter(kModeOpenLoop, std::nullopt, m, p.condition), &RunRecord::ape_m)));
+      row.cells.push_back(
+          MedianCell(SelectRuns(records, Filter(kModeOpenLoop, std::nullopt, m, p.condition)), &RunRecord::ape_m, true));
     }
     for (const std::string& m : with_variance) {
-      row.cells.push_back(
-          MeanCell(MeanOf(records, Filter(kModeOpenLoop, std::nullopt, m, p.condition), &RunRecord::variance_m2)));
+      const std::optional<double> v =
+          Median(Values(SelectRuns(records, Filter(kModeOpenLoop, std::nullopt, m, p.condition)), &RunRecord::variance_m2));
+      row.cells.push_back(v ? absl::StrFormat("%.2f", *v) : std::string(kMissing));
     }
     t.rows.push_back(std::move(row));
   }
   return t;
 }
 
+std::string MedianOnly(const std::vector<const RunRecord*>& runs, Metric metric) {
+  const std::optional<double> v = Median(Values(runs, metric));
+  return v ? absl::StrFormat("%.2f", *v) : std::string(kMissing);
+}
+
 Table RecallTable(const std::vector<RunRecord>& records) {
-  const std::vector<std::string> methods = MethodsOfMode(records, kModeOpenLoop);
+  const std::vector<std::string> methods = MethodsOfMode(records, kModeOpenLoop, true);
   Table t{.title = "Recall@K and DCLR(r), open loop at 0 % map noise",
-          .caption = "Means over runs with error-free landmarks. Recall@K: Jaccard similarity of the K "
-                     "landmarks nearest the truth and the estimate; DCLR(r) = max(0, ‖p − l‖ − r) in m."};
+          .caption = "Medians over runs (error-free landmarks) of each run's mean, scored against every landmark "
+                     "object of the world put through the map corruption. Recall@K: Jaccard similarity of the K "
+                     "landmarks nearest the truth and the estimate; DCLR(r) = max(0, ‖p − l‖ − r) in m, l the "
+                     "landmark nearest the truth; truth DCLR(10): what the truth itself scores (landmark spacing)."};
   if (SelectRuns(records, Filter(kModeOpenLoop, std::nullopt, std::nullopt, CleanCondition(0))).empty()) {
     t.not_run = NotRun(records, kModeOpenLoop, "at 0 % map noise with error-free landmarks");
     return t;
   }
-  t.header = {"method", "runs", "Recall@1", "Recall@3", "Recall@5", "DCLR(5)", "DCLR(10)", "DCLR(20)"};
+  t.header = {"method", "runs", "Recall@1", "Recall@3", "Recall@5", "DCLR(5)", "DCLR(10)", "DCLR(20)",
+              "truth DCLR(10)"};
   const Metric metrics[] = {&RunRecord::recall_at_1, &RunRecord::recall_at_3, &RunRecord::recall_at_5,
-                            &RunRecord::dclr_5_m,    &RunRecord::dclr_10_m,   &RunRecord::dclr_20_m};
+                            &RunRecord::dclr_5_m,    &RunRecord::dclr_10_m,   &RunRecord::dclr_20_m,
+                            &RunRecord::truth_dclr_10_m};
   for (const std::string& m : methods) {
     const std::vector<const RunRecord*> runs =
         SelectRuns(records, Filter(kModeOpenLoop, std::nullopt, m, CleanCondition(0)));
     if (runs.empty()) continue;
     TableRow row{{MethodLabel(m), absl::StrCat(runs.size())}};
-    for (const Metric metric : metrics) row.cells.push_back(MeanCell(Summarize(runs, metric)));
+    for (const Metric metric : metrics) row.cells.push_back(MedianOnly(runs, metric));
     t.rows.push_back(std::move(row));
   }
   return t;
 }
 
+Table ConsistencyTable(const std::vector<RunRecord>& records) {
+  Table t{.title = "Consistency, open loop and global start at 0 % map noise",
+          .caption = "Inside 95 %: share of ticks with the truth inside the estimate's 95 % position ellipse "
+                     "(an honest filter is near 95 %); median over runs (95 % bootstrap CI). Confidently wrong: ticks "
+                     "LOCALIZED while more than 10 m from the truth (total, and runs with any). Lost: runs that "
+                     "went LOST. Fail: APE > 10 m or went LOST.",
+          .label_columns = 2};
+  t.header = {"mode", "method", "runs", "inside 95 % (%)", "confidently wrong ticks", "lost", "fail"};
+  for (const char* mode : {kModeOpenLoop, kModeGlobal}) {
+    for (const std::string& m : MethodsOfMode(records, mode, true)) {
+      const std::vector<const RunRecord*> runs = SelectRuns(records, Filter(mode, std::nullopt, m, CleanCondition(0)));
+      if (runs.empty()) continue;
+      double wrong = 0;
+      int with_wrong = 0, lost = 0, failed = 0;
+      for (const RunRecord* r : runs) {
+        wrong += r->confident_wrong_ticks.value_or(0);
+        with_wrong += r->confident_wrong_ticks.value_or(0) > 0 ? 1 : 0;
+        lost += r->went_lost ? 1 : 0;
+        failed += IsFailedRun(*r) ? 1 : 0;
+      }
+      const int n = static_cast<int>(runs.size());
+      t.rows.push_back(TableRow{{mode, MethodLabel(m), absl::StrCat(n), MedianCell(runs, &RunRecord::inside_95_pct, false),
+                                 absl::StrFormat("%.0f (%d runs)", wrong, with_wrong), Share(lost, n), Share(failed, n)}});
+    }
+  }
+  if (t.rows.empty()) t.not_run = NotRun(records, kModeOpenLoop, "at 0 % map noise with error-free landmarks");
+  return t;
+}
+
 }  // namespace
+
+std::vector<double> Values(const std::vector<const RunRecord*>& runs, Metric metric) {
+  std::vector<double> v;
+  for (const RunRecord* r : runs) {
+    const std::optional<double>& x = r->*metric;
+    if (x && std::isfinite(*x)) v.push_back(*x);
+  }
+  return v;
+}
+
+std::string MedianCell(const std::vector<const RunRecord*>& runs, Metric metric, bool failures) {
+  const std::vector<double> v = Values(runs, metric);
+  if (v.empty()) return kMissing;
+  std::string tail = absl::StrCat("n=", v.size());
+  if (failures) {
+    const auto failed = std::count_if(runs.begin(), runs.end(), [](const RunRecord* r) { return IsFailedRun(*r); });
+    absl::StrAppend(&tail, absl::StrFormat("; fail %.0f %%", 100.0 * failed / runs.size()));
+  }
+  const double median = *Median(v);
+  if (v.size() == 1) return absl::StrFormat("%.2f (%s)", median, tail);
+  const Interval ci = *BootstrapMedianCi(v, kBootstrapResamples, kBootstrapSeed);
+  return absl::StrFormat("%.2f (CI %.2f–%.2f; %s)", median, ci.lo, ci.hi, tail);
+}
+
+bool IsAblation(const std::string& method) {
+  return method == "altpilot-noscale" || method == "altpilot-noneg" || method == "altpilot-plain";
+}
+
+std::vector<GeometryLevel> GeometryLevels(const std::vector<RunRecord>& records, const std::string& mode) {
+  std::vector<GeometryLevel> out;
+  for (const double noise : DistinctValues(records, mode, &Condition::noise_pct)) {
+    out.push_back({Percent(noise), CleanCondition(noise)});
+  }
+  for (const double warp : DistinctValues(records, mode, &Condition::warp_m)) {
+    if (warp <= 0) continue;
+    Condition c;
+    c.warp_m = warp;
+    out.push_back({absl::StrFormat("warp %g m", warp), c});
+  }
+  return out;
+}
 
 std::string MethodLabel(const std::string& method) {
   if (method == "deadreck") return "DeadReck";
   if (method == "maplite") return "MapLite";
   if (method == "altpilot-l") return "ALT-Pilot(L)";
   if (method == "altpilot") return "ALT-Pilot";
+  if (method == "altpilot-noscale") return "ALT-Pilot w/o scale state";
+  if (method == "altpilot-noneg") return "ALT-Pilot w/o negative information";
+  if (method == "altpilot-plain") return "ALT-Pilot, plain resampling";
   return method;
 }
 
 std::vector<std::string> OrderMethods(std::vector<std::string> methods) {
-  static const std::vector<std::string> kPaperOrder = {"deadreck", "maplite", "altpilot-l", "altpilot"};
+  static const std::vector<std::string> kPaperOrder = {"deadreck",         "maplite",        "altpilot-l", "altpilot",
+                                                       "altpilot-noscale", "altpilot-noneg", "altpilot-plain"};
   const auto rank = [](const std::string& m) {
     return std::find(kPaperOrder.begin(), kPaperOrder.end(), m) - kPaperOrder.begin();
   };
@@ -296,7 +398,7 @@ std::vector<std::string> MapsIn(const std::vector<RunRecord>& records) {
 
 std::string Percent(double pct) { return absl::StrFormat("%g %%", pct); }
 
-Condition CleanCondition(double noise_pct) { return Condition{noise_pct, 0, 0, 0}; }
+Condition CleanCondition(double noise_pct) { return Condition{noise_pct, 0, 0, 0, 0}; }
 
 std::vector<double> DistinctValues(const std::vector<RunRecord>& records, const std::string& mode,
                                    double Condition::*field) {
@@ -304,7 +406,8 @@ std::vector<double> DistinctValues(const std::vector<RunRecord>& records, const 
   for (const RunRecord* r : SelectRuns(records, RunFilter{mode})) {
     Condition rest = r->spec.condition;
     rest.*field = 0;
-    if (rest.noise_pct == 0 && rest.fp_pct == 0 && rest.fn_pct == 0 && rest.landmark_noise_m == 0) {
+    if (rest.noise_pct == 0 && rest.fp_pct == 0 && rest.fn_pct == 0 && rest.landmark_noise_m == 0 &&
+        rest.warp_m == 0) {
       values.push_back(r->spec.condition.*field);
     }
   }
@@ -323,8 +426,9 @@ ReportTables BuildTables(const std::vector<RunRecord>& records) {
   ReportTables out;
   out.runs = static_cast<int>(records.size());
   out.maps = static_cast<int>(MapsIn(records).size());
-  out.tables = {ApeTable(records), ConvergeTable(records), ReachTable(records), ErroneousLandmarksTable(records),
-                RecallTable(records)};
+  out.tables = {ApeTable(records),        ConvergeTable(records),    ReachTable(records),
+                ErroneousLandmarksTable(records), RecallTable(records), ConsistencyTable(records),
+                PairedTable(records),     AblationTable(records)};
   for (const RunRecord& r : records) {
     if (r.error.empty()) continue;
     out.failures.push_back(absl::StrFormat("%s, %s, %s, scenario %d, seed %d, %s: %s", r.spec.map,

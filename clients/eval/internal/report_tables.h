@@ -1,10 +1,12 @@
 #ifndef ALTPILOT_CLIENTS_EVAL_INTERNAL_REPORT_TABLES_H_
 #define ALTPILOT_CLIENTS_EVAL_INTERNAL_REPORT_TABLES_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "clients/eval/eval_types.h"
+#include "clients/eval/report.h"
 
 // The content of the report's tables, computed once and rendered both as Markdown and as HTML.
 // Cells are plain text; each renderer escapes them.
@@ -32,6 +34,29 @@ struct ReportTables {
 };
 
 ReportTables BuildTables(const std::vector<RunRecord>& records);
+
+// The cells of the tables (shared by report_tables.cc and report_paired.cc).
+inline constexpr const char* kMissing = "—";
+inline constexpr int kBootstrapResamples = 2000;
+inline constexpr uint64_t kBootstrapSeed = 1;
+// Finite values of a metric over runs.
+std::vector<double> Values(const std::vector<const RunRecord*>& runs, Metric metric);
+// "median [lo, hi] (n=N)" with the seeded bootstrap 95 % CI of the median ("median (n=1)" for one
+// value; "—" for none); with `failures`, ", fail F %" inside the parentheses: the share of the
+// runs (all of them, with or without the metric) that IsFailedRun.
+std::string MedianCell(const std::vector<const RunRecord*>& runs, Metric metric, bool failures);
+// ALT-Pilot without one of its additions (altpilot-noscale, -noneg, -plain).
+bool IsAblation(const std::string& method);
+// The map-geometry conditions run in `mode` with error-free landmarks: each map noise level
+// ("10 %") and each warp level above 0 ("warp 5 m"), in that order.
+struct GeometryLevel {
+  std::string label;
+  Condition condition;
+};
+std::vector<GeometryLevel> GeometryLevels(const std::vector<RunRecord>& records, const std::string& mode);
+// Paired comparisons and ablations (report_paired.cc); empty tables say why.
+Table PairedTable(const std::vector<RunRecord>& records);
+Table AblationTable(const std::vector<RunRecord>& records);
 
 // Shared by tables and figures.
 std::string MethodLabel(const std::string& method);  // "altpilot-l" → "ALT-Pilot(L)"
