@@ -270,6 +270,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   while (reader->Read(&st)) {
     if (st.mission_id() != started.mission_id()) continue;
     if (st.tick() > 0 && st.has_truth()) {
+      if (spec.on_status) spec.on_status(st);
       const auto& e = st.estimate().pose().pose();
       const double err = std::hypot(e.x() - st.truth_pose().x(), e.y() - st.truth_pose().y());
       ape_sum += err;

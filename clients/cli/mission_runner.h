@@ -42,6 +42,8 @@ struct MissionSpec {
   // goal gateway): gets the request RunMission prepared (options set; the goal set when the spec
   // has one) and returns the pilot's first status. With it the spec needs a start but no goal.
   std::function<absl::StatusOr<v1::MissionStatus>(const v1::StartMissionRequest&)> start_mission;
+  // Called with every status of the mission that carries the truth (tick > 0), e.g. to score it.
+  std::function<void(const v1::MissionStatus&)> on_status;
 };
 
 struct MissionResult {
