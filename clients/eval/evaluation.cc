@@ -268,8 +268,8 @@ absl::Status WriteResultsCsv(const std::vector<RunRecord>& records, const std::s
 absl::Status WriteEvaluationOutputs(const ShardInfo& info, const std::vector<RunRecord>& records,
                                     const std::string& dir) {
   if (auto s = WriteResultsCsv(records, (fs::path(dir) / "results.csv").string()); !s.ok()) return s;
-  if (auto s = WriteRunRecords(info, records, dir); !s.ok()) return s;
-  return WriteReports(records, dir);
+  if (auto s = WriteReports(records, dir); !s.ok()) return s;
+  return WriteRunRecords(info, records, dir);  // last: its presence means the directory is complete
 }
 
 absl::Status WriteTraces(const std::vector<RunRecord>& records, const std::string& dir) {

@@ -73,7 +73,8 @@ std::string ResultsCsv(const std::vector<RunRecord>& records);
 absl::Status WriteResultsCsv(const std::vector<RunRecord>& records, const std::string& path);
 
 // Everything an evaluation (or a merge of its shards) writes to `dir`: results.csv, runs.jsonl
-// (the records in full, for `altpilot eval merge`), tables.md and report.html.
+// (the records in full, for `altpilot eval merge`), tables.md and report.html. runs.jsonl is
+// written last (atomically), so its presence means the directory is complete.
 absl::Status WriteEvaluationOutputs(const ShardInfo& info, const std::vector<RunRecord>& records,
                                     const std::string& dir);
 

@@ -118,6 +118,53 @@ for fname, d in docs:
             if "services" not in cfg or "tls" not in cfg:
                 fail(f"{fname}: ConfigMap {k} lacks services or tls")
 
+# 3b. The evaluation on the cluster (eval-job.yaml): an Indexed Job of N shards on the services'
+# image, every shard `--shard I/N` of the same command into its own directory of one shared PVC,
+# and a merge Job over exactly those N directories; every flag and method it uses exists.
+jobs = {d["metadata"]["name"]: d for f, d in docs if f == "eval-job.yaml" and d["kind"] == "Job"}
+claims = {d["metadata"]["name"] for f, d in docs if d["kind"] == "PersistentVolumeClaim"}
+images = {c["image"] for dep in deployments.values() for c in dep["spec"]["template"]["spec"]["containers"]}
+shards, merge = jobs.get("altpilot-eval-shards"), jobs.get("altpilot-eval-merge")
+if not shards or not merge:
+    fail(f"eval-job.yaml: jobs {sorted(jobs)}, want altpilot-eval-shards and altpilot-eval-merge")
+else:
+    spec = shards["spec"]
+    n = spec.get("completions")
+    if spec.get("completionMode") != "Indexed" or not n or spec.get("parallelism") != n:
+        fail("eval-job.yaml: the shards are not an Indexed Job with parallelism = completions")
+    flags = set(re.findall(r'add_(?:option|flag)\("(--[a-z-]+)"', (root / "clients/cli/eval_command.cc").read_text()))
+    methods = set(re.findall(r'"((?:altpilot|maplite|deadreck)[a-z-]*)"',
+                             (root / "services/localization/observation_model.cc").read_text()))
+    volumes_of = lambda job: {v["name"]: v.get("persistentVolumeClaim", {}).get("claimName")
+                              for v in job["spec"]["template"]["spec"].get("volumes", [])}
+    for name, job in (("shards", shards), ("merge", merge)):
+        if job["spec"]["template"]["spec"].get("restartPolicy") not in ("Never", "OnFailure"):
+            fail(f"eval-job.yaml {name}: a Job's pods need restartPolicy Never or OnFailure")
+        for c in job["spec"]["template"]["spec"]["containers"]:
+            if c["image"] not in images:
+                fail(f"eval-job.yaml {name}: image {c['image']} is not the services' image {sorted(images)}")
+            for m in c.get("volumeMounts", []):
+                claim = volumes_of(job).get(m["name"])
+                if claim is None or claim not in claims:
+                    fail(f"eval-job.yaml {name}: mount {m['name']} is not a PersistentVolumeClaim of deploy/k8s")
+    if volumes_of(shards).get("results") != volumes_of(merge).get("results"):
+        fail("eval-job.yaml: the shards and the merge do not share the results volume")
+    c = shards["spec"]["template"]["spec"]["containers"][0]
+    text = " ".join(c.get("args", [])) + " " + " ".join(e.get("value", "") for e in c.get("env", []))
+    if f"--shard $((JOB_COMPLETION_INDEX + 1))/{n}" not in text or "/results/shard-$((JOB_COMPLETION_INDEX + 1))" not in text:
+        fail(f"eval-job.yaml: shard I of {n} must run --shard $((JOB_COMPLETION_INDEX + 1))/{n} into /results/shard-I")
+    for flag in set(re.findall(r"(--[a-z-]+)", text)) - flags:
+        fail(f"eval-job.yaml: altpilot eval has no flag {flag}")
+    m = re.search(r"--methods (\S+)", text)
+    for method in (m.group(1).split(",") if m else []):
+        if method not in methods:
+            fail(f"eval-job.yaml: unknown method {method}")
+    mc = merge["spec"]["template"]["spec"]["containers"][0]
+    merge_text = " ".join(mc.get("args", []))
+    env = {e["name"]: e.get("value") for e in mc.get("env", [])}
+    if "eval merge --out" not in merge_text or env.get("SHARDS") != str(n) or "/results/shard-" not in merge_text:
+        fail(f"eval-job.yaml: the merge must run `altpilot eval merge --out DIR` over the {n} shard directories")
+
 # 4. Prometheus scrapes compose services; the Grafana dashboard queries metrics the code exports.
 prom = yaml.safe_load((root / "deploy/prometheus/prometheus.yml").read_text())
 for job in prom["scrape_configs"]:
@@ -137,4 +184,4 @@ for panel in dash["panels"]:
 if failures:
     print(f"{len(failures)} problem(s)")
     sys.exit(1)
-print("ok: compose (car, edge), configs, k8s manifests, prometheus, grafana")
+print("ok: compose (car, edge), configs, k8s manifests, the evaluation Job, prometheus, grafana")
