@@ -85,6 +85,7 @@ absl::Status Show(const ShowFlags& f) {
   for (const auto& m : *matches) {
     nlohmann::json j = {{"tag", tags[m.landmark]},
                         {"similarity", m.similarity},
+                        {"cosine", m.cosine},
                         {"found", m.point >= 0},
                         {"position", {m.position.x(), m.position.y(), m.position.z()}}};
     double best = 1e18;

@@ -8,9 +8,10 @@ text_encoder:                       # must match the map service's, so tags and 
   kind: wordnet
   dimension: 512
 image_encoder:
-  kind: sim                         # the simulator's semantic camera (the only one so far)
-  noise: 0.5                        # per-pixel feature noise (1.0 = as large as the signal)
-  wrong_label_probability: 0.05     # chance per landmark instance and frame of being seen as another kind
+  kind: feature_image               # the camera delivers vision-language features (the simulator's model)
+matching:
+  score: softmax                    # softmax (calibrated, LSeg-style) or cosine (Algorithm 1's clamped cosine)
+  temperature: 0.01                 # softmax temperature (CLIP's logit scale 100)
 bev:                                # the road grid around the car, vehicle frame
   length_m: 30
   width_m: 15

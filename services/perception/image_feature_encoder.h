@@ -2,8 +2,6 @@
 #define ALTPILOT_SERVICES_PERCEPTION_IMAGE_FEATURE_ENCODER_H_
 
 #include <cstdint>
-#include <map>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,13 +12,21 @@
 
 namespace altpilot::perception {
 
-// A camera frame as perception receives it. A semantic camera (the simulator) fills `labels`
-// (row-major uint16) and `label_text`; a real camera would fill an encoded image (not yet defined)
-// for a real CLIP/ConceptFusion encoder.
+// Vision-language features at patch resolution as the camera delivers them (the wire format of
+// vehicle.proto's FeatureImage): patch (i, j) covers pixels u ∈ [i·patch_px, (i+1)·patch_px),
+// v ∈ [j·patch_px, (j+1)·patch_px); component k of patch (i, j) is
+// scale · values[(j·grid_width + i)·dimension + k].
+struct FeatureImage {
+  int grid_width = 0, grid_height = 0, patch_px = 0, dimension = 0;
+  float scale = 0.0f;
+  std::vector<int8_t> values;
+};
+
+// A camera frame as perception receives it: the image size (pixels) and its features. A camera
+// that sends RGB instead would be served by an ImageFeatureEncoder running a model on it.
 struct CameraImage {
   int width = 0, height = 0;
-  std::vector<uint16_t> labels;
-  std::map<uint32_t, std::string> label_text;
+  FeatureImage features;
 };
 
 // Vision-language features at given pixels, in the same space as the map's landmark tag features.

@@ -7,6 +7,7 @@
 #include "services/perception/landmark_matcher.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -45,6 +46,7 @@ LandmarkMatch MakeMatch(int landmark, int point, float similarity, const std::ve
   m.point = point;
   if (point >= 0) {
     m.similarity = std::clamp(similarity, 0.0f, 1.0f);
+    m.cosine = similarity;
     m.position = points[static_cast<size_t>(point)].position;
   }
   return m;
@@ -96,6 +98,77 @@ absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksLoop(const std::vector<
       }
     }
     matches.push_back(MakeMatch(static_cast<int>(j), best, best_similarity, points));
+  }
+  return matches;
+}
+
+absl::Status ValidateLandmarkScoreOptions(const LandmarkScoreOptions& o) {
+  if (!std::isfinite(o.temperature) || o.temperature <= 0 || o.temperature > 10) {
+    return absl::InvalidArgumentError(absl::StrCat("landmark score temperature must be in (0, 10], got ", o.temperature));
+  }
+  for (const std::string& t : o.background_texts) {
+    if (t.find_first_not_of(" \t\n") == std::string::npos) {
+      return absl::InvalidArgumentError("landmark score background_texts must not contain blank texts");
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksSoftmax(const std::vector<FeaturePoint>& points,
+                                                                 const Eigen::MatrixXf& point_features,
+                                                                 const Eigen::MatrixXf& landmarks,
+                                                                 const Eigen::MatrixXf& background, double temperature) {
+  if (absl::Status s = ValidateInputs(points, point_features, landmarks); !s.ok()) return s;
+  if (!std::isfinite(temperature) || temperature <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("landmark matching: temperature must be > 0, got ", temperature));
+  }
+  const Eigen::Index k = landmarks.cols(), n = point_features.cols();
+  if (background.cols() > 0 && n > 0 && (background.rows() != point_features.rows() || !background.allFinite())) {
+    return absl::InvalidArgumentError(absl::StrCat("landmark matching: background features have dimension ",
+                                                   background.rows(), "; the points' is ", point_features.rows()));
+  }
+  std::vector<LandmarkMatch> matches;
+  matches.reserve(static_cast<size_t>(k));
+  if (n == 0 || k == 0) {
+    for (Eigen::Index j = 0; j < k; ++j) matches.push_back(MakeMatch(static_cast<int>(j), -1, 0.0f, points));
+    return matches;
+  }
+  // Classes: the distinct landmark columns, then the background texts.
+  std::vector<Eigen::Index> class_of(static_cast<size_t>(k));
+  std::vector<Eigen::Index> distinct;
+  for (Eigen::Index j = 0; j < k; ++j) {
+    Eigen::Index c = 0;
+    while (c < static_cast<Eigen::Index>(distinct.size()) && landmarks.col(distinct[c]) != landmarks.col(j)) ++c;
+    if (c == static_cast<Eigen::Index>(distinct.size())) distinct.push_back(j);
+    class_of[static_cast<size_t>(j)] = c;
+  }
+  const auto u = static_cast<Eigen::Index>(distinct.size());
+  Eigen::MatrixXf classes(point_features.rows(), u + background.cols());
+  for (Eigen::Index c = 0; c < u; ++c) classes.col(c) = landmarks.col(distinct[c]);
+  if (background.cols() > 0) classes.rightCols(background.cols()) = background;
+  const Eigen::MatrixXf cosines = classes.transpose() * point_features;  // C × N
+  // Probability of each distinct landmark class at each point (0 for points without a feature).
+  Eigen::MatrixXf probability = Eigen::MatrixXf::Zero(u, n);
+  const double inv_t = 1.0 / temperature;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (point_features.col(i).squaredNorm() == 0) continue;
+    const auto col = cosines.col(i);
+    const float top = col.maxCoeff();
+    double z = 0;
+    for (Eigen::Index c = 0; c < col.size(); ++c) z += std::exp((col(c) - top) * inv_t);
+    for (Eigen::Index c = 0; c < u; ++c) {
+      probability(c, i) = static_cast<float>(std::exp((col(c) - top) * inv_t) / z);
+    }
+  }
+  for (Eigen::Index j = 0; j < k; ++j) {
+    const Eigen::Index c = class_of[static_cast<size_t>(j)];
+    Eigen::Index best = 0;
+    for (Eigen::Index i = 1; i < n; ++i) {
+      if (probability(c, i) > probability(c, best)) best = i;
+    }
+    LandmarkMatch m = MakeMatch(static_cast<int>(j), static_cast<int>(best), probability(c, best), points);
+    m.cosine = cosines(c, best);
+    matches.push_back(m);
   }
   return matches;
 }

@@ -1,10 +1,12 @@
 #ifndef ALTPILOT_SERVICES_PERCEPTION_LANDMARK_MATCHER_H_
 #define ALTPILOT_SERVICES_PERCEPTION_LANDMARK_MATCHER_H_
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "services/perception/perception_types.h"
 
@@ -18,6 +20,33 @@ namespace altpilot::perception {
 absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarks(const std::vector<FeaturePoint>& points,
                                                           const Eigen::MatrixXf& point_features,
                                                           const Eigen::MatrixXf& landmarks);
+
+// How a match is scored. Raw cosines of a pixel-aligned vision-language model are low (0.2–0.35
+// to the right text) and close together (a few hundredths to a related wrong text), so the best
+// point's clamped cosine says little by itself. kSoftmax scores like an open-vocabulary segmenter
+// (LSeg): per feature point, a softmax at `temperature` over the vocabulary of the frame's
+// distinct landmark queries plus `background_texts`, p_c(i) = exp(s_ci / τ) / Σ_c' exp(s_c'i / τ);
+// a landmark's match is the point with the highest probability of its class (ties: the lowest
+// index) and its score is that probability. Queries with identical features are one class. The
+// default temperature is CLIP's logit scale (100, τ = 0.01); docs/perception.md gives the
+// calibration. kCosine is Algorithm 1's plain score (the best cosine, clamped).
+struct LandmarkScoreOptions {
+  enum class Score { kCosine, kSoftmax };
+  Score score = Score::kSoftmax;
+  double temperature = 0.01;  // > 0
+  std::vector<std::string> background_texts = {"road", "sidewalk", "curb", "building", "grass", "sky"};
+};
+
+absl::Status ValidateLandmarkScoreOptions(const LandmarkScoreOptions& options);
+
+// The kSoftmax score: `background` (D × B, unit columns, may have 0 columns) are the features of
+// the background texts. Points with a zero feature belong to no class (probability 0). The
+// match's `cosine` is the raw cosine at the chosen point. Errors as MatchLandmarks, and for a
+// temperature that is not > 0 or a background of another dimension.
+absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksSoftmax(const std::vector<FeaturePoint>& points,
+                                                                 const Eigen::MatrixXf& point_features,
+                                                                 const Eigen::MatrixXf& landmarks,
+                                                                 const Eigen::MatrixXf& background, double temperature);
 
 // The same result by a direct loop over every (landmark, point) pair: the baseline for tests and
 // the benchmark.

@@ -156,5 +156,76 @@ TEST(MatchLandmarks, RejectsDimensionAndSizeMismatchesAndNonFiniteValues) {
   }
 }
 
+// Three orthonormal "texts" a, b, road; points mixing them with chosen cosines.
+struct SoftmaxScene {
+  Eigen::MatrixXf landmarks, background, features;
+  std::vector<FeaturePoint> points;
+};
+
+SoftmaxScene MakeSoftmaxScene() {
+  SoftmaxScene s;
+  const int d = 8;
+  const Eigen::MatrixXf basis = Eigen::MatrixXf::Identity(d, d);
+  s.landmarks.resize(d, 3);
+  s.landmarks << basis.col(0), basis.col(1), basis.col(0);  // queries 0 and 2 are the same tag
+  s.background = basis.col(2);
+  // Point 0: cos 0.30 to a, 0.25 to b (an a-object that looks a bit like b). Point 1: cos 0.33 to
+  // a but 0.32 to road (a generic, road-like point). Point 2: b-object. Point 3: no feature.
+  const float rows[4][3] = {{0.30f, 0.25f, 0.05f}, {0.33f, 0.10f, 0.32f}, {0.10f, 0.28f, 0.05f}, {0, 0, 0}};
+  s.features = Eigen::MatrixXf::Zero(d, 4);
+  for (int i = 0; i < 4; ++i) {
+    for (int c = 0; c < 3; ++c) s.features(c, i) = rows[i][c];
+    const float rest = 1 - s.features.col(i).squaredNorm();
+    if (i < 3) s.features(3 + i, i) = std::sqrt(rest);
+  }
+  s.points = PointsAlongX(4);
+  return s;
+}
+
+TEST(MatchLandmarksSoftmax, ScoresTheConfidentPointNotTheHighestCosine) {
+  const SoftmaxScene s = MakeSoftmaxScene();
+  auto m = MatchLandmarksSoftmax(s.points, s.features, s.landmarks, s.background, 0.01);
+  ASSERT_TRUE(m.ok()) << m.status();
+  ASSERT_EQ(m->size(), 3u);
+  // Landmark a: point 1 has the highest cosine (0.33) but is as much road; point 0 wins.
+  EXPECT_EQ((*m)[0].point, 0);
+  EXPECT_NEAR((*m)[0].cosine, 0.30f, 1e-5);
+  const double z0 = std::exp(30.0) + std::exp(25.0) + std::exp(5.0);
+  EXPECT_NEAR((*m)[0].similarity, std::exp(30.0) / z0, 1e-4);
+  // The duplicate query is the same class: the same point and score, not half of it.
+  EXPECT_EQ((*m)[2].point, 0);
+  EXPECT_FLOAT_EQ((*m)[2].similarity, (*m)[0].similarity);
+  EXPECT_EQ((*m)[1].point, 2);
+  EXPECT_GT((*m)[1].similarity, 0.99f);
+  // Plain cosine scoring picks point 1 for landmark a.
+  auto plain = MatchLandmarks(s.points, s.features, s.landmarks);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ((*plain)[0].point, 1);
+  EXPECT_NEAR((*plain)[0].cosine, 0.33f, 1e-5);
+}
+
+TEST(MatchLandmarksSoftmax, TemperatureAndBackgroundShapeTheScore) {
+  const SoftmaxScene s = MakeSoftmaxScene();
+  auto hot = MatchLandmarksSoftmax(s.points, s.features, s.landmarks, s.background, 1.0);
+  auto cold = MatchLandmarksSoftmax(s.points, s.features, s.landmarks, s.background, 0.01);
+  ASSERT_TRUE(hot.ok() && cold.ok());
+  EXPECT_LT((*hot)[0].similarity, 0.4f);  // nearly uniform over 3 classes
+  EXPECT_GT((*cold)[0].similarity, 0.99f);
+  // Without the background texts, the road-like point 1 is a confident "a".
+  auto no_background = MatchLandmarksSoftmax(s.points, s.features, s.landmarks, Eigen::MatrixXf(), 0.01);
+  ASSERT_TRUE(no_background.ok());
+  EXPECT_EQ((*no_background)[0].point, 1);
+  // Errors.
+  EXPECT_FALSE(MatchLandmarksSoftmax(s.points, s.features, s.landmarks, s.background, 0).ok());
+  EXPECT_FALSE(MatchLandmarksSoftmax(s.points, s.features, s.landmarks, Eigen::MatrixXf::Ones(3, 1), 0.01).ok());
+  LandmarkScoreOptions o;
+  EXPECT_TRUE(ValidateLandmarkScoreOptions(o).ok());
+  o.temperature = -1;
+  EXPECT_FALSE(ValidateLandmarkScoreOptions(o).ok());
+  o = {};
+  o.background_texts.push_back("  ");
+  EXPECT_FALSE(ValidateLandmarkScoreOptions(o).ok());
+}
+
 }  // namespace
 }  // namespace altpilot::perception

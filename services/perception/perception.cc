@@ -19,13 +19,29 @@ absl::Status ValidatePerceptionOptions(const PerceptionOptions& o) {
   if (o.max_points < 1) return absl::InvalidArgumentError("perception options: max_points must be >= 1");
   if (!(o.min_feature_depth_m >= 0)) return absl::InvalidArgumentError("perception options: min_feature_depth_m must be >= 0");
   if (auto s = ValidateOcclusionFilterOptions(o.occlusion); !s.ok()) return s;
+  if (auto s = ValidateLandmarkScoreOptions(o.score); !s.ok()) return s;
   return absl::OkStatus();
 }
 
 absl::StatusOr<std::unique_ptr<Perception>> Perception::Create(const PerceptionOptions& options,
-                                                               std::shared_ptr<const ImageFeatureEncoder> encoder) {
+                                                               std::shared_ptr<const ImageFeatureEncoder> encoder,
+                                                               std::shared_ptr<const text::TextEncoder> text_encoder) {
   if (auto s = ValidatePerceptionOptions(options); !s.ok()) return s;
-  return std::unique_ptr<Perception>(new Perception(options, std::move(encoder)));
+  std::unique_ptr<Perception> p(new Perception(options, std::move(encoder)));
+  const auto& texts = options.score.background_texts;
+  if (text_encoder && p->encoder_ && options.score.score == LandmarkScoreOptions::Score::kSoftmax && !texts.empty()) {
+    if (text_encoder->dimension() != p->encoder_->dimension()) {
+      return absl::InvalidArgumentError(absl::StrCat("the text encoder's dimension ", text_encoder->dimension(),
+                                                     " differs from the image encoder's ", p->encoder_->dimension()));
+    }
+    p->background_.resize(text_encoder->dimension(), static_cast<Eigen::Index>(texts.size()));
+    for (size_t i = 0; i < texts.size(); ++i) {
+      auto f = text_encoder->Encode(texts[i]);
+      if (!f.ok()) return f.status();
+      p->background_.col(static_cast<Eigen::Index>(i)) = f->normalized();
+    }
+  }
+  return p;
 }
 
 absl::StatusOr<PerceptionOutput> Perception::Process(const FrameInput& frame) const {
@@ -75,6 +91,10 @@ absl::StatusOr<std::vector<LandmarkMatch>> Perception::Match(const PerceptionOut
   if (landmark_features.rows() != output.features.rows()) {
     return absl::InvalidArgumentError(absl::StrCat("landmark features have dimension ", landmark_features.rows(),
                                                    "; the image encoder's is ", output.features.rows()));
+  }
+  if (options_.score.score == LandmarkScoreOptions::Score::kSoftmax) {
+    return MatchLandmarksSoftmax(output.feature_points, output.features, landmark_features, background_,
+                                 options_.score.temperature);
   }
   return MatchLandmarks(output.feature_points, output.features, landmark_features);
 }

@@ -27,6 +27,8 @@ struct PerceptionOptions {
   // Drop points the camera cannot see (the LiDAR, mounted higher, sees behind objects).
   bool filter_occluded = true;
   OcclusionFilterOptions occlusion;
+  // How landmark matches are scored (Match).
+  LandmarkScoreOptions score;
 };
 
 absl::Status ValidatePerceptionOptions(const PerceptionOptions& options);
@@ -66,12 +68,17 @@ GroundSamples SampleGroundPoints(const std::vector<ScanPoint>& scan, const std::
 // with their vision-language features. Stateless between frames; thread-safe (const methods).
 class Perception {
  public:
-  // `image_encoder` may be null (no camera features: matching then finds nothing).
+  // `image_encoder` may be null (no camera features: matching then finds nothing). `text_encoder`
+  // encodes the score's background texts once (kSoftmax); when null the softmax runs over the
+  // landmark queries alone. Errors: invalid options, the text encoder's errors, a text encoder
+  // whose dimension differs from the image encoder's.
   static absl::StatusOr<std::unique_ptr<Perception>> Create(const PerceptionOptions& options,
-                                                           std::shared_ptr<const ImageFeatureEncoder> image_encoder);
+                                                           std::shared_ptr<const ImageFeatureEncoder> image_encoder,
+                                                           std::shared_ptr<const text::TextEncoder> text_encoder = nullptr);
 
   absl::StatusOr<PerceptionOutput> Process(const FrameInput& frame) const;
-  // Algorithm 1's matching step for K landmark features (columns, D × K) against a processed frame.
+  // Algorithm 1's matching step for K landmark features (columns, D × K) against a processed frame,
+  // scored as options().score says.
   absl::StatusOr<std::vector<LandmarkMatch>> Match(const PerceptionOutput& output,
                                                    const Eigen::MatrixXf& landmark_features) const;
 
@@ -83,6 +90,7 @@ class Perception {
       : options_(std::move(options)), encoder_(std::move(encoder)) {}
   PerceptionOptions options_;
   std::shared_ptr<const ImageFeatureEncoder> encoder_;
+  Eigen::MatrixXf background_;  // D × |background_texts| (kSoftmax with a text encoder)
 };
 
 }  // namespace altpilot::perception

@@ -62,7 +62,10 @@ struct FeaturePoint {
 struct LandmarkMatch {
   int landmark = 0;        // index into the query features
   int point = -1;          // index into the feature points; -1 when L is empty
-  float similarity = 0.0f; // cosine, clamped to [0, 1]
+  // The score c ∈ [0, 1] of the match: the clamped cosine, or the calibrated probability (see
+  // LandmarkScoreOptions in landmark_matcher.h).
+  float similarity = 0.0f;
+  float cosine = 0.0f;     // raw cosine of the landmark and the point's feature
   Eigen::Vector3f position = Eigen::Vector3f::Zero();  // vehicle frame
 };
 

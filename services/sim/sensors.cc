@@ -168,15 +168,18 @@ LabelImage RenderCamera(const World& world, const geo::Pose2& vehicle, const Cam
   image.height = h;
   image.labels.assign(static_cast<size_t>(w) * h, LabelOf(SurfaceClass::kNone));
   image.depth.assign(static_cast<size_t>(w) * h, 0.0f);
+  image.incidence.assign(static_cast<size_t>(w) * h, 0.0f);
   const Eigen::Isometry3d camera = VehicleToWorld(world, vehicle) * CameraToVehicle(options);
   const Eigen::Matrix3d rot = camera.linear();
   const Eigen::Vector3d origin = camera.translation();
   const double fx = options.fx(), fy = options.fy(), cx = options.cx(), cy = options.cy();
-  auto store = [&](int u, int v, const RayHit& hit, double ray_z) {
+  // `ray` is the unit ray in the camera frame; its z is depth per unit range.
+  auto store = [&](int u, int v, const RayHit& hit, const Eigen::Vector3d& ray) {
     if (hit.surface == SurfaceClass::kNone) return;
     const size_t i = static_cast<size_t>(v) * w + u;
     image.labels[i] = hit.label;
-    image.depth[i] = static_cast<float>(hit.range * ray_z);
+    image.depth[i] = static_cast<float>(hit.range * ray.z());
+    image.incidence[i] = std::abs(hit.normal.dot((rot * ray).cast<float>()));
   };
 
   World::Caster caster(world);
@@ -193,7 +196,7 @@ LabelImage RenderCamera(const World& world, const geo::Pose2& vehicle, const Cam
       for (int i = 0; i < h; ++i) {
         const int v = h - 1 - i;
         const double yn = (v + 0.5 - cy) / fy;
-        store(u, v, hits[i], 1.0 / std::sqrt(xn * xn + yn * yn + 1.0));
+        store(u, v, hits[i], Eigen::Vector3d(xn, yn, 1.0).normalized());
       }
     }
     return image;
@@ -202,7 +205,7 @@ LabelImage RenderCamera(const World& world, const geo::Pose2& vehicle, const Cam
     for (int u = 0; u < w; ++u) {
       // Through the pixel's center; z of the unit ray is depth per unit range.
       const Eigen::Vector3d ray = Eigen::Vector3d((u + 0.5 - cx) / fx, (v + 0.5 - cy) / fy, 1.0).normalized();
-      store(u, v, caster.Raycast(origin, rot * ray, options.max_range_m), ray.z());
+      store(u, v, caster.Raycast(origin, rot * ray, options.max_range_m), ray);
     }
   }
   return image;

@@ -78,6 +78,7 @@ struct LabelImage {
   int width = 0, height = 0;
   std::vector<Label> labels;  // row-major
   std::vector<float> depth;   // meters along the optical axis; 0 = no hit
+  std::vector<float> incidence;  // |cos| of the angle between the ray and the surface normal; 0 = no hit
   Label at(int u, int v) const { return labels[static_cast<size_t>(v) * width + u]; }
 };
 

@@ -1,212 +1,249 @@
-// Simulated pixel features: semantics through the text encoder, confusion and noise.
+// The simulated vision-language model: calibration over a drive through a generated town,
+// persistence of appearances, blurred boundaries, the quantization codec, the oracle switch.
 #include "services/sim/sim_feature_encoder.h"
 
-#include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include <gtest/gtest.h>
+
+#include "services/map/testing/osm_fixtures.h"
+#include "services/map/town_generator.h"
+#include "services/sim/feature_statistics.h"
+#include "services/sim/simulator.h"
 
 namespace altpilot::sim {
 namespace {
 
-std::shared_ptr<const text::TextEncoder> Encoder(const std::string& kind) {
-  auto encoder = text::MakeTextEncoder({.kind = kind});
-  EXPECT_TRUE(encoder.ok()) << encoder.status();
-  return encoder.ok() ? std::shared_ptr<const text::TextEncoder>(std::move(*encoder)) : nullptr;
-}
-
 std::shared_ptr<const text::TextEncoder> WordNet() {
-  static const std::shared_ptr<const text::TextEncoder> encoder = Encoder("wordnet");
+  static const std::shared_ptr<const text::TextEncoder> encoder = [] {
+    auto e = text::MakeTextEncoder({});
+    EXPECT_TRUE(e.ok()) << e.status();
+    return std::shared_ptr<const text::TextEncoder>(std::move(*e));
+  }();
   return encoder;
 }
 
-text::Feature TextOf(const text::TextEncoder& encoder, const std::string& phrase) {
-  absl::StatusOr<text::Feature> f = encoder.Encode(phrase);
-  EXPECT_TRUE(f.ok()) << f.status();
-  return f.ok() ? *f : text::Feature();
-}
-
-// Mean cosine of the columns with `phrase`'s text feature.
-double MeanSimilarity(const Eigen::MatrixXf& columns, const text::Feature& f) {
-  return (f.transpose() * columns).cast<double>().mean();
-}
-
-SimFeatureOptions NoConfusion(double noise) {
-  SimFeatureOptions o;
-  o.noise = noise;
-  o.wrong_label_probability = 0;
+LandmarkObject Object(const std::string& tag) {
+  LandmarkObject o;
+  o.tag = tag;
   return o;
 }
 
-TEST(SimFeatureEncoder, BenchPixelsAreNearBenchAndSeatFarFromFountain) {
-  auto wordnet = WordNet();
-  ASSERT_TRUE(wordnet);
-  const text::Feature bench = TextOf(*wordnet, "bench"), seat = TextOf(*wordnet, "seat"),
-                      fountain = TextOf(*wordnet, "fountain");
-  // Default noise, no wrong labels: the noise alone must not blur the semantics.
-  SimFeatureEncoder enc(wordnet, {"bench", "fountain"}, NoConfusion(SimFeatureOptions{}.noise));
-  const std::vector<Label> pixels(400, LandmarkLabel(0));
-  absl::StatusOr<Eigen::MatrixXf> features = enc.Encode(pixels, 5);
-  ASSERT_TRUE(features.ok()) << features.status();
-  ASSERT_EQ(features->rows(), wordnet->dimension());
-  ASSERT_EQ(features->cols(), 400);
-  const double to_bench = MeanSimilarity(*features, bench), to_seat = MeanSimilarity(*features, seat),
-               to_fountain = MeanSimilarity(*features, fountain);
-  std::printf("bench pixels (noise %.2f): cos bench %.3f, seat %.3f, fountain %.3f\n", SimFeatureOptions{}.noise,
-              to_bench, to_seat, to_fountain);
-  EXPECT_GT(to_bench, to_fountain + 0.2);
-  EXPECT_GT(to_seat, to_fountain);
-  EXPECT_GT(to_bench, to_seat);
-  // Per pixel, "bench" beats "fountain" almost always.
-  int wins = 0;
-  for (int i = 0; i < features->cols(); ++i) wins += features->col(i).dot(bench) > features->col(i).dot(fountain);
-  EXPECT_GE(wins, 390);
-  // Noise σ = noise/√dim per component: E[cos(f, f + n)] ≈ 1/√(1 + noise²).
-  EXPECT_NEAR(to_bench, 1 / std::sqrt(1 + 0.5 * 0.5), 0.03);
-
-  // Fully default options (including 5 % wrong labels) over many frames.
-  SimFeatureEncoder defaults(wordnet, {"bench"}, SimFeatureOptions{});
-  double sum_bench = 0, sum_seat = 0, sum_fountain = 0;
-  constexpr int kFrames = 200;
-  for (int frame = 0; frame < kFrames; ++frame) {
-    absl::StatusOr<Eigen::MatrixXf> f = defaults.Encode(std::vector<Label>(20, LandmarkLabel(0)), 1000 + frame);
-    ASSERT_TRUE(f.ok());
-    sum_bench += MeanSimilarity(*f, bench);
-    sum_seat += MeanSimilarity(*f, seat);
-    sum_fountain += MeanSimilarity(*f, fountain);
-  }
-  std::printf("bench pixels (defaults, %d frames): cos bench %.3f, seat %.3f, fountain %.3f\n", kFrames,
-              sum_bench / kFrames, sum_seat / kFrames, sum_fountain / kFrames);
-  EXPECT_GT(sum_bench, sum_fountain);
-  EXPECT_GT(sum_seat, sum_fountain);
+std::vector<LandmarkObject> Objects() {
+  return {Object("bench"), Object("street lamp"), Object("fountain"), Object("bench"), Object("mailbox")};
 }
 
-TEST(SimFeatureEncoder, NoNoiseGivesExactlyTheTextFeatureAndNoneIsZero) {
-  auto hashing = Encoder("hashing");
-  ASSERT_TRUE(hashing);
-  SimFeatureEncoder enc(hashing, {"stop sign", "tree"}, NoConfusion(0));
-  const std::vector<Label> pixels = {LabelOf(SurfaceClass::kRoad), LandmarkLabel(1), LabelOf(SurfaceClass::kNone),
-                                     LabelOf(SurfaceClass::kSidewalk), LandmarkLabel(0)};
-  absl::StatusOr<Eigen::MatrixXf> f = enc.Encode(pixels, 3);
-  ASSERT_TRUE(f.ok()) << f.status();
-  EXPECT_TRUE(f->col(0) == TextOf(*hashing, "road"));
-  EXPECT_TRUE(f->col(1) == TextOf(*hashing, "tree"));
-  EXPECT_TRUE(f->col(2).isZero(0));
-  EXPECT_TRUE(f->col(3) == TextOf(*hashing, "sidewalk"));
-  EXPECT_TRUE(f->col(4) == TextOf(*hashing, "stop sign"));
-  EXPECT_EQ(SurfaceText(SurfaceClass::kNone), "");
-  EXPECT_EQ(SurfaceText(SurfaceClass::kGround), "grass");
-
-  // Noise never touches a pixel without a text; other columns stay unit norm.
-  SimFeatureEncoder noisy(hashing, {"stop sign", "tree"}, NoConfusion(1.0));
-  absl::StatusOr<Eigen::MatrixXf> g = noisy.Encode(pixels, 3);
-  ASSERT_TRUE(g.ok());
-  EXPECT_TRUE(g->col(2).isZero(0));
-  for (int i : {0, 1, 3, 4}) EXPECT_NEAR(g->col(i).norm(), 1.0f, 1e-5f);
-  EXPECT_FALSE(g->col(0) == TextOf(*hashing, "road"));
+std::unique_ptr<SimFeatureEncoder> Make(uint64_t seed, SimFeatureOptions o = {}) {
+  auto e = SimFeatureEncoder::Create(WordNet(), Objects(), seed, std::move(o));
+  EXPECT_TRUE(e.ok()) << e.status();
+  return e.ok() ? std::move(*e) : nullptr;
 }
 
-TEST(SimFeatureEncoder, SameFrameSeedSameMatrixOtherSeedOtherNoise) {
-  auto hashing = Encoder("hashing");
-  ASSERT_TRUE(hashing);
-  SimFeatureEncoder enc(hashing, {"bench", "fountain"}, SimFeatureOptions{});
-  std::vector<Label> pixels;
-  for (int i = 0; i < 50; ++i) pixels.push_back(i % 3 ? LandmarkLabel(i % 2) : LabelOf(SurfaceClass::kRoad));
-  absl::StatusOr<Eigen::MatrixXf> a = enc.Encode(pixels, 42), b = enc.Encode(pixels, 42), c = enc.Encode(pixels, 43);
-  ASSERT_TRUE(a.ok() && b.ok() && c.ok());
-  EXPECT_TRUE(*a == *b);
-  for (int i = 0; i < 50; ++i) EXPECT_GT((a->col(i) - c->col(i)).norm(), 1e-3f) << i;
-  // Two pixels of the same label in one frame get different noise.
-  EXPECT_GT((a->col(1) - a->col(3)).norm(), 1e-3f);
-
-  // Concurrent encodes (shared text cache) give the same result.
-  SimFeatureEncoder shared(hashing, {"bench", "fountain"}, SimFeatureOptions{});
-  std::vector<Eigen::MatrixXf> results(4);
-  std::vector<std::thread> threads;
-  for (int t = 0; t < 4; ++t) {
-    threads.emplace_back([&, t] { results[t] = *shared.Encode(pixels, 42); });
-  }
-  for (std::thread& t : threads) t.join();
-  for (const Eigen::MatrixXf& r : results) EXPECT_TRUE(r == *a);
-}
-
-TEST(SimFeatureEncoder, WrongLabelsAreWholeInstancesAndHappenAtTheirRate) {
-  auto hashing = Encoder("hashing");
-  ASSERT_TRUE(hashing);
-  const std::vector<std::string> tags = {"bench", "fountain", "tree", "stop sign", "Street  Lamp"};
-  SimFeatureOptions always = NoConfusion(0);
-  always.wrong_label_probability = 1;
-  SimFeatureEncoder enc(hashing, tags, always);
-  std::vector<Label> pixels;
-  for (int i = 0; i < 5; ++i) pixels.insert(pixels.end(), 10, LandmarkLabel(i));
-  for (uint64_t frame = 0; frame < 30; ++frame) {
-    absl::StatusOr<Eigen::MatrixXf> f = enc.Encode(pixels, frame);
-    ASSERT_TRUE(f.ok());
-    for (int i = 0; i < 5; ++i) {
-      const text::Feature truth = TextOf(*hashing, tags[i]);
-      EXPECT_LT(f->col(10 * i).dot(truth), 0.999f) << tags[i] << " frame " << frame;
-      bool is_confusion_tag = false;
-      for (const std::string& c : always.confusion_tags) is_confusion_tag |= f->col(10 * i) == TextOf(*hashing, c);
-      EXPECT_TRUE(is_confusion_tag);
-      for (int k = 1; k < 10; ++k) EXPECT_TRUE(f->col(10 * i + k) == f->col(10 * i)) << "one instance, one tag";
+// A 100 × 60 image: object `object` fills columns [0, split) at depth `depth`, road the rest.
+LabelImage HalfImage(int object, int split, float depth = 8) {
+  LabelImage img;
+  img.width = 100;
+  img.height = 60;
+  for (int v = 0; v < img.height; ++v) {
+    for (int u = 0; u < img.width; ++u) {
+      const bool obj = u < split;
+      img.labels.push_back(obj ? LandmarkLabel(object) : LabelOf(SurfaceClass::kRoad));
+      img.depth.push_back(depth);
+      img.incidence.push_back(1.0f);
     }
   }
+  return img;
+}
 
-  SimFeatureOptions rate = NoConfusion(0);
-  rate.wrong_label_probability = 0.3;
-  SimFeatureEncoder sometimes(hashing, {"bench"}, rate);
-  const text::Feature bench = TextOf(*hashing, "bench");
-  int wrong = 0;
-  constexpr int kFrames = 2000;
-  for (int frame = 0; frame < kFrames; ++frame) {
-    absl::StatusOr<Eigen::MatrixXf> f = sometimes.Encode({LandmarkLabel(0)}, frame);
-    ASSERT_TRUE(f.ok());
-    wrong += !(f->col(0) == bench);
+double CosAt(const QuantizedFeatureImage& q, int u, int v, const Eigen::VectorXf& t) {
+  Eigen::VectorXf f(q.dimension);
+  SampleFeature(q, u, v, f);
+  return f.dot(t);
+}
+
+TEST(SimFeatureEncoder, AppearancesArePersistentAndDrawnFromTheWorldSeed) {
+  auto a = Make(3), b = Make(3), c = Make(4);
+  ASSERT_TRUE(a && b && c);
+  EXPECT_EQ(a->vocabulary().size(), 4u);  // bench counted once
+  EXPECT_EQ(a->object_kind(0), a->object_kind(3));
+  EXPECT_TRUE(a->object_appearances().isApprox(b->object_appearances()));
+  EXPECT_FALSE(a->object_appearances().isApprox(c->object_appearances()));
+  // Two benches are two objects: they look different.
+  EXPECT_LT(a->object_appearances().col(0).dot(a->object_appearances().col(3)), 0.9f);
+
+  // The same object in two frames (different noise): its cosine to its tag barely moves, and the
+  // kind it is mistaken for is the same in both.
+  const LabelImage img = HalfImage(0, 60);
+  const Eigen::VectorXf own = a->vocabulary_features().col(a->object_kind(0));
+  const Eigen::VectorXf related = a->vocabulary_features().col(a->related_kind(0));
+  double first_own = 0, first_related = 0;
+  for (uint64_t frame = 1; frame <= 6; ++frame) {
+    auto f = a->Encode(img, frame);
+    ASSERT_TRUE(f.ok()) << f.status();
+    const QuantizedFeatureImage q = Quantize(*f);
+    const double o = CosAt(q, 25, 30, own), r = CosAt(q, 25, 30, related);
+    if (frame == 1) {
+      first_own = o;
+      first_related = r;
+    }
+    EXPECT_NEAR(o, first_own, 0.06) << "frame " << frame;
+    EXPECT_NEAR(r, first_related, 0.06) << "frame " << frame;
+    EXPECT_GT(o, r) << "frame " << frame;
   }
-  EXPECT_NEAR(static_cast<double>(wrong) / kFrames, 0.3, 0.04);
-
-  // With only the true kind to confuse it with, the instance keeps its label.
-  SimFeatureOptions only_self = always;
-  only_self.confusion_tags = {"BENCH"};
-  SimFeatureEncoder self(hashing, {"bench"}, only_self);
-  absl::StatusOr<Eigen::MatrixXf> f = self.Encode({LandmarkLabel(0)}, 9);
-  ASSERT_TRUE(f.ok());
-  EXPECT_TRUE(f->col(0) == bench);
+  // Same seed, same frame: identical.
+  EXPECT_EQ(a->Encode(img, 9)->values, b->Encode(img, 9)->values);
 }
 
-TEST(SimFeatureEncoder, UnknownLabelsAreInvalidArguments) {
-  auto hashing = Encoder("hashing");
-  ASSERT_TRUE(hashing);
-  SimFeatureEncoder enc(hashing, {"bench", "tree"}, SimFeatureOptions{});
-  EXPECT_EQ(enc.dimension(), hashing->dimension());
-  EXPECT_EQ(enc.Encode({LandmarkLabel(2)}, 1).status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_EQ(enc.Encode({LabelOf(SurfaceClass::kRoad), 7}, 1).status().code(), absl::StatusCode::kInvalidArgument);
-  absl::StatusOr<Eigen::MatrixXf> empty = enc.Encode({}, 1);
-  ASSERT_TRUE(empty.ok());
-  EXPECT_EQ(empty->cols(), 0);
-  EXPECT_EQ(empty->rows(), hashing->dimension());
+TEST(SimFeatureEncoder, BoundariesBlurOverAboutAPatch) {
+  SimFeatureOptions o;
+  o.temporal_noise = 0;  // only the blur
+  auto e = Make(5, o);
+  ASSERT_TRUE(e);
+  auto f = e->Encode(HalfImage(1, 45), 1);  // boundary inside patch 4 (40..49)
+  ASSERT_TRUE(f.ok()) << f.status();
+  EXPECT_EQ(f->grid_width, 10);
+  EXPECT_EQ(f->grid_height, 6);
+  const QuantizedFeatureImage q = Quantize(*f);
+  const Eigen::VectorXf tag = e->vocabulary_features().col(e->object_kind(1));
+  const double inside = CosAt(q, 10, 30, tag), outside = CosAt(q, 90, 30, tag);
+  EXPECT_GT(inside, outside + 0.15);
+  // Across the edge the cosine falls step by step, not at once (up to the small bumps of
+  // normalizing a blend of two directions).
+  int between = 0;
+  double previous = inside + 1e-6;
+  for (int u = 30; u <= 62; u += 2) {
+    const double c = CosAt(q, u, 30, tag);
+    EXPECT_LE(c, previous + 0.01) << "u " << u;
+    previous = c;
+    between += c < inside - 0.02 && c > outside + 0.02;
+  }
+  EXPECT_GE(between, 5);
 }
 
-TEST(ValidateSimFeatureOptions, RejectsBadOptions) {
-  EXPECT_TRUE(ValidateSimFeatureOptions({}).ok());
-  const auto bad = [](auto mutate) {
-    SimFeatureOptions o;
-    mutate(o);
-    return ValidateSimFeatureOptions(o).code() == absl::StatusCode::kInvalidArgument;
+TEST(SimFeatureEncoder, DistanceFadesTowardTheBackground) {
+  SimFeatureOptions o;
+  o.temporal_noise = 0;
+  auto e = Make(6, o);
+  ASSERT_TRUE(e);
+  const Eigen::VectorXf tag = e->vocabulary_features().col(e->object_kind(2));
+  const auto cos_at_depth = [&](float depth) {
+    return CosAt(Quantize(*e->Encode(HalfImage(2, 100, depth), 1)), 50, 30, tag);
   };
-  EXPECT_TRUE(bad([](SimFeatureOptions& o) { o.noise = -0.1; }));
-  EXPECT_TRUE(bad([](SimFeatureOptions& o) { o.noise = std::nan(""); }));
-  EXPECT_TRUE(bad([](SimFeatureOptions& o) { o.noise = INFINITY; }));
-  EXPECT_TRUE(bad([](SimFeatureOptions& o) { o.wrong_label_probability = -0.01; }));
-  EXPECT_TRUE(bad([](SimFeatureOptions& o) { o.wrong_label_probability = 1.01; }));
-  EXPECT_TRUE(bad([](SimFeatureOptions& o) { o.wrong_label_probability = std::nan(""); }));
-  EXPECT_TRUE(bad([](SimFeatureOptions& o) { o.confusion_tags.clear(); }));
-  EXPECT_TRUE(bad([](SimFeatureOptions& o) { o.confusion_tags = {"bench", " "}; }));
-  SimFeatureOptions edges;
-  edges.noise = 0;
-  edges.wrong_label_probability = 1;
-  EXPECT_TRUE(ValidateSimFeatureOptions(edges).ok());
+  const double near = cos_at_depth(5), mid = cos_at_depth(45), far = cos_at_depth(120);
+  EXPECT_GT(near, mid + 0.05);
+  EXPECT_GT(mid, far + 0.03);
+}
+
+TEST(SimFeatureEncoder, QuantizationRoundTripKeepsTheFeature) {
+  auto e = Make(7);
+  ASSERT_TRUE(e);
+  auto f = e->Encode(HalfImage(0, 37), 2);
+  ASSERT_TRUE(f.ok());
+  const QuantizedFeatureImage q = Quantize(*f);
+  ASSERT_EQ(q.values.size(), f->values.size());
+  Eigen::VectorXf sampled(q.dimension);
+  for (int j = 0; j < f->grid_height; ++j) {
+    for (int i = 0; i < f->grid_width; ++i) {
+      // The center pixel of an interior patch of even size samples between four pixels' worth of
+      // patch centers; the patch's own center is at (i·p + p/2 − ½ + ½).
+      SampleFeature(q, i * q.patch_px + q.patch_px / 2, j * q.patch_px + q.patch_px / 2, sampled);
+      const Eigen::Map<const Eigen::VectorXf> original(f->values.data() + (j * f->grid_width + i) * f->dimension,
+                                                       f->dimension);
+      EXPECT_GT(sampled.dot(original), 0.97) << i << "," << j;
+    }
+  }
+  // Exactly at a patch center (patch_px odd): the patch itself.
+  SimFeatureOptions odd;
+  odd.patch_px = 11;
+  auto e11 = Make(7, odd);
+  auto f11 = e11->Encode(HalfImage(0, 37), 2);
+  const QuantizedFeatureImage q11 = Quantize(*f11);
+  SampleFeature(q11, 16, 5, sampled);  // patch (1, 0)
+  const Eigen::Map<const Eigen::VectorXf> p10(f11->values.data() + f11->dimension, f11->dimension);
+  EXPECT_GT(sampled.dot(p10), 0.9995);
+}
+
+TEST(SimFeatureEncoder, OracleIsNearTheTextFeature) {
+  SimFeatureOptions o;
+  o.oracle = true;
+  auto e = Make(8, o);
+  ASSERT_TRUE(e);
+  const Eigen::VectorXf tag = e->vocabulary_features().col(e->object_kind(4));
+  EXPECT_GT(CosAt(Quantize(*e->Encode(HalfImage(4, 100, 60), 3)), 50, 30, tag), 0.8);
+}
+
+TEST(SimFeatureEncoder, OptionsAndInputsAreValidated) {
+  SimFeatureOptions o;
+  EXPECT_TRUE(ValidateSimFeatureOptions(o).ok());
+  o.patch_px = 0;
+  EXPECT_FALSE(ValidateSimFeatureOptions(o).ok());
+  o = {};
+  o.fade_distance_m = 0;
+  EXPECT_FALSE(ValidateSimFeatureOptions(o).ok());
+  o = {};
+  o.angle_weight = 2;
+  EXPECT_FALSE(ValidateSimFeatureOptions(o).ok());
+  o = {};
+  o.own_weight = o.related_weight = o.generic_weight = o.self_weight = 0;
+  EXPECT_FALSE(ValidateSimFeatureOptions(o).ok());
+  EXPECT_FALSE(SimFeatureEncoder::Create(nullptr, Objects(), 1, {}).ok());
+  auto e = Make(1);
+  LabelImage bad = HalfImage(0, 10);
+  bad.labels[0] = LandmarkLabel(99);
+  EXPECT_EQ(e->Encode(bad, 1).status().code(), absl::StatusCode::kInvalidArgument);
+  bad = HalfImage(0, 10);
+  bad.depth.pop_back();
+  EXPECT_EQ(e->Encode(bad, 1).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+// Over a drive through a generated town, the statistics docs/simulator.md calibrates against:
+// own-tag cosine 0.2–0.35, the best wrong tag 0.02–0.08 below it, background small but positive.
+TEST(SimFeatureEncoder, CalibrationOverADriveFallsInTheTargetRanges) {
+  const std::string town = map::testing::TempPath("features_town.osm");
+  map::TownOptions t;
+  t.seed = 21;
+  t.size_m = 500;
+  t.landmark_density_per_km = 60;
+  ASSERT_TRUE(map::WriteTown(t, town).ok());
+  Scenario s;
+  s.map_path = town;
+  s.seed = 5;
+  s.world.placement.seed = 5;
+  auto world_map = map::RoadMap::Load(town);
+  ASSERT_TRUE(world_map.ok());
+  std::vector<geo::Pose2> poses = (*world_map)->SamplePoses(40, 11, true);
+  for (auto& p : poses) p = geo::Pose2((*world_map)->index().Nearest(p.translation())->point, p.theta());
+  s.start = poses[0];
+  s.lidar_enabled = false;
+  auto sim = Simulator::Create(s);
+  ASSERT_TRUE(sim.ok()) << sim.status();
+  double own = 0, other = 0, background = 0;
+  int n = 0;
+  for (const auto& p : poses) {
+    ASSERT_TRUE((*sim)->Teleport(p).ok());
+    const SensorFrame f = (*sim)->Sense();
+    const FrameFeatureStatistics st = ComputeFeatureStatistics(
+        f.camera, f.features, *(*sim)->feature_encoder(), (*sim)->world().objects(), {}, p.translation());
+    for (const auto& o : st.objects) {
+      if (o.distractor) continue;
+      own += o.cos_own;
+      other += o.cos_best_other;
+      background += o.cos_background;
+      ++n;
+    }
+  }
+  ASSERT_GE(n, 1);
+  own /= n;
+  other /= n;
+  background /= n;
+  std::printf("%d objects in view: cos own %.3f, best other %.3f, background %.3f\n", n, own, other, background);
+  EXPECT_GE(n, 15);
+  EXPECT_GE(own, 0.20);
+  EXPECT_LE(own, 0.35);
+  EXPECT_GE(own - other, 0.02);
+  EXPECT_LE(own - other, 0.08);
+  EXPECT_GT(background, 0.0);
+  EXPECT_LT(background, 0.12);
 }
 
 }  // namespace

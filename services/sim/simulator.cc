@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "common/random.h"
 
 namespace altpilot::sim {
 namespace {
@@ -28,6 +29,7 @@ absl::Status ValidateScenario(const Scenario& s) {
   }
   if (s.camera_enabled) {
     if (auto st = ValidateCameraOptions(s.camera); !st.ok()) return st;
+    if (auto st = ValidateSimFeatureOptions(s.features); !st.ok()) return st;
   }
   if (auto st = ValidateVehicleOptions(s.vehicle); !st.ok()) return st;
   if (auto st = ValidateOdometryOptions(s.odometry); !st.ok()) return st;
@@ -65,6 +67,13 @@ absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Create(const Scenario& sce
   sim->last_sensed_pose_ = start;
   sim->odometry_ = std::make_unique<OdometryModel>(scenario.odometry, scenario.seed * 7919 + 1);
   sim->sensor_rng_.seed(scenario.seed * 104729 + 3);
+  if (scenario.camera_enabled) {
+    auto text = text::MakeTextEncoder(scenario.text_encoder);
+    if (!text.ok()) return text.status();
+    auto features = SimFeatureEncoder::Create(std::move(*text), sim->world_->objects(), scenario.seed, scenario.features);
+    if (!features.ok()) return features.status();
+    sim->feature_encoder_ = std::move(*features);
+  }
 
   // The map the car is given: scaled about the map frame's origin (the center of the drivable
   // network's lat/lon box), so the given map loads with the same frame.
@@ -124,16 +133,10 @@ SensorFrame Simulator::Sense() {
   }
   if (scenario_.camera_enabled) {
     f.camera = RenderCamera(*world_, state_.pose, scenario_.camera);
-    const auto& objects = world_->objects();
-    for (Label l : f.camera.labels) {
-      if (f.label_text.count(l)) continue;
-      if (IsLandmarkLabel(l)) {
-        const size_t i = l - kFirstLandmarkLabel;
-        if (i < objects.size()) f.label_text[l] = objects[i].tag;
-      } else if (l != LabelOf(SurfaceClass::kNone)) {
-        f.label_text[l] = SurfaceText(static_cast<SurfaceClass>(l));
-      }
-    }
+    // The rendered labels are the world's own (every label is an object or a class), so encoding
+    // cannot fail; a failure would leave the frame without features.
+    auto features = feature_encoder_->Encode(f.camera, random::SplitMix64(scenario_.seed * 0x51ed27ULL + f.sequence));
+    if (features.ok()) f.features = Quantize(*features);
   }
   return f;
 }

@@ -11,6 +11,7 @@
 
 #include "absl/status/statusor.h"
 #include "common/geo/geodesy.h"
+#include "common/text/text_encoder.h"
 #include "services/sim/map_corruption.h"
 #include "services/sim/odometry_model.h"
 #include "services/sim/sensors.h"
@@ -36,6 +37,10 @@ struct Scenario {
   VehicleOptions vehicle;
   OdometryOptions odometry;
   CorruptionOptions corruption;
+  // The camera's vision-language model and the text space its features live in (must be the
+  // car's map service's, so tags and pixels share one space).
+  SimFeatureOptions features;
+  text::TextEncoderOptions text_encoder;
   // A start farther than this from the road surface's edge is refused (meters).
   double max_start_off_road_m = 0.5;
 };
@@ -45,8 +50,8 @@ struct SensorFrame {
   uint64_t sequence = 0;
   double time_s = 0.0;
   std::vector<LidarPoint> lidar;  // LidarPoint's label/surface are truth: the adapter keeps them out
-  LabelImage camera;
-  std::map<Label, std::string> label_text;  // text of every label in `camera`
+  LabelImage camera;  // truth (instance labels): the adapter keeps it out, like LidarPoint's labels
+  QuantizedFeatureImage features;  // what the camera's vision-language model delivers
   geo::Pose2 odometry_delta;
   double speed_m_s = 0.0;
 };
@@ -84,6 +89,8 @@ class Simulator {
   const CorruptionTransform& corruption() const { return transform_; }
   const CorruptedLandmarks& given_landmarks() const { return given_; }
   const Scenario& scenario() const { return scenario_; }
+  // The camera's feature model (null when the camera is disabled).
+  const SimFeatureEncoder* feature_encoder() const { return feature_encoder_.get(); }
   double build_ms() const { return build_ms_; }
 
  private:
@@ -93,6 +100,7 @@ class Simulator {
   std::unique_ptr<World> world_;
   VehicleState state_;
   std::unique_ptr<OdometryModel> odometry_;
+  std::unique_ptr<SimFeatureEncoder> feature_encoder_;
   std::mt19937_64 sensor_rng_;
   CorruptionTransform transform_;
   CorruptedLandmarks given_;

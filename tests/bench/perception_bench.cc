@@ -23,7 +23,8 @@
 #include "services/perception/feature_points.h"
 #include "services/perception/landmark_matcher.h"
 #include "services/perception/sim_camera.h"
-#include "services/perception/sim_image_feature_encoder.h"
+#include "services/perception/feature_image_encoder.h"
+#include "services/sim/sim_feature_encoder.h"
 #include "services/perception/internal/road_evaluation.h"
 #include "services/perception/road_segmentation.h"
 #include "services/sim/sensors.h"
@@ -91,15 +92,14 @@ MatchData& MatchDataFor(const std::string& name) {
   if (!d.points.empty()) return d;
   Scene& s = SceneFor(name);
   std::shared_ptr<const text::TextEncoder> text(std::move(*text::MakeTextEncoder({})));
-  const SimImageFeatureEncoder encoder(text, sim::SimFeatureOptions{});
+  auto sim_encoder = sim::SimFeatureEncoder::Create(text, s.world->objects(), 7, sim::SimFeatureOptions{});
+  const FeatureImageEncoder encoder(text->dimension());
   const sim::CameraOptions camera;
   const CameraModel model = CameraModelOf(camera);
   for (const Frame& f : s.frames) {
     const sim::LabelImage image = sim::RenderCamera(*s.world, f.pose, camera);
-    CameraImage in{image.width, image.height, image.labels, {}};
-    for (size_t i = 0; i < s.world->objects().size(); ++i) {
-      in.label_text[sim::LandmarkLabel(static_cast<int>(i))] = s.world->objects()[i].tag;
-    }
+    const sim::QuantizedFeatureImage q = sim::Quantize(*(*sim_encoder)->Encode(image, 7));
+    const CameraImage in{image.width, image.height, {q.grid_width, q.grid_height, q.patch_px, q.dimension, q.scale, q.values}};
     auto pts = FilterOccludedPoints(ProjectIntoImage(f.scan, model), model);
     std::vector<Eigen::Vector2i> pixels;
     for (const auto& p : pts) pixels.emplace_back(p.u, p.v);

@@ -137,10 +137,10 @@ TEST_F(PerceptionServiceTest, BadFramesGetClearStatuses) {
   EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(st.error_message().find("dimension"), std::string::npos) << st.error_message();
 
-  v1::ProcessRequest labels;
-  *labels.mutable_frame() = *frame_;
-  labels.mutable_frame()->mutable_camera()->mutable_labels()->resize(10);
-  EXPECT_EQ(Process(labels, &res).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  v1::ProcessRequest features;
+  *features.mutable_frame() = *frame_;
+  features.mutable_frame()->mutable_camera()->mutable_features()->mutable_data()->resize(10);
+  EXPECT_EQ(Process(features, &res).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
 }
 
 }  // namespace

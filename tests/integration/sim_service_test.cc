@@ -93,8 +93,10 @@ TEST_F(SimServiceTest, ResetStepAndTruth) {
   EXPECT_EQ(frame.lidar().x_size(), frame.lidar().ring_size());
   EXPECT_EQ(frame.lidar().channels(), 16u);
   const auto& cam = frame.camera();
-  EXPECT_EQ(cam.labels().size(), 2u * cam.intrinsics().width() * cam.intrinsics().height());
-  EXPECT_FALSE(cam.label_text().empty());
+  const auto& fi = cam.features();
+  EXPECT_GT(fi.dimension(), 0u);
+  EXPECT_EQ(fi.grid_width(), (cam.intrinsics().width() + fi.patch_px() - 1) / fi.patch_px());
+  EXPECT_EQ(fi.data().size(), static_cast<size_t>(fi.grid_width()) * fi.grid_height() * fi.dimension());
   EXPECT_GT(frame.odometry_delta().x(), 0.0);  // moving forward
   EXPECT_GT(frame.speed_m_s(), 0.5);
 

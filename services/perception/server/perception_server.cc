@@ -2,7 +2,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
-#include "services/perception/sim_image_feature_encoder.h"
+#include "services/perception/feature_image_encoder.h"
 
 namespace altpilot::perception::server {
 absl::StatusOr<PerceptionServerConfig> PerceptionServerConfigFrom(const Config& c) {
@@ -22,14 +22,19 @@ absl::StatusOr<PerceptionServerConfig> PerceptionServerConfigFrom(const Config& 
   if (dim < 16 || dim > 8192) return absl::InvalidArgumentError("text_encoder.dimension must be in [16, 8192]");
   p.text_encoder.dimension = static_cast<int>(dim);
   ALTPILOT_ASSIGN_OR_RETURN(p.image_encoder, c.GetString("image_encoder.kind", p.image_encoder));
-  if (p.image_encoder != "sim") {
+  if (p.image_encoder != "feature_image") {
     return absl::InvalidArgumentError(absl::StrCat("image_encoder.kind '", p.image_encoder,
-                                                   "' is unknown; available: sim (the simulator's semantic camera)"));
+                                                   "' is unknown; available: feature_image (the camera delivers "
+                                                   "vision-language features)"));
   }
-  ALTPILOT_ASSIGN_OR_RETURN(p.sim_features.noise, c.GetDouble("image_encoder.noise", p.sim_features.noise));
-  ALTPILOT_ASSIGN_OR_RETURN(p.sim_features.wrong_label_probability,
-                  c.GetDouble("image_encoder.wrong_label_probability", p.sim_features.wrong_label_probability));
-  if (auto s = sim::ValidateSimFeatureOptions(p.sim_features); !s.ok()) return s;
+  LandmarkScoreOptions& score = p.perception.score;
+  std::string score_kind = score.score == LandmarkScoreOptions::Score::kSoftmax ? "softmax" : "cosine";
+  ALTPILOT_ASSIGN_OR_RETURN(score_kind, c.GetString("matching.score", score_kind));
+  if (score_kind != "softmax" && score_kind != "cosine") {
+    return absl::InvalidArgumentError(absl::StrCat("matching.score '", score_kind, "' is unknown; softmax or cosine"));
+  }
+  score.score = score_kind == "softmax" ? LandmarkScoreOptions::Score::kSoftmax : LandmarkScoreOptions::Score::kCosine;
+  ALTPILOT_ASSIGN_OR_RETURN(score.temperature, c.GetDouble("matching.temperature", score.temperature));
   BevOptions& b = p.perception.bev;
   ALTPILOT_ASSIGN_OR_RETURN(b.length_m, c.GetDouble("bev.length_m", b.length_m));
   ALTPILOT_ASSIGN_OR_RETURN(b.width_m, c.GetDouble("bev.width_m", b.width_m));
@@ -44,8 +49,9 @@ absl::StatusOr<PerceptionServerConfig> PerceptionServerConfigFrom(const Config& 
 
 absl::StatusOr<std::shared_ptr<const Perception>> MakePerception(const PerceptionServerConfig& config,
                                                                  std::shared_ptr<const text::TextEncoder> text) {
-  auto image = std::make_shared<const SimImageFeatureEncoder>(std::move(text), config.sim_features);
-  auto p = Perception::Create(config.perception, image);
+  if (text == nullptr) return absl::InvalidArgumentError("perception needs a text encoder");
+  auto image = std::make_shared<const FeatureImageEncoder>(text->dimension());
+  auto p = Perception::Create(config.perception, image, std::move(text));
   if (!p.ok()) return p.status();
   return std::shared_ptr<const Perception>(std::move(*p));
 }

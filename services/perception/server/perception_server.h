@@ -7,7 +7,6 @@
 #include "common/config.h"
 #include "common/rpc/server_runner.h"
 #include "services/perception/server/perception_grpc_service.h"
-#include "services/sim/sim_feature_encoder.h"
 
 namespace altpilot::perception::server {
 
@@ -16,15 +15,14 @@ inline constexpr int kDefaultPerceptionMetricsPort = 9152;
 
 // `altpilot serve perception` config: server.address / server.metrics_address /
 // server.max_message_bytes / server.workers, text_encoder.kind / .dimension (must equal the map
-// service's), image_encoder.kind ("sim": the simulator's semantic camera),
-// image_encoder.noise / image_encoder.wrong_label_probability, bev.length_m / bev.width_m /
+// service's), image_encoder.kind ("feature_image": the camera delivers a feature image),
+// matching.score ("softmax" | "cosine") / matching.temperature, bev.length_m / bev.width_m /
 // bev.x_min_m / bev.resolution_m, max_points.
 struct PerceptionServerConfig {
   rpc::ServerOptions server;
   int workers = 2;
   text::TextEncoderOptions text_encoder;
-  std::string image_encoder = "sim";
-  sim::SimFeatureOptions sim_features;
+  std::string image_encoder = "feature_image";
   PerceptionOptions perception;
 };
 

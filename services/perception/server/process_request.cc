@@ -77,6 +77,7 @@ absl::Status ProcessRequest(const Perception& perception, const text::TextEncode
       auto* pm = resp->add_matches();
       pm->set_id(req.landmarks(m.landmark).id());
       pm->set_similarity(m.similarity);
+      pm->set_cosine(m.cosine);
       pm->set_found(m.point >= 0);
       pm->mutable_position()->set_x(m.position.x());
       pm->mutable_position()->set_y(m.position.y());

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "absl/strings/str_cat.h"
+#include "services/perception/feature_image_encoder.h"
 
 namespace altpilot::perception::server {
 namespace {
@@ -62,29 +63,30 @@ absl::StatusOr<FrameInput> FromProto(const v1::SensorFrame& frame, size_t max_po
     s.intensity = l.intensity_size() ? l.intensity(i) : 0.0f;
   }
   in.frame_seed = frame.sequence() * 0x9e3779b97f4a7c15ULL + 1;
-  if (frame.has_camera() && !frame.camera().labels().empty()) {
+  if (frame.has_camera() && frame.camera().has_features() && !frame.camera().features().data().empty()) {
     const auto& c = frame.camera();
     const auto& k = c.intrinsics();
     if (k.width() == 0 || k.height() == 0 || k.width() > 8192 || k.height() > 8192) {
       return absl::InvalidArgumentError("camera intrinsics: width and height must be in [1, 8192]");
     }
-    if (c.labels().size() != 2ull * k.width() * k.height()) {
-      return absl::InvalidArgumentError(absl::StrCat("camera labels are ", c.labels().size(), " bytes; ", k.width(),
-                                                     "×", k.height(), " uint16 labels need ",
-                                                     2ull * k.width() * k.height()));
-    }
     if (!Finite(c.extrinsics()) || !std::isfinite(k.fx()) || !std::isfinite(k.fy()) || k.fx() <= 0 || k.fy() <= 0) {
       return absl::InvalidArgumentError("camera intrinsics/extrinsics must be finite with fx, fy > 0");
+    }
+    const auto& f = c.features();
+    if (f.grid_width() > 8192 || f.grid_height() > 8192 || f.patch_px() > 8192 || f.dimension() > 8192) {
+      return absl::InvalidArgumentError("camera features: grid, patch and dimension must be at most 8192");
     }
     CameraImage image;
     image.width = static_cast<int>(k.width());
     image.height = static_cast<int>(k.height());
-    image.labels.resize(static_cast<size_t>(image.width) * image.height);
-    const auto* bytes = reinterpret_cast<const unsigned char*>(c.labels().data());
-    for (size_t i = 0; i < image.labels.size(); ++i) {
-      image.labels[i] = static_cast<uint16_t>(bytes[2 * i] | (bytes[2 * i + 1] << 8));
-    }
-    for (const auto& [label, text] : c.label_text()) image.label_text[label] = text;
+    image.features.grid_width = static_cast<int>(f.grid_width());
+    image.features.grid_height = static_cast<int>(f.grid_height());
+    image.features.patch_px = static_cast<int>(f.patch_px());
+    image.features.dimension = static_cast<int>(f.dimension());
+    image.features.scale = f.scale();
+    image.features.values.assign(reinterpret_cast<const int8_t*>(f.data().data()),
+                                 reinterpret_cast<const int8_t*>(f.data().data()) + f.data().size());
+    if (auto s = ValidateFeatureImage(image); !s.ok()) return s;
     in.image = std::move(image);
     in.camera.width = static_cast<int>(k.width());
     in.camera.height = static_cast<int>(k.height());

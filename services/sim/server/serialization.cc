@@ -70,13 +70,16 @@ v1::SensorFrame ToProto(const SensorFrame& f, const Scenario& scenario) {
     c->mutable_intrinsics()->set_cx(o.cx());
     c->mutable_intrinsics()->set_cy(o.cy());
     *c->mutable_extrinsics() = ToProto(o.mount);
-    std::string bytes(f.camera.labels.size() * 2, '\0');
-    for (size_t i = 0; i < f.camera.labels.size(); ++i) {
-      bytes[2 * i] = static_cast<char>(f.camera.labels[i] & 0xff);
-      bytes[2 * i + 1] = static_cast<char>(f.camera.labels[i] >> 8);
-    }
-    c->set_labels(std::move(bytes));
-    for (const auto& [label, text] : f.label_text) (*c->mutable_label_text())[label] = text;
+    // The features only: the label image is truth.
+    const QuantizedFeatureImage& q = f.features;
+    auto* fi = c->mutable_features();
+    fi->set_grid_width(static_cast<uint32_t>(q.grid_width));
+    fi->set_grid_height(static_cast<uint32_t>(q.grid_height));
+    fi->set_patch_px(static_cast<uint32_t>(q.patch_px));
+    fi->set_dimension(static_cast<uint32_t>(q.dimension));
+    fi->set_scale(q.scale);
+    fi->set_data(reinterpret_cast<const char*>(q.values.data()), q.values.size());
+    fi->set_encoder("sim-vlm");
   }
   return out;
 }
