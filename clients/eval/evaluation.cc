@@ -267,6 +267,9 @@ absl::Status WriteResultsCsv(const std::vector<RunRecord>& records, const std::s
 
 absl::Status WriteEvaluationOutputs(const ShardInfo& info, const std::vector<RunRecord>& records,
                                     const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return absl::PermissionDeniedError(absl::StrCat("cannot create output directory '", dir, "': ", ec.message()));
   if (auto s = WriteResultsCsv(records, (fs::path(dir) / "results.csv").string()); !s.ok()) return s;
   if (auto s = WriteReports(records, dir); !s.ok()) return s;
   return WriteRunRecords(info, records, dir);  // last: its presence means the directory is complete

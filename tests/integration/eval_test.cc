@@ -199,7 +199,7 @@ TEST(Eval, ShardsMergeIntoTheUnshardedEvaluation) {
     return a;
   };
   const std::string whole = TempDir("eval_whole"), s1 = TempDir("eval_s1"), s2 = TempDir("eval_s2"),
-                    merged = TempDir("eval_merged");
+                    merged = TempDir("eval_merged") + "/new";  // merge creates its output directory
   ASSERT_EQ(RunCli(with({"--out", whole})), 0);
   ASSERT_EQ(RunCli(with({"--shard", "1/2", "--out", s1})), 0);
   ASSERT_EQ(RunCli(with({"--shard", "2/2", "--out", s2})), 0);
