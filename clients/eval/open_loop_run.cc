@@ -43,14 +43,10 @@ v1::InitializeRequest MakeInitialize(const RunSpec& spec, const v1::ResetRespons
   if (spec.mode == kModeGlobal) {
     req.set_global(true);
   } else {
-    // The true start on the given map, with a small covariance (a known start).
-    const double s = world.corruption_scale() > 0 ? world.corruption_scale() : 1.0;
-    const auto& c = world.corruption_center();
-    const auto& p = world.start_pose();
+    // The true start on the given map (through the scale and warp that move the truth), with a
+    // small covariance (a known start).
     auto* a = req.mutable_around();
-    a->mutable_pose()->set_x(c.x() + s * (p.x() - c.x()));
-    a->mutable_pose()->set_y(c.y() + s * (p.y() - c.y()));
-    a->mutable_pose()->set_theta(p.theta());
+    *a->mutable_pose() = world.start_pose_given();
     for (double v : {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.01}) a->add_covariance(v);
   }
   return req;

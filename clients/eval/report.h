@@ -68,7 +68,8 @@ std::string TablesMarkdown(const std::vector<RunRecord>& records);
 
 // report.html: one self-contained page (inline CSS and SVG; no script, font or network reference)
 // with the same tables and the figures: per map the trajectories, σ and error along the route of
-// the first open-loop run at 0 % noise; APE vs map noise; Recall@K; DCLR(r); APE vs FP and FN %.
+// the first open-loop run at 0 % noise; APE vs map noise (and warp); Recall@K; DCLR(r); APE vs FP
+// and FN % (medians over runs).
 std::string ReportHtml(const std::vector<RunRecord>& records);
 
 // Writes dir/tables.md and dir/report.html (creating `dir` if needed). Each file is replaced

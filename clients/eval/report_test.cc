@@ -204,6 +204,7 @@ TEST(ReportTest, AblationsAreRowsOfTheirOwnTableAndConsistencyIsReported) {
   EXPECT_THAT(md, HasSubstr("| method | APE 0 % | APE warp 5 m | inside 95 % (%) |\n"));
   EXPECT_THAT(md, HasSubstr("| ALT-Pilot w/o scale state | 4.00 (n=1; fail 100 %) | — | 40.00 (n=1) |\n"));
   EXPECT_THAT(md, HasSubstr("| open-loop | ALT-Pilot w/o scale state | 1 | 40.00 (n=1) | 7 (1 runs) | 1/1 (100 %) | 1/1 (100 %) |\n"));
+  EXPECT_THAT(ReportHtml(records), HasSubstr("APE vs map warp"));
 }
 
 TEST(ReportTest, ModesThatWereNotRunSaySo) {

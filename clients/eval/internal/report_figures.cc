@@ -8,6 +8,7 @@
 #include "clients/eval/internal/report_tables.h"
 #include "clients/eval/internal/svg_chart.h"
 #include "clients/eval/report.h"
+#include "clients/eval/statistics.h"
 
 namespace altpilot::eval::internal {
 namespace {
@@ -93,7 +94,8 @@ FigureGroup MapFigures(const std::vector<RunRecord>& records, const std::string&
   return group;
 }
 
-// Per method, `metric` averaged over the runs of `filter_at(x)` for each x; empty when nothing was measured.
+// Per method, the median of `metric` over the runs of `filter_at(x)` for each x (as in the tables);
+// empty when nothing was measured.
 template <typename FilterAt>
 std::vector<ChartSeries> CurveSeries(const std::vector<RunRecord>& records, const std::vector<double>& xs,
                                      FilterAt filter_at, Metric metric) {
@@ -105,15 +107,15 @@ std::vector<ChartSeries> CurveSeries(const std::vector<RunRecord>& records, cons
     for (const double x : xs) {
       RunFilter f = filter_at(x);
       f.method = m;
-      const Summary summary = MeanOf(records, f, metric);
-      if (summary.n > 0) s.points.push_back({x, summary.mean});
+      const std::optional<double> median = Median(Values(SelectRuns(records, f), metric));
+      if (median) s.points.push_back({x, *median});
     }
     if (!s.points.empty()) series.push_back(std::move(s));
   }
   return series;
 }
 
-// Per method, the mean of metrics[i] at x = xs[i] (K for Recall@K, r for DCLR(r)) over clean open-loop runs.
+// Per method, the median of metrics[i] at x = xs[i] (K for Recall@K, r for DCLR(r)) over clean open-loop runs.
 std::vector<ChartSeries> ParameterSeries(const std::vector<RunRecord>& records, const std::vector<double>& xs,
                                          const std::vector<Metric>& metrics) {
   std::vector<std::string> all;
@@ -122,8 +124,8 @@ std::vector<ChartSeries> ParameterSeries(const std::vector<RunRecord>& records, 
   for (const std::string& m : OrderMethods(all)) {
     ChartSeries s{MethodLabel(m), MethodColor(m), {}, true};
     for (size_t i = 0; i < xs.size(); ++i) {
-      const Summary summary = MeanOf(records, CleanOpenLoop(std::nullopt, m), metrics[i]);
-      if (summary.n > 0) s.points.push_back({xs[i], summary.mean});
+      const std::optional<double> median = Median(Values(SelectRuns(records, CleanOpenLoop(std::nullopt, m)), metrics[i]));
+      if (median) s.points.push_back({xs[i], *median});
     }
     if (!s.points.empty()) series.push_back(std::move(s));
   }
@@ -154,7 +156,7 @@ std::vector<FigureGroup> BuildFigures(const std::vector<RunRecord>& records) {
       records, noises, [](double noise) { return RunFilter{kModeOpenLoop, {}, {}, CleanCondition(noise), {}}; },
       &RunRecord::ape_m);
   if (!by_noise.empty()) {
-    groups.push_back({"APE vs map noise", "Open loop, error-free landmarks; mean over maps, scenarios and seeds.",
+    groups.push_back({"APE vs map noise", "Open loop, error-free landmarks; median over maps, scenarios and seeds.",
                       {LineChart(by_noise, {.title = "APE vs map noise",
                                             .x_label = "map noise (%)",
                                             .y_label = "APE (m)",
@@ -162,12 +164,32 @@ std::vector<FigureGroup> BuildFigures(const std::vector<RunRecord>& records) {
                                             .y_from_zero = true})}});
   }
 
+  const std::vector<double> warps = DistinctValues(records, kModeOpenLoop, &Condition::warp_m);
+  if (!warps.empty() && warps.back() > 0) {
+    std::vector<ChartSeries> by_warp = CurveSeries(
+        records, warps,
+        [](double warp) {
+          Condition c = CleanCondition(0);
+          c.warp_m = warp;
+          return RunFilter{kModeOpenLoop, {}, {}, c, {}};
+        },
+        &RunRecord::ape_m);
+    if (!by_warp.empty()) {
+      groups.push_back({"APE vs map warp", "Open loop, error-free landmarks; median over maps, scenarios and seeds.",
+                        {LineChart(by_warp, {.title = "APE vs map warp",
+                                             .x_label = "warp amplitude (m)",
+                                             .y_label = "APE (m)",
+                                             .x_from_zero = true,
+                                             .y_from_zero = true})}});
+    }
+  }
+
   const std::vector<ChartSeries> recall = ParameterSeries(
       records, {1, 3, 5}, {&RunRecord::recall_at_1, &RunRecord::recall_at_3, &RunRecord::recall_at_5});
   const std::vector<ChartSeries> dclr =
       ParameterSeries(records, {5, 10, 20}, {&RunRecord::dclr_5_m, &RunRecord::dclr_10_m, &RunRecord::dclr_20_m});
   if (!recall.empty() || !dclr.empty()) {
-    groups.push_back({"Topological accuracy", "Open loop, 0 % map noise, error-free landmarks; means over runs.",
+    groups.push_back({"Topological accuracy", "Open loop, 0 % map noise, error-free landmarks; medians over runs.",
                       {LineChart(recall, {.title = "Recall@K",
                                           .x_label = "K (nearest landmarks)",
                                           .y_label = "Recall@K",
