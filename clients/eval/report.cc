@@ -216,7 +216,10 @@ Tally ConvergedOf(const std::vector<RunRecord>& records, const RunFilter& filter
   return t;
 }
 
-bool IsFailedRun(const RunRecord& run) { return run.went_lost || (run.ape_m && *run.ape_m > kFailureApeM); }
+bool IsFailedRun(const RunRecord& run) {
+  if (run.went_lost || (run.ape_m && *run.ape_m > kFailureApeM)) return true;
+  return run.spec.mode == kModeGlobal && run.converged == std::optional<bool>(false);
+}
 
 Tally ArrivedOf(const std::vector<RunRecord>& records, const RunFilter& filter) {
   Tally t;

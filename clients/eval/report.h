@@ -47,7 +47,8 @@ struct Tally {
 // Runs with a converge_m (an empty one never converged). The mean distance to converge over the
 // runs that did is MeanOf(records, filter, &RunRecord::converge_m).
 Tally ConvergedOf(const std::vector<RunRecord>& records, const RunFilter& filter);
-// A failed run: it went LOST at some tick, or its APE exceeds kFailureApeM.
+// A failed run: it went LOST at some tick, or its APE exceeds kFailureApeM (a global-start run
+// that never converged has no APE: it fails).
 inline constexpr double kFailureApeM = 10;
 bool IsFailedRun(const RunRecord& run);
 
