@@ -24,10 +24,10 @@ struct PlacementOptions {
   uint64_t seed = 1;
   // Objects per km of road centerline.
   double density_per_km = 10.0;
-  // Tags to draw from, uniformly.
+  // Tags to draw from, uniformly ("tree" is not one by default: trees are the world's distractors).
   std::vector<std::string> tags = {"bench",     "street lamp", "stop sign", "traffic signals", "bus stop",
                                    "fountain",  "mailbox",     "fire hydrant", "trash can",    "atm",
-                                   "information board", "bicycle parking", "tree", "telephone booth"};
+                                   "information board", "bicycle parking", "telephone booth"};
   // Distance of an object from the road edge onto the sidewalk, meters [min, max].
   double edge_offset_min_m = 0.6;
   double edge_offset_max_m = 2.0;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -27,8 +28,11 @@ World MakeWorld(int n, const std::vector<std::string>& kinds = {"bench", "pole",
   return w;
 }
 
+// The map without its realism (every object mapped, no click noise), so counts and positions
+// are those of the false negatives / positives alone.
 CorruptionOptions Opts(double fn, double fp, uint64_t seed = 7) {
   CorruptionOptions o;
+  o.oracle_map = true;
   o.false_negative_pct = fn;
   o.false_positive_pct = fp;
   o.seed = seed;
@@ -104,15 +108,16 @@ TEST(CorruptLandmarks, SingleKindWorldUsesFallbackTags) {
   EXPECT_EQ(impossible.status().code(), absl::StatusCode::kInvalidArgument);
 }
 
-TEST(CorruptLandmarks, ScaleMovesAPointToOnePlusSTimesItsDistance) {
+TEST(CorruptLandmarks, ScaleLandmarksMovesAPointToOnePlusSTimesItsDistance) {
   CorruptionTransform t;
   t.center = Eigen::Vector2d(100.0, -50.0);
   t.scale = 1.0 + 15.0 / 100.0;
   const std::vector<Eigen::Vector2d> points = {t.center + Eigen::Vector2d(30.0, 40.0),
                                                t.center + Eigen::Vector2d(-7.0, 0.0), t.center};
   const std::vector<std::string> tags = {"pole", "tree", "bench"};
-  CorruptionOptions o;
+  CorruptionOptions o = Opts(0, 0);
   o.scale_pct = 15.0;
+  o.scale_landmarks = true;
   const auto c = CorruptLandmarks(points, tags, t, o);
   ASSERT_TRUE(c.ok());
   for (int i = 0; i < 3; ++i) {
@@ -130,7 +135,7 @@ TEST(CorruptLandmarks, ScaleMovesAPointToOnePlusSTimesItsDistance) {
 
 TEST(CorruptLandmarks, PositionNoiseHasItsSigma) {
   const World w = MakeWorld(5000);
-  CorruptionOptions o;
+  CorruptionOptions o = Opts(0, 0);
   o.landmark_noise_sigma_m = 0.5;
   const auto c = CorruptLandmarks(w.positions, w.tags, CorruptionTransform(), o);
   ASSERT_TRUE(c.ok());
@@ -191,6 +196,115 @@ TEST(CorruptLandmarks, FalseNegativesIndependentOfFalsePositivePct) {
   for (int i : KeptObjects(*more)) EXPECT_TRUE(KeptObjects(*base).count(i)) << i;
 }
 
+// By default the map has half of the world's objects (exactly round(0.5 N), a seeded choice),
+// false negatives and positives are percentages of that mapped set, and every mapped position
+// carries the 3 m click noise.
+TEST(CorruptLandmarks, DefaultMapHasHalfTheObjectsWithClickNoise) {
+  const World w = MakeWorld(4001);
+  CorruptionOptions o;
+  o.false_negative_pct = 20;
+  const auto c = CorruptLandmarks(w.positions, w.tags, CorruptionTransform(), o);
+  ASSERT_TRUE(c.ok()) << c.status();
+  ASSERT_EQ(c->mapped.size(), 4001u);
+  const int mapped = static_cast<int>(std::count(c->mapped.begin(), c->mapped.end(), 1));
+  EXPECT_EQ(mapped, 2001);  // round(2000.5)
+  EXPECT_EQ(c->unmapped, 2000);
+  EXPECT_EQ(c->false_negatives, 400);  // round(0.2 × 2001)
+  EXPECT_EQ(c->landmarks.size(), 1601u);
+  double sum = 0, sum_sq = 0;
+  for (const auto& l : c->landmarks) {
+    EXPECT_TRUE(c->mapped[l.world_object]);
+    const Eigen::Vector2d e = l.position - w.positions[l.world_object];
+    sum += e.x() + e.y();
+    sum_sq += e.squaredNorm();
+  }
+  const double n = 2.0 * c->landmarks.size();
+  EXPECT_NEAR(sum / n, 0.0, 0.2);
+  EXPECT_NEAR(std::sqrt(sum_sq / n), 3.0, 0.15);  // per-axis σ; standard error ≈ 1.8 %
+  // Another seed maps another half; coverage 1 maps all.
+  o.seed = 8;
+  const auto other = CorruptLandmarks(w.positions, w.tags, CorruptionTransform(), o);
+  ASSERT_TRUE(other.ok());
+  EXPECT_NE(other->mapped, c->mapped);
+  o.map_coverage = 0.25;
+  const auto quarter = CorruptLandmarks(w.positions, w.tags, CorruptionTransform(), o);
+  ASSERT_TRUE(quarter.ok());
+  EXPECT_EQ(std::count(quarter->mapped.begin(), quarter->mapped.end(), 1), 1000);
+}
+
+// The oracle map is the old behaviour: every object mapped, at its exact (transformed) position.
+TEST(CorruptLandmarks, OracleMapHasEveryObjectExactly) {
+  const World w = MakeWorld(50);
+  CorruptionOptions o;
+  o.oracle_map = true;
+  const auto c = CorruptLandmarks(w.positions, w.tags, CorruptionTransform(), o);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c->landmarks.size(), 50u);
+  for (size_t i = 0; i < 50; ++i) EXPECT_EQ(c->landmarks[i].position, w.positions[i]);
+  EXPECT_EQ(Effective(o).map_coverage, 1.0);
+  EXPECT_EQ(Effective(o).trace_offset_m, 0.0);
+  EXPECT_EQ(Effective(o).width_error_pct, 0.0);
+}
+
+// The paper's map noise scales the roads only: landmarks keep their true positions (plus the
+// frame shift); with scale_landmarks they ride along with the transform, warp included.
+TEST(CorruptLandmarks, ScaleKeepsLandmarksTrueUnlessScaleLandmarks) {
+  const World w = MakeWorld(40);
+  CorruptionTransform t;
+  t.scale = 1.2;
+  t.warp = SmoothField::Make(5.0, 150.0, 3, {});
+  t.shift = Eigen::Vector2d(0.3, -0.2);
+  CorruptionOptions o = Opts(0, 0);
+  o.scale_pct = 20;
+  o.warp_m = 5;
+  const auto kept = CorruptLandmarks(w.positions, w.tags, t, o);
+  ASSERT_TRUE(kept.ok());
+  for (const auto& l : kept->landmarks) {
+    EXPECT_NEAR((l.position - (w.positions[l.world_object] + t.shift)).norm(), 0.0, 1e-12);
+  }
+  o.scale_landmarks = true;
+  const auto scaled = CorruptLandmarks(w.positions, w.tags, t, o);
+  ASSERT_TRUE(scaled.ok());
+  for (const auto& l : scaled->landmarks) {
+    EXPECT_NEAR((l.position - t.Apply(w.positions[l.world_object])).norm(), 0.0, 1e-12);
+  }
+}
+
+// The warp is bounded by its amplitude over the points it is fitted to (and reaches it), and
+// smooth: over 10 m its displacement changes by at most amplitude × 10 m × |k|max × waves.
+TEST(CorruptionTransform, WarpIsBoundedSmoothAndTurnsHeadings) {
+  std::vector<Eigen::Vector2d> grid;
+  for (double x = -400; x <= 400; x += 20) {
+    for (double y = -400; y <= 400; y += 20) grid.emplace_back(x, y);
+  }
+  for (uint64_t seed : {1, 2, 3}) {
+    CorruptionTransform t;
+    t.warp = SmoothField::Make(6.0, 150.0, seed, grid);
+    double max_d = 0, max_step = 0;
+    for (const auto& p : grid) {
+      max_d = std::max(max_d, (t.Apply(p) - p).norm());
+      const Eigen::Vector2d q = p + Eigen::Vector2d(10.0, 0.0);
+      max_step = std::max(max_step, ((t.Apply(q) - q) - (t.Apply(p) - p)).norm());
+    }
+    EXPECT_NEAR(max_d, 6.0, 1e-9) << seed;
+    // Wavelengths >= 4 × 150 × 0.7 = 420 m: over 10 m a single wave of amplitude a changes by
+    // at most a × 2π × 10 / 420; here the step is bounded well below a meter.
+    EXPECT_LT(max_step, 0.9) << seed;
+    EXPECT_GT(max_step, 0.01) << seed;
+    // The heading turns with the local rotation of the field; a straight line of poses stays
+    // tangent to its image.
+    const geo::Pose2 a(50, 20, 0.3);
+    const geo::Pose2 ga = t.Apply(a);
+    const Eigen::Vector2d ahead = a.translation() + 0.01 * Eigen::Vector2d(std::cos(0.3), std::sin(0.3));
+    const Eigen::Vector2d d = t.Apply(ahead) - ga.translation();
+    EXPECT_NEAR(std::atan2(d.y(), d.x()), ga.theta(), 1e-5);
+  }
+  // No fit points: the amplitude bounds the field everywhere.
+  const SmoothField f = SmoothField::Make(2.0, 100.0, 9, {});
+  for (const auto& p : grid) EXPECT_LE(f.At(p).norm(), 2.0 + 1e-12);
+  EXPECT_TRUE(SmoothField::Make(0.0, 100.0, 9, grid).zero());
+}
+
 TEST(ValidateCorruptionOptions, RejectsBadPercentagesAndSigma) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_TRUE(ValidateCorruptionOptions(CorruptionOptions()).ok());
@@ -208,6 +322,19 @@ TEST(ValidateCorruptionOptions, RejectsBadPercentagesAndSigma) {
   o = CorruptionOptions();
   o.landmark_noise_sigma_m = -0.1;
   EXPECT_EQ(ValidateCorruptionOptions(o).code(), absl::StatusCode::kInvalidArgument);
+  const auto rejects = [](void (*edit)(CorruptionOptions&), const char* field) {
+    CorruptionOptions bad;
+    edit(bad);
+    const absl::Status s = ValidateCorruptionOptions(bad);
+    EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << field;
+    EXPECT_NE(std::string(s.message()).find(field), std::string::npos) << s.message();
+  };
+  rejects([](CorruptionOptions& c) { c.map_coverage = 1.5; }, "map_coverage");
+  rejects([](CorruptionOptions& c) { c.click_noise_sigma_m = -1; }, "click_noise_sigma_m");
+  rejects([](CorruptionOptions& c) { c.warp_m = -2; }, "warp_m");
+  rejects([](CorruptionOptions& c) { c.warp_correlation_m = 1; }, "warp_correlation_m");
+  rejects([](CorruptionOptions& c) { c.trace_offset_m = 1000; }, "trace_offset_m");
+  rejects([](CorruptionOptions& c) { c.width_error_pct = 95; }, "width_error_pct");
 
   const World w = MakeWorld(10);
   EXPECT_EQ(CorruptLandmarks(w.positions, w.tags, CorruptionTransform(), Opts(60, 50)).status().code(),

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <iostream>
 #include <limits>
 #include <string>
@@ -26,7 +27,7 @@ Moments MeanStd(const std::vector<double>& xs) {
 }
 
 OdometryOptions Only(double scale, double bias, double walk, double translation) {
-  OdometryOptions o;
+  OdometryOptions o = OdometryOptions::Perfect();
   o.scale_error_sigma = scale;
   o.heading_bias_sigma_rad_per_m = bias;
   o.heading_walk_rad_per_sqrt_m = walk;
@@ -76,9 +77,12 @@ TEST(OdometryModel, SameSeedSameDrift) {
 }
 
 // A 10 km straight drive in 0.5 m increments: the accumulated heading error per meter is the
-// run's bias (the walk adds σ_w / √D = 1e-5 rad/m), and the reported length is (1 + s) D.
+// run's bias (the walk adds σ_w / √D = 1e-5 rad/m), and the reported length is (1 + s) D (no
+// failures and no slip here: their own tests follow).
 TEST(OdometryModel, LongStraightDriveRecoversBiasAndScale) {
-  const OdometryOptions options;
+  OdometryOptions options;
+  options.failure_rate_per_km = 0;
+  options.slip_per_m_s = 0;
   for (uint64_t seed : {1, 2, 3, 4, 5}) {
     OdometryModel model(options, seed);
     const double step = 0.5, distance = 10000.0;
@@ -138,12 +142,105 @@ TEST(OdometryModel, NoiseFollowsTheDirectionOfMotion) {
   EXPECT_NEAR(r.translation().norm(), 5.0 * (1.0 + model.scale_error()), 1e-12);
 }
 
-TEST(OdometryModel, StationaryRotationIsExact) {
-  OdometryModel model(OdometryOptions(), 5);
+TEST(OdometryModel, StationaryRotationIsExactWithoutYawErrors) {
+  OdometryOptions options;
+  options.yaw_scale_sigma = options.yaw_noise_rad_per_sqrt_rad = 0;
+  OdometryModel model(options, 5);
   const geo::Pose2 r = model.Corrupt(geo::Pose2(0, 0, 0.2));
   EXPECT_EQ(r.x(), 0.0);
   EXPECT_EQ(r.y(), 0.0);
   EXPECT_NEAR(r.theta(), 0.2, 1e-15);
+}
+
+// The yaw error is proportional to the angle turned: a run's gain error g makes every turn come
+// out (1 + g) times the truth, so the error of a 180° turn is twice that of a 90° turn, and
+// driving straight adds none of it.
+TEST(OdometryModel, YawErrorIsProportionalToTheAngleTurned) {
+  OdometryOptions options = OdometryOptions::Perfect();
+  options.yaw_scale_sigma = 0.03;
+  std::vector<double> gains;
+  for (uint64_t seed = 1; seed <= 2000; ++seed) {
+    OdometryModel model(options, seed);
+    double err90 = 0, err180 = 0;
+    for (int i = 0; i < 10; ++i) err90 += model.Corrupt(geo::Pose2(0.5, 0.0, M_PI / 20)).theta() - M_PI / 20;
+    for (int i = 0; i < 20; ++i) err180 += model.Corrupt(geo::Pose2(0.5, 0.0, M_PI / 20)).theta() - M_PI / 20;
+    const double straight = model.Corrupt(geo::Pose2(5.0, 0.0, 0.0)).theta();
+    ASSERT_NEAR(err180, 2 * err90, 1e-9) << "seed " << seed;
+    ASSERT_NEAR(err90, model.yaw_scale_error() * M_PI / 2, 1e-9);
+    ASSERT_EQ(straight, 0.0);
+    gains.push_back(model.yaw_scale_error());
+  }
+  EXPECT_NEAR(MeanStd(gains).stddev, 0.03, 0.003);
+  // With the white part, the error variance grows with the angle turned (σ_y² |θ|).
+  options = OdometryOptions::Perfect();
+  options.yaw_noise_rad_per_sqrt_rad = 0.02;
+  for (double total : {M_PI / 2, 2 * M_PI}) {
+    std::vector<double> errors;
+    for (uint64_t seed = 1; seed <= 2000; ++seed) {
+      OdometryModel model(options, seed);
+      double e = 0;
+      for (int i = 0; i < 20; ++i) e += model.Corrupt(geo::Pose2(0.5, 0.0, total / 20)).theta() - total / 20;
+      errors.push_back(e);
+    }
+    EXPECT_NEAR(std::pow(MeanStd(errors).stddev, 2) / (0.02 * 0.02 * total), 1.0, 0.1) << total;
+  }
+}
+
+// Slip: the faster, the shorter the reported distance; sideways to the outside of a turn.
+TEST(OdometryModel, SlipGrowsWithSpeed) {
+  OdometryOptions options = OdometryOptions::Perfect();
+  options.slip_per_m_s = 0.002;
+  options.lateral_slip_s = 0.05;
+  OdometryModel model(options, 1);
+  const geo::Pose2 slow = model.Corrupt(geo::Pose2(0.2, 0.0, 0.0), 0.1);  // 2 m/s
+  const geo::Pose2 fast = model.Corrupt(geo::Pose2(1.5, 0.0, 0.0), 0.1);  // 15 m/s
+  EXPECT_NEAR(slow.x(), 0.2 * (1 - 0.004), 1e-12);
+  EXPECT_NEAR(fast.x(), 1.5 * (1 - 0.03), 1e-12);
+  const geo::Pose2 left_turn = model.Corrupt(geo::Pose2(1.0, 0.0, 0.1), 0.1);  // 10 m/s
+  EXPECT_NEAR(left_turn.y(), -0.05 * 10 * 0.1, 1e-12);  // to the right: outside of a left turn
+}
+
+TEST(OdometryModel, ReportedSpeedHasBiasAndNoise) {
+  OdometryOptions options = OdometryOptions::Perfect();
+  options.speed_bias_sigma = 0.02;
+  options.speed_noise_m_s = 0.1;
+  OdometryModel model(options, 17);
+  EXPECT_EQ(model.CorruptSpeed(0.0), 0.0);
+  std::vector<double> readings;
+  for (int i = 0; i < 4000; ++i) readings.push_back(model.CorruptSpeed(10.0));
+  const Moments m = MeanStd(readings);
+  EXPECT_NEAR(m.mean, 10.0 * (1 + model.speed_bias()), 0.01);
+  EXPECT_NEAR(m.stddev, 0.1, 0.01);
+  EXPECT_NE(model.speed_bias(), 0.0);
+}
+
+// Failures: at a rate per km, lasting 1–2 s, with the translation under-reported meanwhile.
+TEST(OdometryModel, ShortFailuresUnderReportTranslation) {
+  OdometryOptions options = OdometryOptions::Perfect();
+  options.failure_rate_per_km = 5;
+  options.failure_min_s = 1.0;
+  options.failure_max_s = 2.0;
+  options.failure_translation_factor = 0.2;
+  OdometryModel model(options, 3);
+  int failures = 0, failing_ticks = 0, run = 0, longest = 0;
+  const double dt = 0.1, step = 1.0;  // 10 m/s for 200 km
+  for (int i = 0; i < 200000; ++i) {
+    const geo::Pose2 r = model.Corrupt(geo::Pose2(step, 0.0, 0.0), dt);
+    if (model.failing()) {
+      EXPECT_NEAR(r.x(), 0.2 * step, 1e-12);
+      failures += run == 0;
+      ++failing_ticks;
+      longest = std::max(longest, ++run);
+    } else {
+      EXPECT_NEAR(r.x(), step, 1e-12);
+      run = 0;
+    }
+  }
+  // 5 per km over the 200 km less the distance driven while failing (no new failure then):
+  // 0.005 per tick over 200000 − 15.5 F ticks gives F ≈ 930 (σ ≈ 30).
+  EXPECT_NEAR(failures, 930, 100);
+  EXPECT_LE(longest, 21);
+  EXPECT_NEAR(static_cast<double>(failing_ticks) / failures, 15.0, 1.5);  // mean 1.5 s at 0.1 s
 }
 
 TEST(ValidateOdometryOptions, RejectsNegativeAndNonFinite) {
@@ -156,6 +253,13 @@ TEST(ValidateOdometryOptions, RejectsNegativeAndNonFinite) {
             absl::StatusCode::kInvalidArgument);
   const absl::Status s = ValidateOdometryOptions(Only(0, 0, 0, -1));
   EXPECT_NE(std::string(s.message()).find("translation_noise_m_per_sqrt_m"), std::string::npos);
+  OdometryOptions o;
+  o.failure_min_s = 3;
+  o.failure_max_s = 2;
+  EXPECT_EQ(ValidateOdometryOptions(o).code(), absl::StatusCode::kInvalidArgument);
+  o = OdometryOptions();
+  o.yaw_scale_sigma = -1;
+  EXPECT_NE(std::string(ValidateOdometryOptions(o).message()).find("yaw_scale_sigma"), std::string::npos);
 }
 
 }  // namespace

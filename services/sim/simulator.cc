@@ -50,7 +50,13 @@ absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Create(const Scenario& sce
   const auto t0 = std::chrono::steady_clock::now();
   auto map = map::RoadMap::Load(scenario.map_path);
   if (!map.ok()) return map.status();
-  auto world = World::Build(*map, scenario.world);
+  WorldOptions world_options = scenario.world;
+  if (scenario.corruption.oracle_map) {
+    world_options.curb_variation = false;
+    world_options.parked_car_share = 0;
+    world_options.pole_density_per_km = world_options.tree_density_per_km = 0;
+  }
+  auto world = World::Build(*map, world_options);
   if (!world.ok()) return world.status();
 
   std::unique_ptr<Simulator> sim(new Simulator());
@@ -75,19 +81,29 @@ absl::StatusOr<std::unique_ptr<Simulator>> Simulator::Create(const Scenario& sce
     sim->feature_encoder_ = std::move(*features);
   }
 
-  // The map the car is given: scaled about the map frame's origin (the center of the drivable
-  // network's lat/lon box), so the given map loads with the same frame.
-  sim->transform_.center = Eigen::Vector2d::Zero();
-  sim->transform_.scale = 1.0 + scenario.corruption.scale_pct / 100.0;
+  // The map the car is given: its roads (scaled and warped about the map frame's origin, so the
+  // given map loads with nearly the same frame; the rest is the transform's shift), then its
+  // landmarks (of the landmark-kind objects; distractors are in no map).
+  sim->transform_ = MakeTruthTransform(**map, scenario.corruption);
+  sim->given_roads_ = BuildGivenRoads(**map, scenario.corruption, &sim->transform_);
   std::vector<Eigen::Vector2d> positions;
   std::vector<std::string> tags;
-  for (const auto& o : sim->world_->objects()) {
-    positions.push_back(o.position);
-    tags.push_back(o.tag);
+  std::vector<int> object_of;
+  const auto& objects = sim->world_->objects();
+  for (int i = 0; i < static_cast<int>(objects.size()); ++i) {
+    if (objects[i].distractor) continue;
+    positions.push_back(objects[i].position);
+    tags.push_back(objects[i].tag);
+    object_of.push_back(i);
   }
   auto given = CorruptLandmarks(positions, tags, sim->transform_, scenario.corruption);
   if (!given.ok()) return given.status();
   sim->given_ = std::move(*given);
+  for (GivenLandmark& g : sim->given_.landmarks) g.world_object = object_of[g.world_object];
+  for (size_t k = 0; k < positions.size(); ++k) {
+    sim->world_landmarks_.push_back(
+        {object_of[k], tags[k], sim->transform_.Apply(positions[k]), sim->given_.mapped[k] != 0});
+  }
   sim->build_ms_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return sim;
 }
@@ -112,6 +128,7 @@ absl::Status Simulator::Teleport(const geo::Pose2& pose) {
   state_.pose = pose;
   state_.speed_m_s = 0.0;
   last_sensed_pose_ = pose;
+  last_sensed_time_s_ = time_s_;
   return absl::OkStatus();
 }
 
@@ -119,9 +136,11 @@ SensorFrame Simulator::Sense() {
   SensorFrame f;
   f.sequence = sequence_++;
   f.time_s = time_s_;
-  f.speed_m_s = state_.speed_m_s;
-  f.odometry_delta = odometry_->Corrupt(geo::Between(last_sensed_pose_, state_.pose));
+  f.speed_m_s = odometry_->CorruptSpeed(state_.speed_m_s);
+  const double dt = time_s_ - last_sensed_time_s_;
+  f.odometry_delta = odometry_->Corrupt(geo::Between(last_sensed_pose_, state_.pose), dt > 0 ? dt : 0.1);
   last_sensed_pose_ = state_.pose;
+  last_sensed_time_s_ = time_s_;
   last_point_class_.clear();
   last_point_object_.clear();
   if (scenario_.lidar_enabled) {

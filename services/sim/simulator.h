@@ -12,6 +12,7 @@
 #include "absl/status/statusor.h"
 #include "common/geo/geodesy.h"
 #include "common/text/text_encoder.h"
+#include "services/sim/given_map.h"
 #include "services/sim/map_corruption.h"
 #include "services/sim/odometry_model.h"
 #include "services/sim/sensors.h"
@@ -22,6 +23,8 @@
 namespace altpilot::sim {
 
 // One run: which map, where the vehicle starts, every sensor/world/noise knob, the seed.
+// `corruption.oracle_map` also turns the world's realism off (no distractors, the same curb on
+// every road): with it, the world is the map at 0 % noise (the old simulator).
 struct Scenario {
   std::string map_path;
   // Start in the true map frame, or (when set) at a WGS84 position with `start_heading`.
@@ -29,7 +32,7 @@ struct Scenario {
   std::optional<geo::LatLon> start_latlon;
   double start_heading = 0.0;
   uint64_t seed = 1;
-  WorldOptions world;
+  WorldOptions world = RealisticWorldOptions();
   LidarOptions lidar;
   CameraOptions camera;
   bool lidar_enabled = true;
@@ -56,14 +59,22 @@ struct SensorFrame {
   double speed_m_s = 0.0;
 };
 
+// An object of a landmark kind in the world (distractors excluded), for evaluation.
+struct WorldLandmark {
+  int world_object = -1;  // index into World::objects()
+  std::string tag;        // true tag
+  Eigen::Vector2d position_given = Eigen::Vector2d::Zero();  // true position through the truth transform
+  bool mapped = false;    // in the given map (before false negatives)
+};
+
 struct Truth {
   double time_s = 0.0;
   geo::Pose2 pose;        // true map frame
   geo::Pose2 pose_given;  // on the given (corrupted) map
-  double speed_m_s = 0.0;
+  double speed_m_s = 0.0;  // true
   double distance_m = 0.0;
   std::vector<SurfaceClass> point_class;  // of the last frame's LiDAR returns
-  std::vector<int> point_object;          // landmark object index or -1
+  std::vector<int> point_object;          // World::objects() index (distractors too) or -1
 };
 
 // The simulator: a true world built from the map, a vehicle in it, its sensors, and the
@@ -86,8 +97,13 @@ class Simulator {
 
   Truth truth() const;
   const World& world() const { return *world_; }
+  // The transform that moves the truth onto the given map (scale, warp, frame shift).
   const CorruptionTransform& corruption() const { return transform_; }
+  // given_landmarks().landmarks[i].world_object indexes World::objects(); `mapped` is per
+  // world_landmarks() entry.
   const CorruptedLandmarks& given_landmarks() const { return given_; }
+  const GivenRoads& given_roads() const { return given_roads_; }
+  const std::vector<WorldLandmark>& world_landmarks() const { return world_landmarks_; }
   const Scenario& scenario() const { return scenario_; }
   // The camera's feature model (null when the camera is disabled).
   const SimFeatureEncoder* feature_encoder() const { return feature_encoder_.get(); }
@@ -104,7 +120,10 @@ class Simulator {
   std::mt19937_64 sensor_rng_;
   CorruptionTransform transform_;
   CorruptedLandmarks given_;
+  GivenRoads given_roads_;
+  std::vector<WorldLandmark> world_landmarks_;
   geo::Pose2 last_sensed_pose_;
+  double last_sensed_time_s_ = 0.0;
   uint64_t sequence_ = 0;
   double time_s_ = 0.0;
   double distance_m_ = 0.0;

@@ -52,6 +52,23 @@ absl::Status ValidateWorldOptions(const WorldOptions& o) {
   if (!InRange(o.curb_width_m, 0.0, 5.0) || !InRange(o.curb_height_m, 0.0, 2.0)) {
     return absl::InvalidArgumentError("world options: curb_width_m must be in [0, 5] m and curb_height_m in [0, 2] m");
   }
+  if (!InRange(o.curb_height_min_m, 0.0, 2.0) || !InRange(o.curb_height_max_m, o.curb_height_min_m, 2.0)) {
+    return absl::InvalidArgumentError(absl::StrCat("world options: curb heights need 0 <= curb_height_min_m (",
+                                                   o.curb_height_min_m, ") <= curb_height_max_m (",
+                                                   o.curb_height_max_m, ") <= 2 m"));
+  }
+  if (!InRange(o.no_curb_share, 0.0, 1.0) || !InRange(o.parked_car_share, 0.0, 1.0)) {
+    return absl::InvalidArgumentError("world options: no_curb_share and parked_car_share must be in [0, 1]");
+  }
+  if (!InRange(o.driveway_spacing_m, 0.0, 10000.0) || !InRange(o.driveway_width_m, 0.0, 50.0) ||
+      (o.driveway_spacing_m > 0 && o.driveway_spacing_m < 2 * o.driveway_width_m)) {
+    return absl::InvalidArgumentError(
+        "world options: driveway_spacing_m must be 0 or in [2 × driveway_width_m, 10000] m, driveway_width_m in "
+        "[0, 50] m");
+  }
+  if (!InRange(o.pole_density_per_km, 0.0, 1000.0) || !InRange(o.tree_density_per_km, 0.0, 1000.0)) {
+    return absl::InvalidArgumentError("world options: pole and tree densities must be in [0, 1000] per km");
+  }
   if (!InRange(o.sidewalk_width_m, 0.0, 50.0)) {
     return absl::InvalidArgumentError("world options: sidewalk_width_m must be in [0, 50] m");
   }
@@ -63,6 +80,15 @@ absl::Status ValidateWorldOptions(const WorldOptions& o) {
         absl::StrCat("world options: default_building_height_m must be in (0, ", kMaxHeightM, "] m"));
   }
   return absl::OkStatus();
+}
+
+WorldOptions RealisticWorldOptions() {
+  WorldOptions o;
+  o.curb_variation = true;
+  o.parked_car_share = 0.25;
+  o.pole_density_per_km = 10.0;
+  o.tree_density_per_km = 10.0;
+  return o;
 }
 
 struct World::Impl {

@@ -33,6 +33,29 @@ struct WorldOptions {
   // height, then a sidewalk at curb height.
   double curb_width_m = 0.15;
   double curb_height_m = 0.15;
+  // Curbs vary (when curb_variation): per OSM way a height ~ U(curb_height_min_m,
+  // curb_height_max_m), or none at all (sidewalk flush with the road) for a share no_curb_share of
+  // the ways; and driveways: gaps of driveway_width_m where curb and sidewalk are at road level,
+  // one per driveway_spacing_m of curb on average (0 = none). Drawn from `seed`. Without
+  // curb_variation every road has curb_height_m everywhere. Off in a default-constructed
+  // WorldOptions (the plain world, a building block); on in RealisticWorldOptions(), which a
+  // Scenario starts from.
+  bool curb_variation = false;
+  double curb_height_min_m = 0.0;
+  double curb_height_max_m = 0.20;
+  double no_curb_share = 0.15;
+  double driveway_spacing_m = 40.0;
+  double driveway_width_m = 4.0;
+  // Distractors: objects of the world that are not landmarks of any map (LandmarkObject::distractor):
+  // parked cars (4.5 × 1.8 × 1.5 m boxes on the road at its edge) over parked_car_share of the
+  // curb length of roads at least 6 m wide, and poles and trees on the sidewalks (per km of road).
+  // Drawn from `seed`. Their tags are "car", "pole", "tree"; a kind that is also a landmark kind
+  // of this world is left out (its unmapped objects are already the unmapped share of the map).
+  // None in a default-constructed WorldOptions; see RealisticWorldOptions().
+  double parked_car_share = 0.0;
+  double pole_density_per_km = 0.0;
+  double tree_density_per_km = 0.0;
+  uint64_t seed = 1;
   double sidewalk_width_m = 2.5;
   // Flat ground beyond the sidewalks (lawn, verge).
   double ground_height_m = 0.10;
@@ -48,6 +71,10 @@ struct WorldOptions {
 
 absl::Status ValidateWorldOptions(const WorldOptions& options);
 
+// The simulator's default world: WorldOptions{} with curb variation on and distractors (parked
+// cars over 25 % of the curb length, 10 poles and 10 trees per km of road).
+WorldOptions RealisticWorldOptions();
+
 // The truth the sensors see: a 2.5D surface (road ribbons, curbs, sidewalks, ground, extruded
 // buildings) rasterized lazily in tiles, plus 3D landmark objects (cylinders and boxes). Ray
 // casting walks nested grids (tiles and 16×16-cell blocks with their maximum height, then fine
@@ -57,7 +84,8 @@ absl::Status ValidateWorldOptions(const WorldOptions& options);
 class World {
  public:
   // The world of `map` with the landmark objects of its OSM landmarks (or placed along its roads,
-  // see WorldOptions). INVALID_ARGUMENT for bad options or a null map.
+  // see WorldOptions), then its distractors (PlaceDistractors): objects() holds the landmark-kind
+  // objects first. INVALID_ARGUMENT for bad options or a null map.
   static absl::StatusOr<std::unique_ptr<World>> Build(std::shared_ptr<const map::RoadMap> map,
                                                       const WorldOptions& options);
   // The same with the given objects instead (object i gets LandmarkLabel(i)); every object stands

@@ -43,13 +43,16 @@ struct Primitive {
   Eigen::Vector2d half_extent = {0.5, 0.5};           // kBox: half sizes along object x / y
 };
 
-// A physical object standing for a language landmark ("bench", "stop sign").
+// A physical object standing for a language landmark ("bench", "stop sign"), or a distractor.
 struct LandmarkObject {
   std::string tag;                                   // the landmark's text ("bench")
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  // world frame
   double yaw = 0.0;                                  // radians; objects face the road
   std::vector<Primitive> parts;
   std::string osm_ref;                               // "node/<id>" when it came from the map file
+  // Not of a landmark kind (a parked car, a pole, a tree): never in any map, `tag` is its kind
+  // text ("car", "pole", "tree"), what a camera's vision-language model would see in it.
+  bool distractor = false;
 };
 
 // One ray's result.

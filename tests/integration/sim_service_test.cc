@@ -82,7 +82,13 @@ TEST_F(SimServiceTest, ResetStepAndTruth) {
   v1::ResetResponse reset;
   ASSERT_TRUE(Reset(Scenario(), &reset).ok());
   EXPECT_GT(reset.landmark_objects(), 10u);
-  EXPECT_EQ(reset.given_landmarks_size(), static_cast<int>(reset.landmark_objects()));
+  EXPECT_GT(reset.distractor_objects(), 10u);  // parked cars, poles, trees
+  // The map has half of the world's landmark-kind objects (OSM is incomplete).
+  ASSERT_EQ(reset.world_landmarks_size(), static_cast<int>(reset.landmark_objects()));
+  int mapped = 0;
+  for (const auto& l : reset.world_landmarks()) mapped += l.mapped();
+  EXPECT_EQ(mapped, static_cast<int>(std::lround(0.5 * reset.landmark_objects())));
+  EXPECT_EQ(reset.given_landmarks_size(), mapped);
   EXPECT_DOUBLE_EQ(reset.corruption_scale(), 1.0);
 
   v1::SensorFrame frame;
@@ -115,6 +121,7 @@ TEST_F(SimServiceTest, CorruptionScalesTheGivenMap) {
   v1::ResetRequest r = Scenario();
   r.mutable_corruption()->set_scale_pct(10);
   r.mutable_corruption()->set_false_negative_pct(50);
+  r.mutable_corruption()->set_oracle_map(true);  // the old map: every object, scaled alone
   v1::ResetResponse reset;
   ASSERT_TRUE(Reset(r, &reset).ok());
   EXPECT_DOUBLE_EQ(reset.corruption_scale(), 1.1);
@@ -123,9 +130,12 @@ TEST_F(SimServiceTest, CorruptionScalesTheGivenMap) {
   v1::Truth truth;
   auto ctx = rpc::MakeClientContext(milliseconds(5000));
   ASSERT_TRUE(stub_->GetTruth(ctx.get(), v1::GetTruthRequest(), &truth).ok());
+  // Up to the millimeters by which the given map's own origin (its lat/lon box center) differs.
   const double cx = reset.corruption_center().x(), cy = reset.corruption_center().y();
-  EXPECT_NEAR(truth.pose_given().x(), cx + 1.1 * (truth.pose().x() - cx), 1e-6);
-  EXPECT_NEAR(truth.pose_given().y(), cy + 1.1 * (truth.pose().y() - cy), 1e-6);
+  EXPECT_NEAR(truth.pose_given().x(), cx + 1.1 * (truth.pose().x() - cx), 5e-3);
+  EXPECT_NEAR(truth.pose_given().y(), cy + 1.1 * (truth.pose().y() - cy), 5e-3);
+  EXPECT_NEAR(reset.start_pose_given().x(), truth.pose_given().x(), 1e-9);
+  EXPECT_NEAR(reset.start_pose_given().theta(), reset.start_pose().theta(), 1e-12);
 }
 
 TEST_F(SimServiceTest, BadRequestsGetClearStatuses) {
@@ -142,6 +152,17 @@ TEST_F(SimServiceTest, BadRequestsGetClearStatuses) {
   EXPECT_NE(st.error_message().find("off the road"), std::string::npos) << st.error_message();
   r = Scenario();
   r.mutable_corruption()->set_false_positive_pct(150);
+  EXPECT_EQ(Reset(r, &reset).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  r = Scenario();
+  r.mutable_corruption()->set_map_coverage(1.5);
+  st = Reset(r, &reset);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("map_coverage"), std::string::npos) << st.error_message();
+  r = Scenario();
+  r.mutable_world()->set_parked_car_share(-0.1);
+  EXPECT_EQ(Reset(r, &reset).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  r = Scenario();
+  r.mutable_odometry()->set_failure_rate_per_km(-1);
   EXPECT_EQ(Reset(r, &reset).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   r = Scenario();
   r.mutable_start_pose()->set_theta(std::nan(""));

@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "common/random.h"
+
 namespace altpilot::sim::internal {
 namespace {
 
@@ -32,10 +34,34 @@ int16_t GroundUnder(const WorldGeometry& g, const Eigen::Vector2d& xy) {
                                      static_cast<int64_t>(std::floor(c.y() / g.tile_size)));
   if (src == nullptr) return g.profile.ground_cm;
   double margin = std::numeric_limits<double>::infinity();
+  int16_t curb = g.profile.curb_cm;
   for (int s : src->segments) {
-    margin = std::min(margin, SegmentDistance(c, g.segments[s]) - g.segments[s].half_width);
+    double t = 0;
+    const double m = SegmentDistance(c, g.segments[s], &t) - g.segments[s].half_width;
+    if (m < margin) {
+      margin = m;
+      curb = g.segments[s].CurbAt(t);
+    }
   }
-  return g.profile.HeightOf(g.profile.ClassOf(static_cast<float>(margin)));
+  return g.profile.HeightOf(g.profile.ClassOf(static_cast<float>(margin)), curb);
+}
+
+// The curb of one way (see WorldOptions): its height and driveways, from the world seed and the
+// way's id, so every edge of a way gets the same curb.
+void DrawCurb(const WorldOptions& o, uint64_t way, Segment* s) {
+  s->curb_cm = ToCm(o.curb_height_m);
+  if (!o.curb_variation) return;
+  uint64_t h = random::SplitMix64(o.seed ^ random::SplitMix64(0x6375726bULL + way));  // "curb"
+  auto next = [&h]() { return random::Uniform01(h = random::SplitMix64(h)); };
+  const double u_none = next(), u_height = next(), u_period = next(), u_phase = next();
+  s->curb_cm = u_none < o.no_curb_share
+                   ? int16_t{0}
+                   : ToCm(o.curb_height_min_m + u_height * (o.curb_height_max_m - o.curb_height_min_m));
+  if (o.driveway_spacing_m > 0 && o.driveway_width_m > 0) {
+    s->gap_period = o.driveway_spacing_m * (0.6 + 0.8 * u_period);
+    s->gap_phase = u_phase * s->gap_period;
+    s->gap_width = o.driveway_width_m;
+  }
 }
 
 }  // namespace
@@ -65,14 +91,26 @@ WorldGeometry BuildGeometry(const map::RoadMap& map, const WorldOptions& options
   g.inv_tile_size = 1.0 / g.tile_size;
   g.profile.curb_width = options.curb_width_m;
   g.profile.reach = options.curb_width_m + options.sidewalk_width_m;
-  g.profile.curb_cm = ToCm(options.curb_height_m);
   g.profile.ground_cm = ToCm(options.ground_height_m);
   const double tile_half_diagonal = g.tile_size * M_SQRT1_2;
 
-  for (const map::RoadEdge& e : map.graph().edges) {
+  const auto& edges = map.graph().edges;
+  g.profile.curb_cm = 0;
+  for (size_t k_edge = 0; k_edge < edges.size(); ++k_edge) {
+    const map::RoadEdge& e = edges[k_edge];
     const double width = std::isfinite(e.width_m) && e.width_m > 0 ? e.width_m : kFallbackRoadWidthM;
+    Segment proto;
+    DrawCurb(options, e.osm_way_id != 0 ? static_cast<uint64_t>(e.osm_way_id) : k_edge + 1, &proto);
+    g.profile.curb_cm = std::max(g.profile.curb_cm, proto.curb_cm);
+    double station = 0;
     for (size_t k = 0; k + 1 < e.polyline.size(); ++k) {
-      g.segments.push_back({e.polyline[k], e.polyline[k + 1], width / 2});
+      Segment s = proto;
+      s.a = e.polyline[k];
+      s.b = e.polyline[k + 1];
+      s.half_width = width / 2;
+      s.station0 = station;
+      station += (s.b - s.a).norm();
+      g.segments.push_back(s);
     }
   }
   for (int i = 0; i < static_cast<int>(g.segments.size()); ++i) {
@@ -128,7 +166,7 @@ WorldGeometry BuildGeometry(const map::RoadMap& map, const WorldOptions& options
     g.tile_hi_y = first ? ty : std::max(g.tile_hi_y, ty);
     first = false;
     int16_t top = std::max<int16_t>(g.profile.ground_cm, 0);
-    if (!t.segments.empty()) top = std::max(top, g.profile.curb_cm);
+    for (int s : t.segments) top = std::max(top, g.segments[s].curb_cm);
     for (int b : t.buildings) top = std::max(top, g.buildings[b].height_cm);
     t.max_height = FromCm(top);
     for (int p : t.primitives) t.max_height = std::max(t.max_height, g.primitives[p].z_max);

@@ -25,10 +25,21 @@ inline double FromCm(int16_t cm) { return cm * 0.01; }
 
 inline int64_t FloorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 
-// One straight piece of a road centerline and the road's half width (meters, world frame).
+// One straight piece of a road centerline and the road's half width (meters, world frame), with
+// the height of its curb and sidewalk, and its driveways: along the edge, the stations s with
+// (s + gap_phase) mod gap_period < gap_width are at road level (gap_period 0: no driveways).
 struct Segment {
   Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
   double half_width = 0.0;
+  int16_t curb_cm = 0;
+  double station0 = 0.0;  // edge station at a
+  double gap_period = 0.0, gap_phase = 0.0, gap_width = 0.0;
+
+  // Curb/sidewalk height beside the point at distance t from a along the segment.
+  int16_t CurbAt(double t) const {
+    if (gap_period <= 0) return curb_cm;
+    return std::fmod(station0 + t + gap_phase, gap_period) < gap_width ? int16_t{0} : curb_cm;
+  }
 };
 
 struct BuildingShape {
@@ -37,11 +48,12 @@ struct BuildingShape {
 };
 
 // The road-side cross-section as a function of the margin m = min over road segments of
-// (distance to the centerline − half width): road for m <= 0, then curb, sidewalk, ground.
+// (distance to the centerline − half width): road for m <= 0, then curb, sidewalk, ground. Curb
+// and sidewalk are at the height of the segment that gives the minimum (Segment::CurbAt).
 struct SurfaceProfile {
   double curb_width = 0.0;
   double reach = 0.0;  // curb + sidewalk width: beyond it the ground
-  int16_t curb_cm = 0, ground_cm = 0;
+  int16_t curb_cm = 0, ground_cm = 0;  // curb_cm: the highest curb of any segment
 
   SurfaceClass ClassOf(float margin) const {
     if (margin <= 0.0f) return SurfaceClass::kRoad;
@@ -49,21 +61,23 @@ struct SurfaceProfile {
     if (margin <= reach) return SurfaceClass::kSidewalk;
     return SurfaceClass::kGround;
   }
-  int16_t HeightOf(SurfaceClass c) const {
+  int16_t HeightOf(SurfaceClass c, int16_t segment_curb_cm) const {
     switch (c) {
       case SurfaceClass::kRoad: return 0;
       case SurfaceClass::kCurb:
-      case SurfaceClass::kSidewalk: return curb_cm;
+      case SurfaceClass::kSidewalk: return segment_curb_cm;
       default: return ground_cm;
     }
   }
 };
 
-// Distance from p to the segment a-b.
-inline double SegmentDistance(const Eigen::Vector2d& p, const Segment& s) {
+// Distance from p to the segment a-b (and, when `along` is set, the distance from a of the
+// nearest point).
+inline double SegmentDistance(const Eigen::Vector2d& p, const Segment& s, double* along = nullptr) {
   const Eigen::Vector2d ab = s.b - s.a, ap = p - s.a;
   const double l2 = ab.squaredNorm();
   const double t = l2 > 0 ? std::clamp(ap.dot(ab) / l2, 0.0, 1.0) : 0.0;
+  if (along != nullptr) *along = t * std::sqrt(l2);
   return (ap - t * ab).norm();
 }
 

@@ -15,8 +15,10 @@ bool CellRange(double xa, double xb, double x0, double res, int n, int* i0, int*
 }
 
 // Lowers margin[] to (distance to the segment − half width) over the rectangle that contains the
-// segment's capsule of radius half_width + reach, row by row.
-void RasterizeSegment(const Segment& s, double reach, double x0, double y0, double res, int n, float* margin) {
+// segment's capsule of radius half_width + reach, row by row; where it lowers it, curb[] becomes
+// the segment's curb height there.
+void RasterizeSegment(const Segment& s, double reach, double x0, double y0, double res, int n, float* margin,
+                      int16_t* curb) {
   const double r = s.half_width + reach;
   const Eigen::Vector2d ab = s.b - s.a;
   const double len = ab.norm();
@@ -45,12 +47,16 @@ void RasterizeSegment(const Segment& s, double reach, double x0, double y0, doub
     if (!(xlo <= xhi) || !CellRange(xlo, xhi, x0, res, n, &i0, &i1)) continue;
     const double py = yc - s.a.y();
     float* row = margin + static_cast<size_t>(j) * n;
+    int16_t* curb_row = curb + static_cast<size_t>(j) * n;
     for (int i = i0; i <= i1; ++i) {
       const double px = x0 + (i + 0.5) * res - s.a.x();
       const double t = std::clamp(px * u.x() + py * u.y(), 0.0, len);
       const double dx = px - t * u.x(), dy = py - t * u.y();
       const float m = static_cast<float>(std::sqrt(dx * dx + dy * dy) - s.half_width);
-      row[i] = std::min(row[i], m);
+      if (m < row[i]) {
+        row[i] = m;
+        curb_row[i] = s.CurbAt(t);
+      }
     }
   }
 }
@@ -181,12 +187,15 @@ std::shared_ptr<const Tile> RasterizeTile(const WorldGeometry& g, int64_t tx, in
   const double x0 = tx * g.tile_size, y0 = ty * g.tile_size, res = g.resolution;
 
   std::vector<float> margin(cells, std::numeric_limits<float>::infinity());
-  for (int s : src.segments) RasterizeSegment(g.segments[s], g.profile.reach, x0, y0, res, n, margin.data());
+  std::vector<int16_t> curb(cells, g.profile.curb_cm);
+  for (int s : src.segments) {
+    RasterizeSegment(g.segments[s], g.profile.reach, x0, y0, res, n, margin.data(), curb.data());
+  }
   tile->surface.resize(cells);
   tile->height_cm.resize(cells);
   for (size_t c = 0; c < cells; ++c) {
     tile->surface[c] = g.profile.ClassOf(margin[c]);
-    tile->height_cm[c] = g.profile.HeightOf(tile->surface[c]);
+    tile->height_cm[c] = g.profile.HeightOf(tile->surface[c], curb[c]);
   }
   std::vector<double> crossings;
   for (int b : src.buildings) RasterizeBuilding(g.buildings[b], x0, y0, res, n, *tile, crossings);

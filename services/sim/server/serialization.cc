@@ -98,8 +98,19 @@ v1::Truth ToProto(const Truth& t) {
 
 v1::ResetResponse ToResetResponse(const Simulator& sim) {
   v1::ResetResponse out;
-  *out.mutable_start_pose() = PoseToProto(sim.truth().pose);
-  out.set_landmark_objects(static_cast<uint32_t>(sim.world().objects().size()));
+  const Truth truth = sim.truth();
+  *out.mutable_start_pose() = PoseToProto(truth.pose);
+  *out.mutable_start_pose_given() = PoseToProto(truth.pose_given);
+  out.set_landmark_objects(static_cast<uint32_t>(sim.world_landmarks().size()));
+  out.set_distractor_objects(
+      static_cast<uint32_t>(sim.world().objects().size() - sim.world_landmarks().size()));
+  for (const WorldLandmark& w : sim.world_landmarks()) {
+    auto* lm = out.add_world_landmarks();
+    lm->set_tag(w.tag);
+    lm->mutable_position()->set_x(w.position_given.x());
+    lm->mutable_position()->set_y(w.position_given.y());
+    lm->set_mapped(w.mapped);
+  }
   out.mutable_corruption_center()->set_x(sim.corruption().center.x());
   out.mutable_corruption_center()->set_y(sim.corruption().center.y());
   out.set_corruption_scale(sim.corruption().scale);
@@ -133,24 +144,47 @@ absl::StatusOr<Scenario> FromProto(const v1::ResetRequest& r) {
   if (w.landmark_density_per_km() != 0) s.world.placement.density_per_km = w.landmark_density_per_km();
   if (w.landmark_tags_size() > 0) s.world.placement.tags.assign(w.landmark_tags().begin(), w.landmark_tags().end());
   s.world.buildings = !w.no_buildings();
+  s.world.curb_variation = !w.uniform_curbs();
+  if (w.has_curb_height_min_m()) s.world.curb_height_min_m = w.curb_height_min_m();
+  if (w.has_curb_height_max_m()) s.world.curb_height_max_m = w.curb_height_max_m();
+  if (w.has_no_curb_share()) s.world.no_curb_share = w.no_curb_share();
+  if (w.has_driveway_spacing_m()) s.world.driveway_spacing_m = w.driveway_spacing_m();
+  if (w.has_parked_car_share()) s.world.parked_car_share = w.parked_car_share();
+  if (w.has_pole_density_per_km()) s.world.pole_density_per_km = w.pole_density_per_km();
+  if (w.has_tree_density_per_km()) s.world.tree_density_per_km = w.tree_density_per_km();
   s.world.placement.seed = r.seed();
+  s.world.seed = r.seed();
   const auto& c = r.corruption();
   s.corruption.scale_pct = c.scale_pct();
   s.corruption.landmark_noise_sigma_m = c.landmark_noise_sigma_m();
   s.corruption.false_negative_pct = c.false_negative_pct();
   s.corruption.false_positive_pct = c.false_positive_pct();
+  s.corruption.warp_m = c.warp_m();
+  s.corruption.scale_landmarks = c.scale_landmarks();
+  s.corruption.oracle_map = c.oracle_map();
+  if (c.has_map_coverage()) s.corruption.map_coverage = c.map_coverage();
+  if (c.has_click_noise_sigma_m()) s.corruption.click_noise_sigma_m = c.click_noise_sigma_m();
+  if (c.has_trace_offset_m()) s.corruption.trace_offset_m = c.trace_offset_m();
+  if (c.trace_correlation_m() != 0) s.corruption.trace_correlation_m = c.trace_correlation_m();
+  if (c.has_width_error_pct()) s.corruption.width_error_pct = c.width_error_pct();
+  if (c.warp_correlation_m() != 0) s.corruption.warp_correlation_m = c.warp_correlation_m();
   s.corruption.seed = r.seed();
   s.lidar_enabled = !r.disable_lidar();
   s.camera_enabled = !r.disable_camera();
+  const auto& od = r.odometry();
+  if (od.has_yaw_scale_sigma()) s.odometry.yaw_scale_sigma = od.yaw_scale_sigma();
+  if (od.has_yaw_noise_rad_per_sqrt_rad()) s.odometry.yaw_noise_rad_per_sqrt_rad = od.yaw_noise_rad_per_sqrt_rad();
+  if (od.has_slip_per_m_s()) s.odometry.slip_per_m_s = od.slip_per_m_s();
+  if (od.has_lateral_slip_s()) s.odometry.lateral_slip_s = od.lateral_slip_s();
+  if (od.has_speed_bias_sigma()) s.odometry.speed_bias_sigma = od.speed_bias_sigma();
+  if (od.has_speed_noise_m_s()) s.odometry.speed_noise_m_s = od.speed_noise_m_s();
+  if (od.has_failure_rate_per_km()) s.odometry.failure_rate_per_km = od.failure_rate_per_km();
   if (r.perfect_odometry()) {
-    s.odometry = OdometryOptions{0, 0, 0, 0};
+    s.odometry = OdometryOptions::Perfect();
   } else if (r.odometry_drift_scale() != 0) {
     const double k = r.odometry_drift_scale();
     if (!Finite(k) || k < 0) return absl::InvalidArgumentError("odometry_drift_scale must be a finite number >= 0");
-    s.odometry.scale_error_sigma *= k;
-    s.odometry.heading_bias_sigma_rad_per_m *= k;
-    s.odometry.heading_walk_rad_per_sqrt_m *= k;
-    s.odometry.translation_noise_m_per_sqrt_m *= k;
+    s.odometry = s.odometry.Scaled(k);
   }
   return s;
 }

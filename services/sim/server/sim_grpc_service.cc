@@ -22,7 +22,8 @@ absl::StatusOr<std::unique_ptr<Simulator>> ResetFromRequest(const v1::ResetReque
   if (!request.given_map_dir().empty()) {
     osm = request.given_map_dir() + "/given.osm";
     geojson = request.given_map_dir() + "/given_landmarks.geojson";
-    if (auto s = WriteGivenMap((*sim)->world().map(), (*sim)->corruption(), (*sim)->given_landmarks(), osm, geojson);
+    if (auto s = WriteGivenMap((*sim)->world().map(), (*sim)->given_roads(), (*sim)->corruption(),
+                                   (*sim)->given_landmarks(), osm, geojson);
         !s.ok()) {
       return s;
     }
