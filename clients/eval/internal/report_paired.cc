@@ -1,5 +1,8 @@
-// Paired method comparisons (Wilcoxon signed-rank over runs that share map, scenario, seed and
-// condition) and the ablation rows of ALT-Pilot's own additions.
+// The tables that say how far to trust the others: consistency, paired method comparisons
+// (Wilcoxon signed-rank over runs that share map, scenario, seed and condition) and the ablation
+// rows of ALT-Pilot's own additions.
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <tuple>
 
@@ -32,13 +35,45 @@ std::string PValue(const std::optional<WilcoxonResult>& w) {
   return absl::StrCat(p, w->exact ? " (exact)" : "");
 }
 
-std::vector<std::string> OpenLoopMethods(const std::vector<RunRecord>& records) {
+std::vector<std::string> MethodsOf(const std::vector<RunRecord>& records, const std::string& mode) {
   std::vector<std::string> methods;
-  for (const RunRecord* r : SelectRuns(records, RunFilter{kModeOpenLoop})) methods.push_back(r->spec.method);
+  for (const RunRecord* r : SelectRuns(records, RunFilter{mode})) methods.push_back(r->spec.method);
   return OrderMethods(std::move(methods));
+}
+std::vector<std::string> OpenLoopMethods(const std::vector<RunRecord>& records) {
+  return MethodsOf(records, kModeOpenLoop);
 }
 
 }  // namespace
+
+Table ConsistencyTable(const std::vector<RunRecord>& records) {
+  Table t{.title = "Consistency, open loop and global start at 0 % map noise",
+          .caption = "Inside 95 %: share of ticks with the truth inside the estimate's 95 % position ellipse "
+                     "(an honest filter is near 95 %); median over runs (95 % bootstrap CI). Confidently wrong: ticks "
+                     "LOCALIZED while more than 10 m from the truth (total, and runs with any). Lost: runs that "
+                     "went LOST. Fail: APE > 10 m or went LOST.",
+          .label_columns = 2};
+  t.header = {"mode", "method", "runs", "inside 95 % (%)", "confidently wrong ticks", "lost", "fail"};
+  for (const char* mode : {kModeOpenLoop, kModeGlobal}) {
+    for (const std::string& m : MethodsOf(records, mode)) {
+      const std::vector<const RunRecord*> runs = SelectRuns(records, RunFilter{mode, std::nullopt, m, CleanCondition(0)});
+      if (runs.empty()) continue;
+      double wrong = 0;
+      int with_wrong = 0, lost = 0, failed = 0;
+      for (const RunRecord* r : runs) {
+        wrong += r->confident_wrong_ticks.value_or(0);
+        with_wrong += r->confident_wrong_ticks.value_or(0) > 0 ? 1 : 0;
+        lost += r->went_lost ? 1 : 0;
+        failed += IsFailedRun(*r) ? 1 : 0;
+      }
+      const int n = static_cast<int>(runs.size());
+      t.rows.push_back(TableRow{{mode, MethodLabel(m), absl::StrCat(n), MedianCell(runs, &RunRecord::inside_95_pct, false),
+                                 absl::StrFormat("%.0f (%d runs)", wrong, with_wrong), Share(lost, n), Share(failed, n)}});
+    }
+  }
+  if (t.rows.empty()) t.not_run = "Not run: no completed open-loop or global runs at 0 % map noise with error-free landmarks.";
+  return t;
+}
 
 Table PairedTable(const std::vector<RunRecord>& records) {
   Table t{.title = "Paired comparisons: ALT-Pilot against each method, open loop",

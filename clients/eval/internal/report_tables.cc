@@ -40,9 +40,6 @@ std::string Paper(const PaperNumbers& p, const std::string& method) {
 bool Same(double a, double b) { return std::abs(a - b) < 1e-9; }
 
 std::string Ratio(const Tally& t) { return t.of == 0 ? kMissing : absl::StrCat(t.count, "/", t.of); }
-std::string Share(int count, int of) {
-  return of == 0 ? kMissing : absl::StrFormat("%d/%d (%.0f %%)", count, of, 100.0 * count / of);
-}
 
 RunFilter Filter(const char* mode, std::optional<std::string> map, std::optional<std::string> method,
                  std::optional<Condition> condition) {
@@ -294,35 +291,6 @@ Table RecallTable(const std::vector<RunRecord>& records) {
   return t;
 }
 
-Table ConsistencyTable(const std::vector<RunRecord>& records) {
-  Table t{.title = "Consistency, open loop and global start at 0 % map noise",
-          .caption = "Inside 95 %: share of ticks with the truth inside the estimate's 95 % position ellipse "
-                     "(an honest filter is near 95 %); median over runs (95 % bootstrap CI). Confidently wrong: ticks "
-                     "LOCALIZED while more than 10 m from the truth (total, and runs with any). Lost: runs that "
-                     "went LOST. Fail: APE > 10 m or went LOST.",
-          .label_columns = 2};
-  t.header = {"mode", "method", "runs", "inside 95 % (%)", "confidently wrong ticks", "lost", "fail"};
-  for (const char* mode : {kModeOpenLoop, kModeGlobal}) {
-    for (const std::string& m : MethodsOfMode(records, mode, true)) {
-      const std::vector<const RunRecord*> runs = SelectRuns(records, Filter(mode, std::nullopt, m, CleanCondition(0)));
-      if (runs.empty()) continue;
-      double wrong = 0;
-      int with_wrong = 0, lost = 0, failed = 0;
-      for (const RunRecord* r : runs) {
-        wrong += r->confident_wrong_ticks.value_or(0);
-        with_wrong += r->confident_wrong_ticks.value_or(0) > 0 ? 1 : 0;
-        lost += r->went_lost ? 1 : 0;
-        failed += IsFailedRun(*r) ? 1 : 0;
-      }
-      const int n = static_cast<int>(runs.size());
-      t.rows.push_back(TableRow{{mode, MethodLabel(m), absl::StrCat(n), MedianCell(runs, &RunRecord::inside_95_pct, false),
-                                 absl::StrFormat("%.0f (%d runs)", wrong, with_wrong), Share(lost, n), Share(failed, n)}});
-    }
-  }
-  if (t.rows.empty()) t.not_run = NotRun(records, kModeOpenLoop, "at 0 % map noise with error-free landmarks");
-  return t;
-}
-
 }  // namespace
 
 std::vector<double> Values(const std::vector<const RunRecord*>& runs, Metric metric) {
@@ -346,6 +314,10 @@ std::string MedianCell(const std::vector<const RunRecord*>& runs, Metric metric,
   if (v.size() == 1) return absl::StrFormat("%.2f (%s)", median, tail);
   const Interval ci = *BootstrapMedianCi(v, kBootstrapResamples, kBootstrapSeed);
   return absl::StrFormat("%.2f (CI %.2f–%.2f; %s)", median, ci.lo, ci.hi, tail);
+}
+
+std::string Share(int count, int of) {
+  return of == 0 ? kMissing : absl::StrFormat("%d/%d (%.0f %%)", count, of, 100.0 * count / of);
 }
 
 bool IsAblation(const std::string& method) {

@@ -45,6 +45,8 @@ std::vector<double> Values(const std::vector<const RunRecord*>& runs, Metric met
 // value; "—" for none); with `failures`, ", fail F %" inside the parentheses: the share of the
 // runs (all of them, with or without the metric) that IsFailedRun.
 std::string MedianCell(const std::vector<const RunRecord*>& runs, Metric metric, bool failures);
+// "k/n (p %)"; "—" for n = 0.
+std::string Share(int count, int of);
 // ALT-Pilot without one of its additions (altpilot-noscale, -noneg, -plain).
 bool IsAblation(const std::string& method);
 // The map-geometry conditions run in `mode` with error-free landmarks: each map noise level
@@ -54,7 +56,8 @@ struct GeometryLevel {
   Condition condition;
 };
 std::vector<GeometryLevel> GeometryLevels(const std::vector<RunRecord>& records, const std::string& mode);
-// Paired comparisons and ablations (report_paired.cc); empty tables say why.
+// Consistency, paired comparisons and ablations (report_paired.cc); empty tables say why.
+Table ConsistencyTable(const std::vector<RunRecord>& records);
 Table PairedTable(const std::vector<RunRecord>& records);
 Table AblationTable(const std::vector<RunRecord>& records);
 
