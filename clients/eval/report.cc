@@ -26,7 +26,7 @@ using internal::TableRow;
 constexpr const char* kArrived = "ARRIVED";
 constexpr const char* kTitle = "altpilot evaluation";
 constexpr const char* kLegend =
-    "Cells: median over runs (CI lo–hi: the 95 % bootstrap interval of the median, 2,000 seeded resamples; "
+    "Cells: median over runs (CI lo to hi: the 95 % bootstrap interval of the median, 2,000 seeded resamples; "
     "n=runs; fail: share of runs with APE > 10 m or that went LOST); — where nothing was measured.";
 // Failed runs are listed, not dumped: a sweep where everything failed should still read as a report.
 constexpr size_t kMaxFailuresListed = 50;

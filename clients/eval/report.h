@@ -63,7 +63,7 @@ std::vector<std::string> MethodsIn(const std::vector<RunRecord>& records);
 // shares converged within 50/100/200 m and the Kaplan–Meier median), III (closed-loop
 // reachability), IV (erroneous landmarks), Recall@K/DCLR with the truth's own DCLR, consistency,
 // paired comparisons (Wilcoxon signed-rank), ablations, and the failed runs. Cells read
-// "median [95 % bootstrap CI] (n=runs, fail F %)" with two decimals; "—" where nothing was
+// "median (CI lo to hi; n=runs; fail F %)" with two decimals; "—" where nothing was
 // measured; sections of a mode that was not run say so. Map names are escaped for Markdown.
 std::string TablesMarkdown(const std::vector<RunRecord>& records);
 

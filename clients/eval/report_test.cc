@@ -76,7 +76,7 @@ TEST(ReportTest, ApeTableAveragesRunsIntoTheirMapNoiseAndMethodCell) {
 
   const std::string md = TablesMarkdown(records);
   EXPECT_THAT(md, HasSubstr("| map | noise | DeadReck | ALT-Pilot |\n"));
-  EXPECT_THAT(md, HasSubstr("| town.osm | 0 % | 10.00 (n=1; fail 0 %) | 3.00 (CI 2.00–4.00; n=2; fail 0 %) |\n"));
+  EXPECT_THAT(md, HasSubstr("| town.osm | 0 % | 10.00 (n=1; fail 0 %) | 3.00 (CI 2.00 to 4.00; n=2; fail 0 %) |\n"));
   EXPECT_THAT(md, HasSubstr("| paper (CARLA) | 0 % | 10.2–23.2 | 2.3–4.5 |\n"));
 }
 
@@ -85,9 +85,9 @@ TEST(ReportTest, ApeTableHasAnAllMapsRowPerNoiseLevelAndThePaperAtTwentyPercent)
       OpenLoop("a.osm", "maplite", 6.0), OpenLoop("b.osm", "maplite", 8.0),
       OpenLoop("a.osm", "maplite", 12.0, Condition{20, 0, 0, 0}), OpenLoop("b.osm", "maplite", 16.0, Condition{20, 0, 0, 0})};
   const std::string md = TablesMarkdown(records);
-  EXPECT_THAT(md, HasSubstr("| all maps | 0 % | 7.00 (CI 6.00–8.00; n=2; fail 0 %) |\n"));
+  EXPECT_THAT(md, HasSubstr("| all maps | 0 % | 7.00 (CI 6.00 to 8.00; n=2; fail 0 %) |\n"));
   EXPECT_THAT(md, HasSubstr("| b.osm | 20 % | 16.00 (n=1; fail 100 %) |\n"));
-  EXPECT_THAT(md, HasSubstr("| all maps | 20 % | 14.00 (CI 12.00–16.00; n=2; fail 100 %) |\n"));
+  EXPECT_THAT(md, HasSubstr("| all maps | 20 % | 14.00 (CI 12.00 to 16.00; n=2; fail 100 %) |\n"));
   EXPECT_THAT(md, HasSubstr("| paper (CARLA) | 20 % | 11.9–40.8 |\n"));
 }
 
@@ -135,7 +135,7 @@ TEST(ReportTest, ReachabilityIsSplitNearAndNotNearWithArrivals) {
   EXPECT_EQ(arrived.of, 3);
   const std::string md = TablesMarkdown(records);
   EXPECT_THAT(md, HasSubstr("| map | method | near | not near | arrived | fail |\n"));
-  EXPECT_THAT(md, HasSubstr("| town.osm | ALT-Pilot | 2.00 (CI 1.00–3.00; n=2) | 10.00 (n=1) | 2/3 | 0/3 (0 %) |\n"));
+  EXPECT_THAT(md, HasSubstr("| town.osm | ALT-Pilot | 2.00 (CI 1.00 to 3.00; n=2) | 10.00 (n=1) | 2/3 | 0/3 (0 %) |\n"));
   EXPECT_THAT(md, HasSubstr("| paper (CARLA) | ALT-Pilot | 1.49–1.53 | 1.57–1.76 | — | — |\n"));
 }
 

@@ -104,7 +104,7 @@ Table PairedTable(const std::vector<RunRecord>& records) {
       const double median = *Median(diffs);
       const Interval ci = *BootstrapMedianCi(diffs, kBootstrapResamples, kBootstrapSeed);
       const std::string delta = diffs.size() == 1 ? absl::StrFormat("%.2f", median)
-                                                  : absl::StrFormat("%.2f (CI %.2f–%.2f)", median, ci.lo, ci.hi);
+                                                  : absl::StrFormat("%.2f (CI %.2f to %.2f)", median, ci.lo, ci.hi);
       t.rows.push_back(TableRow{{level.label, MethodLabel(m), absl::StrCat(diffs.size()), delta,
                                  absl::StrCat(lower, "/", diffs.size()), PValue(WilcoxonSignedRank(diffs))}});
     }

@@ -313,7 +313,7 @@ std::string MedianCell(const std::vector<const RunRecord*>& runs, Metric metric,
   const double median = *Median(v);
   if (v.size() == 1) return absl::StrFormat("%.2f (%s)", median, tail);
   const Interval ci = *BootstrapMedianCi(v, kBootstrapResamples, kBootstrapSeed);
-  return absl::StrFormat("%.2f (CI %.2f–%.2f; %s)", median, ci.lo, ci.hi, tail);
+  return absl::StrFormat("%.2f (CI %.2f to %.2f; %s)", median, ci.lo, ci.hi, tail);
 }
 
 std::string Share(int count, int of) {

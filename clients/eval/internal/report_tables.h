@@ -41,8 +41,8 @@ inline constexpr int kBootstrapResamples = 2000;
 inline constexpr uint64_t kBootstrapSeed = 1;
 // Finite values of a metric over runs.
 std::vector<double> Values(const std::vector<const RunRecord*>& runs, Metric metric);
-// "median [lo, hi] (n=N)" with the seeded bootstrap 95 % CI of the median ("median (n=1)" for one
-// value; "—" for none); with `failures`, ", fail F %" inside the parentheses: the share of the
+// "median (CI lo to hi; n=N)" with the seeded bootstrap 95 % CI of the median ("median (n=1)" for one
+// value; "—" for none); with `failures`, "; fail F %" inside the parentheses: the share of the
 // runs (all of them, with or without the metric) that IsFailedRun.
 std::string MedianCell(const std::vector<const RunRecord*>& runs, Metric metric, bool failures);
 // "k/n (p %)"; "—" for n = 0.
