@@ -143,9 +143,17 @@ absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksSoftmax(const std::vect
     class_of[static_cast<size_t>(j)] = c;
   }
   const auto u = static_cast<Eigen::Index>(distinct.size());
-  Eigen::MatrixXf classes(point_features.rows(), u + background.cols());
+  std::vector<Eigen::Index> kept_background;
+  for (Eigen::Index b = 0; b < background.cols(); ++b) {
+    bool is_query = false;
+    for (Eigen::Index c = 0; c < u && !is_query; ++c) is_query = landmarks.col(distinct[c]) == background.col(b);
+    if (!is_query) kept_background.push_back(b);
+  }
+  Eigen::MatrixXf classes(point_features.rows(), u + static_cast<Eigen::Index>(kept_background.size()));
   for (Eigen::Index c = 0; c < u; ++c) classes.col(c) = landmarks.col(distinct[c]);
-  if (background.cols() > 0) classes.rightCols(background.cols()) = background;
+  for (size_t b = 0; b < kept_background.size(); ++b) {
+    classes.col(u + static_cast<Eigen::Index>(b)) = background.col(kept_background[b]);
+  }
   const Eigen::MatrixXf cosines = classes.transpose() * point_features;  // C × N
   // Probability of each distinct landmark class at each point (0 for points without a feature).
   Eigen::MatrixXf probability = Eigen::MatrixXf::Zero(u, n);

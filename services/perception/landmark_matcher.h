@@ -34,7 +34,11 @@ struct LandmarkScoreOptions {
   enum class Score { kCosine, kSoftmax };
   Score score = Score::kSoftmax;
   double temperature = 0.01;  // > 0
-  std::vector<std::string> background_texts = {"road", "sidewalk", "curb", "building", "grass", "sky"};
+  // The street scene's stuff and common things that are no landmarks (Cityscapes' classes less
+  // the landmark-like ones): without them a point on a parked car puts its probability on the
+  // nearest landmark text. A background text equal to a query is left out (the query counts).
+  std::vector<std::string> background_texts = {"road", "sidewalk", "curb", "building", "wall", "fence", "pole",
+                                               "tree",  "grass",    "sky",  "car",      "person"};
 };
 
 absl::Status ValidateLandmarkScoreOptions(const LandmarkScoreOptions& options);

@@ -215,6 +215,12 @@ TEST(MatchLandmarksSoftmax, TemperatureAndBackgroundShapeTheScore) {
   auto no_background = MatchLandmarksSoftmax(s.points, s.features, s.landmarks, Eigen::MatrixXf(), 0.01);
   ASSERT_TRUE(no_background.ok());
   EXPECT_EQ((*no_background)[0].point, 1);
+  // A background text equal to a query is the query's class, not a rival.
+  Eigen::MatrixXf with_query(s.background.rows(), 2);
+  with_query << s.background, s.landmarks.col(0);
+  auto deduped = MatchLandmarksSoftmax(s.points, s.features, s.landmarks, with_query, 0.01);
+  ASSERT_TRUE(deduped.ok());
+  EXPECT_FLOAT_EQ((*deduped)[0].similarity, (*cold)[0].similarity);
   // Errors.
   EXPECT_FALSE(MatchLandmarksSoftmax(s.points, s.features, s.landmarks, s.background, 0).ok());
   EXPECT_FALSE(MatchLandmarksSoftmax(s.points, s.features, s.landmarks, Eigen::MatrixXf::Ones(3, 1), 0.01).ok());

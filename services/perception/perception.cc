@@ -38,7 +38,7 @@ absl::StatusOr<std::unique_ptr<Perception>> Perception::Create(const PerceptionO
     for (size_t i = 0; i < texts.size(); ++i) {
       auto f = text_encoder->Encode(texts[i]);
       if (!f.ok()) return f.status();
-      p->background_.col(static_cast<Eigen::Index>(i)) = f->normalized();
+      p->background_.col(static_cast<Eigen::Index>(i)) = *f;  // unit norm (TextEncoder contract)
     }
   }
   return p;
