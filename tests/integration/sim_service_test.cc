@@ -122,8 +122,14 @@ TEST_F(SimServiceTest, CorruptionScalesTheGivenMap) {
   r.mutable_corruption()->set_scale_pct(10);
   r.mutable_corruption()->set_false_negative_pct(50);
   r.mutable_corruption()->set_oracle_map(true);  // the old map: every object, scaled alone
+  *r.add_points() = v1::Point2();
+  r.mutable_points(0)->set_x(start_->x());
+  r.mutable_points(0)->set_y(start_->y());
   v1::ResetResponse reset;
   ASSERT_TRUE(Reset(r, &reset).ok());
+  ASSERT_EQ(reset.points_given_size(), 1);
+  EXPECT_NEAR(reset.points_given(0).x(), reset.start_pose_given().x(), 1e-9);
+  EXPECT_NEAR(reset.points_given(0).y(), reset.start_pose_given().y(), 1e-9);
   EXPECT_DOUBLE_EQ(reset.corruption_scale(), 1.1);
   EXPECT_EQ(reset.given_landmarks_size(),
             static_cast<int>(reset.landmark_objects()) - static_cast<int>(std::lround(0.5 * reset.landmark_objects())));

@@ -137,6 +137,9 @@ absl::StatusOr<Scenario> FromProto(const v1::ResetRequest& r) {
     }
     s.start = geo::Pose2(r.start_pose().x(), r.start_pose().y(), r.start_pose().theta());
   }
+  for (const auto& p : r.points()) {
+    if (!Finite(p.x()) || !Finite(p.y())) return absl::InvalidArgumentError("points must be finite numbers");
+  }
   s.seed = r.seed();
   const auto& w = r.world();
   if (w.sidewalk_width_m() != 0) s.world.sidewalk_width_m = w.sidewalk_width_m();

@@ -29,6 +29,12 @@ absl::StatusOr<std::unique_ptr<Simulator>> ResetFromRequest(const v1::ResetReque
     }
   }
   *response = ToResetResponse(**sim);
+  for (const auto& p : request.points()) {
+    const Eigen::Vector2d given = (*sim)->corruption().Apply(Eigen::Vector2d(p.x(), p.y()));
+    auto* out = response->add_points_given();
+    out->set_x(given.x());
+    out->set_y(given.y());
+  }
   response->set_given_osm_path(osm);
   response->set_given_landmarks_path(geojson);
   return sim;
