@@ -25,13 +25,13 @@ struct ShowFlags {
   double radius_m = 40.0;
 };
 
-// Landmarks to look for: every kind of object within `radius` of the car, plus kinds that are not
-// there (their best similarity shows what a miss looks like).
+// Landmarks to look for: every landmark kind of object (distractors are in no map) within `radius`
+// of the car, plus kinds that are not there (their best similarity shows what a miss looks like).
 std::vector<std::string> QueryTags(const sim::Simulator& s, double radius) {
   std::set<std::string> tags;
   const Eigen::Vector2d car = s.truth().pose.translation();
   for (const auto& o : s.world().objects()) {
-    if ((o.position - car).norm() <= radius) tags.insert(o.tag);
+    if (!o.distractor && (o.position - car).norm() <= radius) tags.insert(o.tag);
   }
   for (const char* absent : {"fountain", "telephone booth", "statue"}) tags.insert(absent);
   return {tags.begin(), tags.end()};
