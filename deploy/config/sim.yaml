@@ -3,7 +3,7 @@
 server:
   address: 127.0.0.1:50056          # gRPC; port 0 = pick a free port (printed as "sim: HOST:PORT")
   metrics_address: 127.0.0.1:9156   # Prometheus /metrics; "" disables
-  max_message_bytes: 67108864       # a SensorFrame is ~0.8 MB (LiDAR 690 KB + camera labels 115 KB)
+  max_message_bytes: 67108864       # a SensorFrame is ~1 MB (LiDAR 690 KB + camera features 295 KB)
 
 # Scenario knobs travel with each Reset request, not in this file. For reference, their defaults
 # (docs/simulator.md; an unset optional field keeps the default, bad values get INVALID_ARGUMENT
