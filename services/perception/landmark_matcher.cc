@@ -3,7 +3,10 @@
 // Features are unit vectors (zero columns where the encoder sees nothing), so the dot product is
 // the cosine similarity and a zero column scores 0 against every landmark. The match of landmark
 // j is argmax_i sᵢⱼ over the N points, ties broken by the lowest point index; its similarity is
-// clamped to [0, 1]. The best point does not depend on the particle, so this runs once per frame.
+// clamped to [0, 1]. MatchLandmarksSoftmax scores instead by per-point class probabilities over the
+// distinct queries and the background texts (landmark_matcher.h); its softmax subtracts each
+// point's top logit before exponentiating, so τ = 0.01 cannot overflow. The best point does not
+// depend on the particle, so this runs once per frame.
 #include "services/perception/landmark_matcher.h"
 
 #include <algorithm>
