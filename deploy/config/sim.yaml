@@ -32,10 +32,10 @@ server:
 #   warp_correlation_m: 150       # its correlation length, [10, 100000] m (0 = default)
 #
 # ResetRequest.odometry (OdometrySettings), then odometry_drift_scale (× every term):
-#   yaw_scale_sigma: 0.06         # per-run yaw gain error (turn × (1 + g))
+#   yaw_scale_sigma: 0.055        # per-run yaw gain error (turn × (1 + g))
 #   yaw_noise_rad_per_sqrt_rad: 0.03
 #   slip_per_m_s: 0.002           # distance short by this × speed
-#   lateral_slip_s: 0.05          # sideways slip: this × speed × turn (m)
+#   lateral_slip_s: 0.1           # sideways slip: this × speed × turn (m)
 #   speed_bias_sigma: 0.02        # per-run speed reading bias
 #   speed_noise_m_s: 0.1
 #   failure_rate_per_km: 2        # short odometry failures (1–2 s at 20 % of the translation)

@@ -20,22 +20,28 @@
 // into increments. A stationary vehicle gets its rotation reported with the yaw errors only.
 //
 // What it stands for (CARLA's odometry in the paper, a LiDAR odometry such as LOAM / KISS-ICP on a
-// car): a drift of about 1–3 % of the distance, mostly consistent biases rather than white noise:
-//   scale_error_sigma = 0.01: a 1 % length error (scan geometry), ~1 m along-track per 100 m.
-//   heading_bias_sigma = 2e-4 rad/m: ~1.1° per 100 m (extrinsic misalignment, asymmetric scenes).
+// car): a drift of a few % of the distance, mostly consistent biases rather than white noise:
+//   scale_error_sigma = 0.02: a 2 % length error (scan geometry, wheel radius), 2 m per 100 m.
+//   heading_bias_sigma = 3e-5 rad/m: 0.17° per 100 m (extrinsic misalignment, asymmetric scenes);
+//     the lateral error grows as b D² / 2: 0.6 m after 200 m, 2.4 m after 400 m at one sigma.
 //   heading_walk = 1e-3 rad/√m, translation_noise = 0.01 m/√m: per-scan registration jitter.
-//   yaw_scale_sigma = 0.03, yaw_noise = 0.02 rad/√rad: a 90° turn comes out 2.7° wrong at one
+//   yaw_scale_sigma = 0.055, yaw_noise = 0.03 rad/√rad: a 90° turn comes out 5° wrong at one
 //     sigma of the gain error (wheel-odometry and IMU yaw gains are off by a few %, and scan
-//     matching under-rotates in turns); after it the error grows linearly with distance, 4.7 m
-//     per 100 m: on city routes with several turns this is the largest term, as in CARLA.
-//   slip_per_m_s = 0.002, lateral_slip_s = 0.05 s: 2 % short at 10 m/s; 0.4 m sideways in a 90°
+//     matching under-rotates in turns); after it the lateral error grows by 8.6 m per 100 m, so on
+//     city routes with several turns this is the largest term, as turning is in CARLA.
+//   slip_per_m_s = 0.002, lateral_slip_s = 0.1 s: 2 % short at 10 m/s; 0.8 m sideways in a 90°
 //     turn at 5 m/s.
 //   speed_bias_sigma = 0.02, speed_noise = 0.1 m/s: a wheel-speed reading 2 % off, 0.1 m/s noisy.
 //   failure_rate_per_km = 2, 1–2 s at 20 % of the translation: a few meters lost per failure at
 //     city speeds, on a few-hundred-meter route about every other run.
-// Calibration (docs/simulator.md, "Odometry"): with these defaults dead reckoning on the CARLA
-// towns (Town01, Town02; 5 routes × 2 seeds < 1000 each, at 0 % map noise) has a median APE in the
-// paper's DeadReck range of 10–23 m over routes of a few hundred meters.
+// Calibration (docs/simulator.md, "Odometry"): the paper's DeadReck has an APE of 10–23 m on its
+// CARLA routes of a few hundred meters. With these defaults dead reckoning from the known start
+// on the CARLA towns (5 routes × 2 seeds < 1000 each, 0 % map noise, `altpilot eval --methods
+// deadreck`) has a median APE of 23.0 m on Town01 (routes of ~640 m) and 10.5 m on Town02 (~340 m).
+// The first guess (the drift terms alone, 1 % scale and 2e-4 rad/m bias, no turn-proportional yaw
+// error) gave 19 m and 6 m: too kind on the short, turn-rich Town02 routes and quadratic in
+// distance. The yaw gain error is linear in distance after each turn and so lifts the short routes;
+// the heading bias, quadratic, was cut (2e-4 → 7e-5 → 3e-5) so the long Town01 routes stay in range.
 
 namespace altpilot::sim {
 namespace {

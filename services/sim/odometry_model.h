@@ -18,20 +18,20 @@ struct OdometryOptions {
   // A known part of that error, added to the draw (experiments that need a given drift).
   double scale_error_bias = 0.0;
   // Constant heading bias per meter traveled (rad/m), drawn once ~ N(0, heading_bias_sigma).
-  double heading_bias_sigma_rad_per_m = 1.2e-4;
+  double heading_bias_sigma_rad_per_m = 0.3e-4;
   // Heading random walk: per sqrt(meter) (rad/√m).
   double heading_walk_rad_per_sqrt_m = 1e-3;
   // White noise per meter on the translation (m/√m, along and across the motion).
   double translation_noise_m_per_sqrt_m = 0.01;
   // Yaw error proportional to the angle turned: a gain error fixed per run ~ N(0, yaw_scale_sigma)
   // (reported turn = (1 + g) × true turn), plus white noise of yaw_noise_rad_per_sqrt_rad × √|turn|.
-  double yaw_scale_sigma = 0.06;
+  double yaw_scale_sigma = 0.055;
   double yaw_noise_rad_per_sqrt_rad = 0.03;
   // Speed-dependent slip: the distance is under-reported by slip_per_m_s × speed (a fraction, per
   // m/s), and in turns the reported path slips sideways by lateral_slip_s × speed × turn (meters,
   // toward the outside of the turn).
   double slip_per_m_s = 0.002;
-  double lateral_slip_s = 0.05;
+  double lateral_slip_s = 0.1;
   // The reported speed: speed × (1 + b) + N(0, speed_noise_m_s²), b ~ N(0, speed_bias_sigma) fixed
   // per run; a standing vehicle reads 0, a moving one never the opposite sign.
   double speed_bias_sigma = 0.02;
