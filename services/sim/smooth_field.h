@@ -9,11 +9,12 @@
 namespace altpilot::sim {
 
 // A smooth random 2D displacement field: a sum of a few plane waves of random direction, phase
-// and wavelength around 4 × the correlation length ℓ (a crest falls to zero over ~ℓ), each displacing along its own random
-// direction (a cheap stand-in for a Gaussian-process draw with that correlation length).
-// Normalized so that the largest |displacement| over the points it was fitted to is exactly
-// `amplitude_m`; elsewhere |displacement| <= amplitude_m × (bound over all points) / (max over
-// the fitted points), near 1 for points spread over the map. The zero field has amplitude 0.
+// and wavelength around 4 × the correlation length ℓ (a crest falls to zero over ~ℓ), each
+// displacing along its own random direction (a cheap stand-in for a Gaussian-process draw with
+// that correlation length).
+// Normalized so that the largest |displacement| over the points it was fitted to (samples of a
+// road network) is exactly `amplitude_m`; between and beyond them it may exceed that a little.
+// Without fit points `amplitude_m` bounds it everywhere. The zero field has amplitude 0.
 // Immutable after Make; safe to read from any thread.
 class SmoothField {
  public:

@@ -1,5 +1,5 @@
-// World::Build with the map's own landmark objects, then the distractors. In its own file so that code building worlds
-// from explicit objects does not link the landmark shapes.
+// World::Build with the map's own landmark objects, then the distractors. In its own file so
+// that code building worlds from explicit objects does not link the landmark shapes.
 #include <iterator>
 
 #include "services/sim/distractors.h"
