@@ -85,6 +85,9 @@ RunResult DriveRun(const RunSpec& spec) {
   sc.start = spec.start;
   sc.seed = spec.seed;
   sc.odometry = spec.odometry;
+  // The localizer here runs on the world's own map: the map is the world (no coverage gaps, click
+  // noise, trace offsets or distractors), as these unit tests assume.
+  sc.corruption.oracle_map = true;
   auto drive = SimDrive::Create(sc);
   EXPECT_TRUE(drive.ok()) << drive.status();
   if (!drive.ok()) return r.ok = false, r;
