@@ -189,6 +189,12 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   reset.mutable_corruption()->set_false_negative_pct(spec.fn_pct);
   reset.mutable_corruption()->set_landmark_noise_sigma_m(spec.landmark_noise_m);
   reset.set_given_map_dir(dir);
+  // The goal is put through the corruption that moves the truth by the simulator itself (scale,
+  // warp and the given map's frame shift): answered in points_given.
+  if (goal) {
+    reset.add_points()->set_x(goal->x());
+    reset.mutable_points(0)->set_y(goal->y());
+  }
   v1::ResetResponse world;
   auto ctx = rpc::MakeClientContext(milliseconds(120000));
   if (auto s = rpc::FromGrpcStatus(sim_rpc->Reset(ctx.get(), reset, &world), "sim service"); !s.ok()) return s;
@@ -213,12 +219,12 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
       << " landmarks\n";
 
   // Everything the car is told is in the given map's frame.
-  const Eigen::Vector2d center(world.corruption_center().x(), world.corruption_center().y());
-  const double scale = world.corruption_scale() > 0 ? world.corruption_scale() : 1.0;
-  const auto given = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d { return center + scale * (p - center); };
   v1::StartMissionRequest mission;
   if (goal) {
-    const Eigen::Vector2d goal_given = given(*goal);
+    if (world.points_given_size() != 1) {
+      return absl::InternalError("the simulator did not map the goal onto the given map (points_given)");
+    }
+    const Eigen::Vector2d goal_given(world.points_given(0).x(), world.points_given(0).y());
     r.goal = goal_given;
     mission.mutable_goal()->mutable_xy()->set_x(goal_given.x());
     mission.mutable_goal()->mutable_xy()->set_y(goal_given.y());
@@ -231,10 +237,10 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   o->set_max_sim_s(spec.max_sim_s);
   if (spec.particles > 0) o->set_particles(static_cast<uint32_t>(spec.particles));
   if (!spec.global_start) {
-    const Eigen::Vector2d s = given(start.translation());
+    const v1::Pose2& s = world.start_pose_given();
     o->mutable_start()->mutable_pose()->set_x(s.x());
     o->mutable_start()->mutable_pose()->set_y(s.y());
-    o->mutable_start()->mutable_pose()->set_theta(start.theta());
+    o->mutable_start()->mutable_pose()->set_theta(s.theta());
     for (double v : {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.01}) o->mutable_start()->add_covariance(v);
   }
 

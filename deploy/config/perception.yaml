@@ -10,7 +10,7 @@ text_encoder:                       # must match the map service's, so tags and 
 image_encoder:
   kind: feature_image               # the camera delivers vision-language features (the simulator's model)
 matching:
-  score: softmax                    # softmax (calibrated, LSeg-style) or cosine (Algorithm 1's clamped cosine)
+  score: cosine                     # cosine (Algorithm 1: the best point's clamped cosine) or softmax (LSeg-style probability)
   temperature: 0.01                 # softmax temperature (CLIP's logit scale 100)
 bev:                                # the road grid around the car, vehicle frame
   length_m: 30

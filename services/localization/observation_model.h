@@ -80,9 +80,10 @@ struct ObservationOptions {
   double maplite_grid_m = 0.5;
   int maplite_max_points = 200;
   // Agreement (the health test): a detection counts as evidence when its similarity is at least
-  // this (related tags reach ≈ 0.5, the same tag ≈ 0.9), and agrees with a pose when a landmark of
+  // this (perception's clamped cosine: 0.35 keeps ≈ 70 % of such detections right at ≈ 40 %
+  // recall under realistic vision-language features, docs/perception.md), and agrees with a pose when a landmark of
   // its query lies within this radius (m) of the detected point, seen from the pose ...
-  double agreement_min_similarity = 0.7;
+  double agreement_min_similarity = 0.35;
   double agreement_radius_m = 3.0;
   // ... plus this much per meter of the detection's range from the camera (0.05: 5 m at the 40 m
   // camera range). Perception's point is a LiDAR return on the object's near side: from a right
@@ -94,11 +95,12 @@ struct ObservationOptions {
   // with similarity ≥ agreement_min_similarity anywhere in the frame), subtracts miss_penalty from
   // the particle's w. Algorithm 1 alone scores a pose that expects three landmarks nobody sees
   // like one that expects none (α = −0.5 makes an unconfirmed landmark add 0), so the road
-  // geometry alone chose between a street and its look-alike. On the true pose a landmark within
-  // 25 m is detected on ≥ 83 % of frames (buildings and the LiDAR's sparse far rings hide the
-  // rest; 43–57 % at 30–40 m): the range keeps the penalty to where a miss means something.
-  // w units (one confirmed landmark adds up to ≈ 0.45); 0 disables. [0, 1]; [0, 500] m.
-  double miss_penalty = 0.1;
+  // geometry alone chose between a street and its look-alike. The penalty is the log-likelihood
+  // ratio of a miss, −T·ln((1 − p_d)/(1 − p_fa)) ≈ 0.1·ln(0.95/0.45): a true landmark within 25 m
+  // is detected (at agreement_min_similarity) on p_d ≈ 55 % of frames, a wrong one on p_fa ≈ 5 %;
+  // beyond 25 m the LiDAR's sparse far rings make a miss mean little.
+  // w units (one confirmed landmark adds up to ≈ 0.1 at cosine ≈ 0.25); 0 disables. [0, 1]; [0, 500] m.
+  double miss_penalty = 0.07;
   double miss_range_m = 25.0;
   // Ablation switches of ALT-Pilot's additions to Algorithm 1 (the "altpilot-noscale" and
   // "altpilot-noneg" methods set them): the particles' odometry-scale state (observes_scale), and

@@ -32,7 +32,7 @@ absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarks(const std::vector<Feat
 // calibration. kCosine is Algorithm 1's plain score (the best cosine, clamped).
 struct LandmarkScoreOptions {
   enum class Score { kCosine, kSoftmax };
-  Score score = Score::kSoftmax;
+  Score score = Score::kCosine;
   double temperature = 0.01;  // > 0
   // The street scene's stuff and common things that are no landmarks (Cityscapes' classes less
   // the landmark-like ones): without them a point on a parked car puts its probability on the
