@@ -65,6 +65,24 @@ double MedianParticleDistance(const ParticleFilter& f, const geo::Pose2& truth) 
   return d[d.size() / 2];
 }
 
+// These tests check the filter's mechanics (convergence, tracking, LOST and recovery) on frames
+// of the oracle world: the map is the world, the camera's features are near-oracle and the
+// odometry drifts only in scale and heading. How the method fares on the realistic simulator (the
+// default everywhere else) is measured by `altpilot eval` (README, "Evaluation").
+sim::OdometryOptions OracleOdometry() {
+  sim::OdometryOptions o;
+  o.scale_error_sigma = 0.01;
+  o.heading_bias_sigma_rad_per_m = 2e-4;
+  o.yaw_scale_sigma = 0;
+  o.yaw_noise_rad_per_sqrt_rad = 0;
+  o.slip_per_m_s = 0;
+  o.lateral_slip_s = 0;
+  o.speed_bias_sigma = 0;
+  o.speed_noise_m_s = 0;
+  o.failure_rate_per_km = 0;
+  return o;
+}
+
 struct RunSpec {
   std::string map_path;
   std::string method = "altpilot";
@@ -72,7 +90,7 @@ struct RunSpec {
   int ticks = 150;
   int particles = 3000;
   geo::Pose2 start;
-  sim::OdometryOptions odometry;
+  sim::OdometryOptions odometry = OracleOdometry();
   uint64_t seed = 1;
   int kidnap_at = -1;  // tick at which the car is teleported
   geo::Pose2 kidnap_to;
@@ -88,6 +106,7 @@ RunResult DriveRun(const RunSpec& spec) {
   // The localizer here runs on the world's own map: the map is the world (no coverage gaps, click
   // noise, trace offsets or distractors), as these unit tests assume.
   sc.corruption.oracle_map = true;
+  sc.features.oracle = true;
   auto drive = SimDrive::Create(sc);
   EXPECT_TRUE(drive.ok()) << drive.status();
   if (!drive.ok()) return r.ok = false, r;
