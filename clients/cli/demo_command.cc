@@ -42,6 +42,7 @@ struct DemoFlags {
   double min_route_m = 300;
   bool dashboard = false;       // keep serving the dashboard after the mission, until Ctrl-C
   bool wait_for_goal = false;   // the goal comes from the dashboard (or any gateway client)
+  bool oracle_world = false;    // the simulator's oracle world (MissionSpec::oracle_world)
 };
 
 // Ctrl-C while the demo runs: cancels the mission (so the summary still prints) and ends the wait
@@ -213,7 +214,13 @@ absl::Status RunDemo(const DemoFlags& f) {
     spec.start_pose = *start;
   }
 
+  spec.oracle_world = f.oracle_world;
   StackOptions so;
+  if (f.oracle_world) {
+    auto config = LoadDeploymentConfig("", OracleWorldOverrides());
+    if (!config.ok()) return config.status();
+    so.config = *std::move(config);
+  }
   so.store_path = dir + "/landmarks.db";
   so.goals_store_path = dir + "/goals.db";
   auto stack = Stack::Start(so);
@@ -289,6 +296,9 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_flag("--dashboard", flags->dashboard, "Keep serving the dashboard after the mission, until Ctrl-C");
   cmd->add_flag("--wait-for-goal", flags->wait_for_goal,
                 "Prepare the world, then wait for a goal from the dashboard (or any gateway client)");
+  cmd->add_flag("--oracle-world", flags->oracle_world,
+                "The simulator's oracle world (the map is the world, near-oracle camera features): a plumbing check, "
+                "not a measurement");
   cmd->add_option("--dir", flags->dir, "Where to write the town, the landmark store and the result (default: a temp dir)");
   cmd->callback([flags] { Exit(RunDemo(*flags)); });
 }

@@ -18,7 +18,7 @@ struct DriveFlags {
   double noise = 0, max_sim_s = 600, reach_radius = 2.0, min_route = 300;
   uint64_t seed = 1;
   int particles = 0;
-  bool global_start = false, json = false;
+  bool global_start = false, json = false, oracle_world = false;
 };
 
 absl::Status Run(const DriveFlags& f) {
@@ -47,12 +47,15 @@ absl::Status Run(const DriveFlags& f) {
   spec.noise_pct = f.noise;
   spec.seed = f.seed;
   spec.global_start = f.global_start;
+  spec.oracle_world = f.oracle_world;
   spec.particles = f.particles;
   spec.max_sim_s = f.max_sim_s;
   spec.reach_radius_m = f.reach_radius;
   spec.work_dir = f.work_dir;
   spec.min_route_m = f.min_route;
-  auto config = LoadDeploymentConfig(f.config, f.overrides);
+  std::vector<std::string> overrides = f.oracle_world ? OracleWorldOverrides() : std::vector<std::string>{};
+  overrides.insert(overrides.end(), f.overrides.begin(), f.overrides.end());  // the caller's win
+  auto config = LoadDeploymentConfig(f.config, overrides);
   if (!config.ok()) return config.status();
   StackOptions so;
   if (f.config.empty()) {
@@ -95,6 +98,9 @@ void RegisterDriveCommand(CLI::App& app) {
   cmd->add_option("--noise", f->noise, "Map noise: the car's map scaled by this percentage")->check(CLI::Range(0.0, 50.0));
   cmd->add_option("--seed", f->seed, "Seed of the start, the sensors and the filter");
   cmd->add_flag("--global-start", f->global_start, "The filter starts uniform over the map (the car does not know where it is)");
+  cmd->add_flag("--oracle-world", f->oracle_world,
+                "The simulator's oracle world (the map is the world, near-oracle camera features, odometry drifting in "
+                "scale and heading only): for plumbing checks and ablations, not for measurements");
   cmd->add_option("--particles", f->particles, "Particles while tracking (default: the localization service's)");
   cmd->add_option("--max-sim-s", f->max_sim_s, "Fail the mission after this much simulated time")->check(CLI::Range(1.0, 86400.0));
   cmd->add_option("--reach-radius", f->reach_radius, "`reached` = ARRIVED with the truth this close to the goal (m)");

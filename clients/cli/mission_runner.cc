@@ -22,6 +22,11 @@
 #include "services/planner/route_planner.h"
 
 namespace altpilot::cli {
+
+std::vector<std::string> OracleWorldOverrides() {
+  return {"localization.observation.agreement_min_similarity=0.7", "localization.observation.miss_penalty=0.1"};
+}
+
 namespace {
 
 using std::chrono::milliseconds;
@@ -189,6 +194,18 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   reset.mutable_corruption()->set_false_negative_pct(spec.fn_pct);
   reset.mutable_corruption()->set_landmark_noise_sigma_m(spec.landmark_noise_m);
   reset.set_given_map_dir(dir);
+  if (spec.oracle_world) {
+    reset.mutable_corruption()->set_oracle_map(true);
+    reset.set_oracle_features(true);
+    v1::OdometrySettings* od = reset.mutable_odometry();
+    od->set_yaw_scale_sigma(0);
+    od->set_yaw_noise_rad_per_sqrt_rad(0);
+    od->set_slip_per_m_s(0);
+    od->set_lateral_slip_s(0);
+    od->set_speed_bias_sigma(0);
+    od->set_speed_noise_m_s(0);
+    od->set_failure_rate_per_km(0);
+  }
   // The goal is put through the corruption that moves the truth by the simulator itself (scale,
   // warp and the given map's frame shift): answered in points_given.
   if (goal) {

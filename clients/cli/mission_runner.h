@@ -6,6 +6,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -32,6 +33,9 @@ struct MissionSpec {
   double noise_pct = 0;                        // map scale corruption
   double fp_pct = 0, fn_pct = 0;               // false positive / negative landmarks
   double landmark_noise_m = 0;                 // σ of landmark position noise
+  // The simulator's oracle world: the map is the world, near-oracle camera features, odometry
+  // drifting in scale and heading only (plumbing tests of the services, not measurements).
+  bool oracle_world = false;
   uint64_t seed = 1;
   bool global_start = false;
   int particles = 0;                           // 0: the localization default
@@ -45,6 +49,10 @@ struct MissionSpec {
   // Called with every status of the mission that carries the truth (tick > 0), e.g. to score it.
   std::function<void(const v1::MissionStatus&)> on_status;
 };
+
+// The localization settings of the oracle world (MissionSpec::oracle_world): the detection
+// thresholds derived for near-oracle camera features, as config overrides (docs/localization.md).
+std::vector<std::string> OracleWorldOverrides();
 
 struct MissionResult {
   std::string state, reason;

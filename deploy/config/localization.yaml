@@ -12,6 +12,10 @@ idle_timeout_s: 600
 # Session defaults (each Initialize may override them in its SessionConfig):
 method: altpilot                    # altpilot | altpilot-l | maplite | deadreck (ablations: altpilot-noscale | altpilot-noneg | altpilot-plain)
 particles: 2000                     # N while tracking; a global start uses 40000 for its first update
+observation:                        # thresholds on perception's match score (docs/localization.md)
+  agreement_min_similarity: 0.35    # a detection counts (innovation test, miss penalty); 0.7 for near-oracle features
+  miss_penalty: 0.07                # w per expected landmark not detected within 25 m; 0.1 for near-oracle features
+  maplite_effective_points: 8       # MapLite's scan counted as this many independent points (0: untempered)
 max_landmark_queries: 64            # one per distinct landmark tag; perception matches each once per frame
 text_encoder:
   dimension: 512                    # a landmark feature given to a session must have this dimension

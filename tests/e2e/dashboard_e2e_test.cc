@@ -51,7 +51,7 @@ TEST(DashboardE2e, ADriveAndAnAnnotationInARealBrowser) {
 
   const std::string dir = map::testing::TempPath("dashboard_e2e");
   testing::ChildProcess demo(
-      {testing::BinDir() + "/altpilot", "demo", "--wait-for-goal", "--dashboard", "--seed", "1", "--dir", dir});
+      {testing::BinDir() + "/altpilot", "demo", "--wait-for-goal", "--dashboard", "--seed", "1", "--oracle-world", "--dir", dir});
   ASSERT_TRUE(demo.started());
   const std::string url = demo.WaitForLine("service  dashboard: ", seconds(120));
   ASSERT_FALSE(url.empty()) << "the demo printed no dashboard line";

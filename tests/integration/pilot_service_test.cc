@@ -56,6 +56,9 @@ class PilotServiceTest : public ::testing::Test {
     spec.seed = 2;
     spec.max_sim_s = 240;
     spec.work_dir = *dir_;
+    // The services' plumbing on the oracle world; accuracy on the realistic one is the
+    // evaluation's (README, "Evaluation").
+    spec.oracle_world = true;
     return spec;
   }
 

@@ -47,6 +47,14 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("text_encoder.dimension", p.defaults.feature_dimension));
   if (auto s = InRange("text_encoder.dimension", v, 16, 8192); !s.ok()) return s;
   p.defaults.feature_dimension = static_cast<int>(v);
+  // The thresholds that read perception's match score depend on the camera's feature model
+  // (docs/localization.md); ranges are checked by ValidateLocalizerOptions.
+  ObservationOptions& obs = p.defaults.observation;
+  ALTPILOT_ASSIGN_OR_RETURN(obs.agreement_min_similarity,
+                            c.GetDouble("observation.agreement_min_similarity", obs.agreement_min_similarity));
+  ALTPILOT_ASSIGN_OR_RETURN(obs.miss_penalty, c.GetDouble("observation.miss_penalty", obs.miss_penalty));
+  ALTPILOT_ASSIGN_OR_RETURN(obs.maplite_effective_points,
+                            c.GetDouble("observation.maplite_effective_points", obs.maplite_effective_points));
   if (auto s = ValidateLocalizerOptions(p.defaults); !s.ok()) return s;
   return p;
 }

@@ -174,6 +174,7 @@ absl::StatusOr<Scenario> FromProto(const v1::ResetRequest& r) {
   s.corruption.seed = r.seed();
   s.lidar_enabled = !r.disable_lidar();
   s.camera_enabled = !r.disable_camera();
+  s.features.oracle = r.oracle_features();
   const auto& od = r.odometry();
   if (od.has_yaw_scale_sigma()) s.odometry.yaw_scale_sigma = od.yaw_scale_sigma();
   if (od.has_yaw_noise_rad_per_sqrt_rad()) s.odometry.yaw_noise_rad_per_sqrt_rad = od.yaw_noise_rad_per_sqrt_rad();
