@@ -4,6 +4,8 @@
 // the car move and arrive, adds a landmark by clicking (operator) and fails to add one as a rider.
 // Then the demo (with its map service) is stopped, a new map service opens the same store, and
 // the landmark must come back through the REST API. The screenshot is kept as a test artifact.
+// The drive is on the simulator's oracle world from a known start: this tests the page and the
+// services behind it; localization accuracy on the realistic world is the evaluation's.
 #include <sys/stat.h>
 
 #include <chrono>
@@ -51,7 +53,7 @@ TEST(DashboardE2e, ADriveAndAnAnnotationInARealBrowser) {
 
   const std::string dir = map::testing::TempPath("dashboard_e2e");
   testing::ChildProcess demo(
-      {testing::BinDir() + "/altpilot", "demo", "--wait-for-goal", "--dashboard", "--seed", "1", "--oracle-world", "--dir", dir});
+      {testing::BinDir() + "/altpilot", "demo", "--wait-for-goal", "--dashboard", "--seed", "1", "--known-start", "--oracle-world", "--dir", dir});
   ASSERT_TRUE(demo.started());
   const std::string url = demo.WaitForLine("service  dashboard: ", seconds(120));
   ASSERT_FALSE(url.empty()) << "the demo printed no dashboard line";

@@ -174,7 +174,12 @@ absl::StatusOr<Scenario> FromProto(const v1::ResetRequest& r) {
   s.corruption.seed = r.seed();
   s.lidar_enabled = !r.disable_lidar();
   s.camera_enabled = !r.disable_camera();
-  s.features.oracle = r.oracle_features();
+  if (r.oracle_features()) {
+    // Near-oracle features at a fine output stride, so small and far objects show as they did
+    // for a per-pixel label camera.
+    s.features.oracle = true;
+    s.features.patch_px = 4;
+  }
   const auto& od = r.odometry();
   if (od.has_yaw_scale_sigma()) s.odometry.yaw_scale_sigma = od.yaw_scale_sigma();
   if (od.has_yaw_noise_rad_per_sqrt_rad()) s.odometry.yaw_noise_rad_per_sqrt_rad = od.yaw_noise_rad_per_sqrt_rad();
