@@ -8,6 +8,7 @@
 #include "clients/cli/flag_parsing.h"
 #include "clients/cli/mission_runner.h"
 #include "clients/cli/stack.h"
+#include "services/localization/observation_model.h"
 
 namespace altpilot::cli {
 namespace {
@@ -93,8 +94,10 @@ void RegisterDriveCommand(CLI::App& app) {
   cmd->add_option("--goal-latlon", f->goal_latlon, "Goal as LAT,LON");
   cmd->add_option("--goal-xy", f->goal_xy, "Goal as X,Y in the map frame (meters)");
   cmd->add_option("--start-latlon", f->start_latlon, "Start as LAT,LON (default: a seeded road pose >= 300 m of route away)");
-  cmd->add_option("--method", f->method, "Localization: altpilot | altpilot-l | maplite | deadreck")
-      ->check(CLI::IsMember({"altpilot", "altpilot-l", "maplite", "deadreck"}));
+  cmd->add_option("--method", f->method,
+                  "Localization: altpilot | altpilot-l | maplite | deadreck, or an ablation: altpilot-noscale | "
+                  "altpilot-noneg | altpilot-plain")
+      ->check(CLI::IsMember(localization::MethodNames()));
   cmd->add_option("--noise", f->noise, "Map noise: the car's map scaled by this percentage")->check(CLI::Range(0.0, 50.0));
   cmd->add_option("--seed", f->seed, "Seed of the start, the sensors and the filter");
   cmd->add_flag("--global-start", f->global_start, "The filter starts uniform over the map (the car does not know where it is)");
