@@ -96,8 +96,8 @@ struct ObservationOptions {
   // the particle's w. Algorithm 1 alone scores a pose that expects three landmarks nobody sees
   // like one that expects none (α = −0.5 makes an unconfirmed landmark add 0), so the road
   // geometry alone chose between a street and its look-alike. The penalty is the log-likelihood
-  // ratio of a miss, −T·ln((1 − p_d)/(1 − p_fa)) ≈ 0.1·ln(0.95/0.45): a true landmark within 25 m
-  // is detected (at agreement_min_similarity) on p_d ≈ 55 % of frames, a wrong one on p_fa ≈ 5 %;
+  // ratio of a miss, −T·ln((1 − p_d)/(1 − p_fa)) ≈ 0.1·ln(0.999/0.50): a true landmark within 25 m
+  // is detected (at agreement_min_similarity) on p_d ≈ 50 % of frames, an absent one on p_fa ≈ 0.1 %;
   // beyond 25 m the LiDAR's sparse far rings make a miss mean little.
   // w units (one confirmed landmark adds up to ≈ 0.1 at cosine ≈ 0.25); 0 disables. [0, 1]; [0, 500] m.
   double miss_penalty = 0.07;
