@@ -29,6 +29,7 @@ struct EvalFlags {
   int scenarios = 10, seeds = 3, jobs = 0, particles = 0, max_ticks = 0;
   uint64_t seed = 1;
   bool closed_loop = false, no_global = false, via_grpc = false, traces = false;
+  std::vector<std::string> settings;
 };
 
 struct MergeFlags {
@@ -110,6 +111,7 @@ absl::Status Run(const EvalFlags& f) {
     }
   }
   o.via_grpc = f.via_grpc;
+  o.localization_overrides = f.settings;
   o.out_dir = f.out;
   o.open_loop.particles = f.particles;
   o.open_loop.max_ticks = f.max_ticks;
@@ -209,6 +211,9 @@ void RegisterEvalCommand(CLI::App& app) {
   cmd->add_flag("--no-global", f->no_global, "Skip the global-start runs (distance to converge)");
   cmd->add_option("--modes", f->modes, "Exactly these modes: open-loop,global,closed-loop (overrides the two flags)");
   cmd->add_flag("--via-grpc", f->via_grpc, "Run the open-loop runs through the services over loopback gRPC");
+  cmd->add_option("--set", f->settings,
+                  "KEY=VALUE of the localization config for the in-process runs (repeatable; e.g. "
+                  "filter.recovery_global_after_m=0; keys in deploy/config/localization.yaml)");
   cmd->add_option("--jobs", f->jobs, "Runs in parallel (default: the number of cores)");
   cmd->add_option("--shard", f->shard,
                   "Run only slice I of N of the run list (runs with index % N = I-1; default 1/1); join with eval merge");

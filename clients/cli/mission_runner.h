@@ -50,8 +50,10 @@ struct MissionSpec {
   std::function<void(const v1::MissionStatus&)> on_status;
 };
 
-// The localization settings of the oracle world (MissionSpec::oracle_world): the detection
-// thresholds derived for near-oracle camera features, as config overrides (docs/localization.md).
+// The localization settings of the oracle world (MissionSpec::oracle_world), as config overrides:
+// the detection thresholds and detection rates of near-oracle camera features, and Algorithm 1's
+// landmark term with every frame counted (the mixture and the evidence length model realistic
+// features and map errors; docs/localization.md).
 std::vector<std::string> OracleWorldOverrides();
 
 struct MissionResult {

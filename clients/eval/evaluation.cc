@@ -83,6 +83,14 @@ absl::Status ValidateEvalOptions(const EvalOptions& o) {
     if (!probe) return absl::PermissionDeniedError(absl::StrCat("map file '", m, "' is not readable"));
   }
   if (o.methods.empty()) return absl::InvalidArgumentError("give at least one method");
+  if (!o.localization_overrides.empty()) {
+    if (o.via_grpc || o.closed_loop) {
+      return absl::InvalidArgumentError("--set applies to in-process runs only: not with --via-grpc or closed-loop runs");
+    }
+    if (auto s = ValidateLocalizationOverrides(o.localization_overrides); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("--set: ", s.message()));
+    }
+  }
   const std::vector<std::string>& known = localization::MethodNames();
   for (const std::string& m : o.methods) {
     if (std::find(known.begin(), known.end(), m) == known.end()) {
@@ -206,7 +214,7 @@ std::vector<RunRecord> RunEvaluation(const EvalOptions& o, const EvalPlan& plan,
         r = RunClosedLoop(spec, scenario, dir);
       } else {
         if (!backend && backend_status.ok()) {
-          auto b = o.via_grpc ? MakeGrpcBackend() : MakeInProcessBackend();
+          auto b = o.via_grpc ? MakeGrpcBackend() : MakeInProcessBackend(o.localization_overrides);
           if (b.ok()) backend = std::move(*b);
           else backend_status = b.status();
         }

@@ -36,6 +36,10 @@ struct EvalOptions {
   bool global = true;       // global-start runs (distance to converge) for the noise sweep
   bool closed_loop = false; // closed-loop runs (reachability) for the noise sweep
   bool via_grpc = false;    // open-loop runs through the services on loopback gRPC
+  // "key=value" settings of the localization service's config (deploy/config/localization.yaml)
+  // for the in-process open-loop and global runs, e.g. "filter.recovery_global_after_m=0": a
+  // setting compared against the defaults without a rebuild. Not with via_grpc or closed-loop runs.
+  std::vector<std::string> localization_overrides;
   int jobs = 0;             // parallel runs; 0 = the number of cores
   // This process runs shard shard_index (1-based) of shard_count disjoint slices of the run list:
   // the runs whose index % shard_count == shard_index − 1. The list is the same on every machine.

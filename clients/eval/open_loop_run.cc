@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "absl/strings/str_cat.h"
 #include "clients/eval/metrics.h"
@@ -76,6 +78,9 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
   v1::Truth truth;
   if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
 
+  // ALTPILOT_EVAL_TRACE=1: one stderr line per tick (error against the truth, spread, health),
+  // for reading why a run failed.
+  const bool trace = std::getenv("ALTPILOT_EVAL_TRACE") != nullptr;
   RouteFollower follower(scenario.route, options.follower);
   const int max_ticks =
       options.max_ticks > 0
@@ -102,6 +107,13 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
     if (auto s = backend.Update(update, &estimate); !s.ok()) return s;
     if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
     metrics.Add(MakeTickSample(estimate, truth.pose_given(), truth.distance_m()));
+    if (trace) {
+      const auto& g = truth.pose_given();
+      std::fprintf(stderr, "trace %s %s s=%d d=%.1f err=%.2f var=%.2f health=%s rec=%d\n",
+                   spec.method.c_str(), spec.map.c_str(), spec.scenario, truth.distance_m(),
+                   std::hypot(estimate.pose().pose().x() - g.x(), estimate.pose().pose().y() - g.y()), estimate.position_variance_m2(),
+                   v1::LocalizationHealth_Name(estimate.health()).c_str(), estimate.recovering() ? 1 : 0);
+    }
   }
   metrics.Fill(spec.mode == kModeGlobal, &record);
   record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -26,7 +26,7 @@ absl::Status NoRun() { return absl::FailedPreconditionError("no simulation: call
 
 class InProcessBackend final : public RunBackend {
  public:
-  static absl::StatusOr<std::unique_ptr<RunBackend>> Create() {
+  static absl::StatusOr<std::unique_ptr<RunBackend>> Create(const std::vector<std::string>& localization_overrides) {
     auto b = std::make_unique<InProcessBackend>();
     auto pc = perception::server::PerceptionServerConfigFrom(Config());
     if (!pc.ok()) return pc.status();
@@ -36,7 +36,9 @@ class InProcessBackend final : public RunBackend {
     auto perception = perception::server::MakePerception(*pc, b->text_);
     if (!perception.ok()) return perception.status();
     b->perception_ = std::move(*perception);
-    auto lc = localization::server::LocalizationServerConfigFrom(Config());
+    Config localization;
+    if (auto s = localization.ApplyOverrides(localization_overrides); !s.ok()) return s;
+    auto lc = localization::server::LocalizationServerConfigFrom(localization);
     if (!lc.ok()) return lc.status();
     b->defaults_ = lc->defaults;
     return std::unique_ptr<RunBackend>(std::move(b));
@@ -160,7 +162,15 @@ class GrpcBackend final : public RunBackend {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<RunBackend>> MakeInProcessBackend() { return InProcessBackend::Create(); }
+absl::Status ValidateLocalizationOverrides(const std::vector<std::string>& localization_overrides) {
+  Config localization;
+  if (auto s = localization.ApplyOverrides(localization_overrides); !s.ok()) return s;
+  return localization::server::LocalizationServerConfigFrom(localization).status();
+}
+
+absl::StatusOr<std::unique_ptr<RunBackend>> MakeInProcessBackend(const std::vector<std::string>& localization_overrides) {
+  return InProcessBackend::Create(localization_overrides);
+}
 
 absl::StatusOr<std::unique_ptr<RunBackend>> MakeGrpcBackend() { return GrpcBackend::Create(); }
 

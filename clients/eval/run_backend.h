@@ -3,6 +3,8 @@
 
 #include <memory>
 #include <string>
+#include <vector>
+#include <string>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -29,8 +31,15 @@ class RunBackend {
   virtual absl::Status Update(const v1::UpdateRequest& request, v1::PoseEstimate* estimate) = 0;
 };
 
-// The services' request functions in this process; the default configuration of each service.
-absl::StatusOr<std::unique_ptr<RunBackend>> MakeInProcessBackend();
+// The services' request functions in this process; the default configuration of each service,
+// with `localization_overrides` ("key=value" of the localization service's config, e.g.
+// "observation.lambda=0.001") applied to the localization's.
+absl::StatusOr<std::unique_ptr<RunBackend>> MakeInProcessBackend(
+    const std::vector<std::string>& localization_overrides = {});
+
+// OK when the overrides parse and give a valid localization config; else INVALID_ARGUMENT naming
+// the key.
+absl::Status ValidateLocalizationOverrides(const std::vector<std::string>& localization_overrides);
 
 // Every service on loopback gRPC (a cli::Stack of its own, free ports).
 absl::StatusOr<std::unique_ptr<RunBackend>> MakeGrpcBackend();

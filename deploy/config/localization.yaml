@@ -16,6 +16,24 @@ observation:                        # thresholds on perception's match score (do
   agreement_min_similarity: 0.35    # a detection counts (innovation test, miss penalty); 0.7 for near-oracle features
   miss_penalty: 0.07                # w per expected landmark not detected within 25 m; 0.1 for near-oracle features
   maplite_effective_points: 8       # MapLite's scan counted as this many independent points (0: untempered)
+  # ALT-Pilot's model beyond Algorithm 1 (services/localization/observation_model.h):
+  mixture_landmarks: true           # landmark term = match/clutter mixture (false: Algorithm 1's Σ c·d)
+  match_max_probability: 0.5        # π(c) = max·σ(slope·(c − center)): P(the match is the landmark | cosine c)
+  match_logit_center: 0.36
+  match_logit_slope: 35
+  landmark_sigma_m: 3.0             # landmark position error (map click + detection), plus ...
+  landmark_sigma_per_m: 0.05        # ... this much per meter of range
+  evidence_length_m: 2              # a frame counts in full only after this far since the last (m; 0: always)
+  esdf_clamp_m: 0                   # bound of each road point's ESDF value in the yaw term (m; 0: unbounded)
+filter:                             # services/localization/particle_filter.h
+  sequential_innovation: true       # LOST by a sequential test over distinct objects (false: frames in a row)
+  innovation_precision: 0.05        # P(a confident detection is explained | right pose); 0.9 near-oracle
+  innovation_chance: 0.005          # P(... explained | wrong pose); 0.05 near-oracle
+  lost_log_odds: 4.6                # LOST when the log-odds of "wrong" reach this
+  innovation_memory_m: 30           # an object counts once while seen within this much driving
+  recovery_global_after_m: 30       # while LOST, re-spread around the set for this far, then inject globally
+  recovery_local_sd_m: 5            # sd of the re-spread (m) ...
+  recovery_local_growth: 0.3        # ... growing by this per meter driven while LOST
 max_landmark_queries: 64            # one per distinct landmark tag; perception matches each once per frame
 text_encoder:
   dimension: 512                    # a landmark feature given to a session must have this dimension

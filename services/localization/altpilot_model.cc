@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 #include "absl/status/status.h"
@@ -17,9 +18,38 @@ using internal::CameraFrame;
 using internal::ParticleFrame;
 
 // One usable landmark of the frame, flattened for the inner loop.
+// c: the similarity (Algorithm 1) or π(c) (the mixture); s2: σ² at the match's range (mixture).
 struct FlatLandmark {
-  double kx, ky, lx, ly, c;
+  double kx, ky, lx, ly, c, s2;
 };
+
+// What a match contributes for the model's landmark term: (c or π(c), σ²); nullopt when it cannot
+// contribute (no match, beyond the camera's range, or negligible).
+std::optional<std::pair<double, double>> MatchWeight(const LandmarkObservation& l, const CameraView& camera,
+                                                    const ObservationOptions& o) {
+  if (!l.matched || l.similarity <= 0.0f) return std::nullopt;  // c·d = 0: contributes nothing
+  const Eigen::Vector2d point = l.matched_point.cast<double>();
+  if (!internal::WithinCameraRange(camera, point)) return std::nullopt;
+  const double c = std::clamp(static_cast<double>(l.similarity), 0.0, 1.0);
+  if (!o.mixture_landmarks) return std::make_pair(c, 0.0);
+  const double pi = internal::MatchProbability(c, o);
+  if (pi < 1e-4) return std::nullopt;  // adds < π·A/(2πσ²) ≈ 0.002 nats anywhere
+  const double range = (point - camera.position).norm();
+  const double sr = o.landmark_sigma_per_m * range;
+  return std::make_pair(pi, o.landmark_sigma_m * o.landmark_sigma_m + sr * sr);
+}
+
+// The particle's log weight from its landmark sum (nats for the mixture, w units for Algorithm 1),
+// expected-but-missed count and ESDF sum.
+double Combine(double w_lm, double w_miss, double w_yaw, const ObservationOptions& o) {
+  const double rest = (-o.miss_penalty * w_miss + o.lambda * w_yaw) / o.temperature;
+  return o.mixture_landmarks ? w_lm + rest : w_lm / o.temperature + rest;
+}
+
+// A/(2π) of the mixture's clutter density: A the camera's view (a sector of its FOV and range).
+double ViewAreaOver2Pi(const CameraView& camera) {
+  return 0.5 * std::min(camera.horizontal_fov_rad, 2 * M_PI) * camera.max_range_m * camera.max_range_m / (2 * M_PI);
+}
 
 // Landmarks bucketed on a square grid (counting sort; one allocation set per call).
 class LandmarkGrid {
@@ -94,13 +124,15 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
     }
     if (options_.negative_information && options_.miss_penalty > 0.0 &&
         !(l.matched && l.similarity >= options_.agreement_min_similarity)) {
-      missed.push_back({l.map_position.x(), l.map_position.y(), 0.0, 0.0, 0.0});
+      missed.push_back({l.map_position.x(), l.map_position.y(), 0.0, 0.0, 0.0, 0.0});
     }
-    if (!l.matched || l.similarity <= 0.0f) continue;  // c·d = 0: contributes nothing
-    if (!internal::WithinCameraRange(observation.camera, l.matched_point.cast<double>())) continue;
-    lms.push_back({l.map_position.x(), l.map_position.y(), l.matched_point.x(), l.matched_point.y(),
-                   std::clamp(static_cast<double>(l.similarity), 0.0, 1.0)});
+    const auto weight = MatchWeight(l, observation.camera, options_);
+    if (!weight.has_value()) continue;
+    lms.push_back({l.map_position.x(), l.map_position.y(), l.matched_point.x(), l.matched_point.y(), weight->first,
+                   weight->second});
   }
+  const double area_over_2pi = ViewAreaOver2Pi(observation.camera);
+  const double kappa = internal::EvidenceFactor(observation.displacement_m, options_);
   const CameraFrame cam(observation.camera);
   // A landmark visible from p is within max_range of the camera, so within range + |offset| of p.
   const double reach = observation.camera.max_range_m + observation.camera.position.norm();
@@ -109,14 +141,16 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
   const double miss_range_sq = options_.miss_range_m * options_.miss_range_m;
 
   const perception::Grid empty;
-  const internal::EsdfView esdf_view(use_esdf ? *observation.esdf : empty);  // binds a reference, no copy
+  const internal::EsdfView esdf_view(use_esdf ? *observation.esdf : empty, options_.esdf_clamp_m);  // binds a reference, no copy
   log_weights->resize(particles.size());
   RoadPointCache::Scratch scratch;
   for (size_t i = 0; i < particles.size(); ++i) {
     const ParticleFrame pf(particles[i], /*scaled=*/true);
     const ParticleFrame road(particles[i], /*scaled=*/false);
     const double w_lm = grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
-      return internal::LandmarkTerm(pf, cam, l.kx, l.ky, l.lx, l.ly, l.c, options_);
+      return options_.mixture_landmarks
+                 ? internal::MixtureLandmarkTerm(pf, cam, l.kx, l.ky, l.lx, l.ly, l.c, area_over_2pi, l.s2)
+                 : internal::LandmarkTerm(pf, cam, l.kx, l.ky, l.lx, l.ly, l.c, options_);
     });
     const double w_miss = miss_grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
       return internal::ExpectedInView(pf, cam, l.kx, l.ky, miss_range_sq) ? 1.0 : 0.0;
@@ -142,7 +176,7 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
         }
       }
     }
-    (*log_weights)[i] = (w_lm - options_.miss_penalty * w_miss + options_.lambda * w_yaw) / options_.temperature;
+    (*log_weights)[i] = kappa * Combine(w_lm, w_miss, w_yaw, options_);
   }
   return absl::OkStatus();
 }
@@ -175,7 +209,14 @@ std::optional<AgreementResult> AltPilotModel::Agreement(const Particle& state, c
       }
       expected = expected || cam.Sees(q);
     }
-    evidence += hit || expected || (count_unmapped && options_.negative_information);
+    const bool against = !hit && (expected || (count_unmapped && options_.negative_information));
+    if (against) {
+      // The detected point in the map frame, seen from the state (its scale: vehicle meters are
+      // world meters, the map's are scale times larger).
+      const double c = std::cos(state.theta) * state.scale, s = std::sin(state.theta) * state.scale;
+      result.contradicted.emplace_back(state.x + c * point.x() - s * point.y(), state.y + s * point.x() + c * point.y());
+    }
+    evidence += hit || against;
     explained += hit;
   }
   if (evidence == 0) return std::nullopt;
@@ -222,7 +263,7 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
   const CameraFrame cam(camera);
   const bool use_esdf = options.lambda != 0.0 && esdf != nullptr;
   const perception::Grid empty;
-  const internal::EsdfView esdf_view(use_esdf ? *esdf : empty);  // binds a reference, no copy
+  const internal::EsdfView esdf_view(use_esdf ? *esdf : empty, options.esdf_clamp_m);  // binds a reference, no copy
   std::vector<double> out(particles.size());
   RoadPointCache::Scratch scratch;
   for (size_t i = 0; i < particles.size(); ++i) {
@@ -237,10 +278,17 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
           internal::ExpectedInView(pf, cam, k.x(), k.y(), options.miss_range_m * options.miss_range_m)) {
         w_miss += 1.0;
       }
-      if (m.point < 0 || m.similarity <= 0.0f) continue;
-      if (!internal::WithinCameraRange(camera, m.position.head<2>().cast<double>())) continue;
-      w_lm += internal::LandmarkTerm(pf, cam, k.x(), k.y(), m.position.x(), m.position.y(),
-                                     static_cast<double>(m.similarity), options);
+      LandmarkObservation lo;
+      lo.matched = m.point >= 0;
+      lo.similarity = m.similarity;
+      lo.matched_point = m.position.head<2>();
+      const auto weight = MatchWeight(lo, camera, options);
+      if (!weight.has_value()) continue;
+      w_lm += options.mixture_landmarks
+                  ? internal::MixtureLandmarkTerm(pf, cam, k.x(), k.y(), lo.matched_point.x(), lo.matched_point.y(),
+                                                  weight->first, ViewAreaOver2Pi(camera), weight->second)
+                  : internal::LandmarkTerm(pf, cam, k.x(), k.y(), lo.matched_point.x(), lo.matched_point.y(),
+                                           weight->first, options);
     }
     double w_yaw = 0.0;
     if (use_esdf) {
@@ -252,7 +300,7 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
         w_yaw = internal::YawTerm(esdf_view, road, scratch.points.data(), static_cast<int>(scratch.points.size()));
       }
     }
-    out[i] = (w_lm - options.miss_penalty * w_miss + options.lambda * w_yaw) / options.temperature;
+    out[i] = Combine(w_lm, w_miss, w_yaw, options);
   }
   return out;
 }

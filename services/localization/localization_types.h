@@ -60,6 +60,9 @@ struct Observation {
   // subsampled by the caller: MapLite's input.
   std::vector<Eigen::Vector2f> road_points;
   std::vector<Eigen::Vector2f> offroad_points;
+  // Odometry distance (m) since the previous observation update; NaN when unknown (the models
+  // then count the frame as wholly new evidence).
+  double displacement_m = std::nan("");
 };
 
 }  // namespace altpilot::localization

@@ -194,6 +194,7 @@ absl::Status Localizer::Update(const geo::Pose2& odometry_delta, const FrameObse
     if (frame->esdf) obs.esdf = &*frame->esdf;
     obs.road_points = frame->road_samples;
     obs.offroad_points = frame->offroad_samples;
+    obs.displacement_m = filter_->estimate().updates > 0 ? moved.translation().norm() : std::nan("");
   }
   if (auto s = filter_->Predict(moved); !s.ok()) return s;
   if (auto s = filter_->Update(frame != nullptr ? &obs : nullptr); !s.ok()) return s;

@@ -114,6 +114,12 @@ RunResult DriveRun(const RunSpec& spec) {
   EXPECT_TRUE(map.ok());
   LocalizerOptions o;
   o.method = spec.method;
+  // The oracle world's detection rates (near-oracle features, the map is the world; see
+  // FilterOptions::innovation_precision and cli::OracleWorldOverrides).
+  o.filter.innovation_precision = 0.9;
+  o.filter.innovation_chance = 0.05;
+  o.observation.mixture_landmarks = false;  // Algorithm 1 as the paper has it, for near-oracle features
+  o.observation.evidence_length_m = 0;
   o.filter.particles = spec.particles;
   o.filter.seed = spec.seed;
   auto loc = Localizer::Create(o, *map);

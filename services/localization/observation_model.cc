@@ -48,6 +48,25 @@ absl::Status ValidateObservationOptions(const ObservationOptions& o) {
   if (!(o.beta > 0.0 && o.beta <= 1e3)) return OutOfRange("beta", o.beta, "in (0, 1000] 1/m");
   if (!(o.epsilon > 0.0 && o.epsilon <= 1e3)) return OutOfRange("epsilon", o.epsilon, "in (0, 1000] m");
   if (!(o.lambda >= 0.0 && o.lambda <= 1e3)) return OutOfRange("lambda", o.lambda, "in [0, 1000]");
+  if (!(o.esdf_clamp_m >= 0.0 && o.esdf_clamp_m <= 100.0)) return OutOfRange("esdf_clamp_m", o.esdf_clamp_m, "in [0, 100] m");
+  if (!(o.match_max_probability > 0.0 && o.match_max_probability < 1.0)) {
+    return OutOfRange("match_max_probability", o.match_max_probability, "in (0, 1)");
+  }
+  if (!(o.match_logit_center >= 0.0 && o.match_logit_center <= 1.0)) {
+    return OutOfRange("match_logit_center", o.match_logit_center, "in [0, 1]");
+  }
+  if (!(o.match_logit_slope > 0.0 && o.match_logit_slope <= 1e4)) {
+    return OutOfRange("match_logit_slope", o.match_logit_slope, "in (0, 10000]");
+  }
+  if (!(o.landmark_sigma_m > 0.0 && o.landmark_sigma_m <= 1000.0)) {
+    return OutOfRange("landmark_sigma_m", o.landmark_sigma_m, "in (0, 1000] m");
+  }
+  if (!(o.landmark_sigma_per_m >= 0.0 && o.landmark_sigma_per_m <= 10.0)) {
+    return OutOfRange("landmark_sigma_per_m", o.landmark_sigma_per_m, "in [0, 10]");
+  }
+  if (!(o.evidence_length_m >= 0.0 && o.evidence_length_m <= 1000.0)) {
+    return OutOfRange("evidence_length_m", o.evidence_length_m, "in [0, 1000] m");
+  }
   if (!(o.road_points_v >= 1 && o.road_points_v <= 1024)) {
     return OutOfRange("road_points_v", o.road_points_v, "in [1, 1024]");
   }

@@ -18,6 +18,8 @@ struct AgreementResult {
   // Map positions of the landmarks that explained a detection (the filter confirms a pose only
   // after FilterOptions::confirm_landmarks distinct ones).
   std::vector<Eigen::Vector2d> explained;
+  // Map-frame points (seen from the state) of the confident detections counted against it.
+  std::vector<Eigen::Vector2d> contradicted;
 };
 
 // Scores particles against one frame's observation. Implementations: "altpilot" (Algorithm 1),
@@ -67,6 +69,13 @@ struct ObservationOptions {
   double beta = 2.0;        // β, distance-factor slope (1/m)
   double epsilon = 0.5;     // ε (m), keeps d̃ finite
   double lambda = 0.005;    // λ, weight of the ESDF (yaw) term
+  // Bound of each road point's ESDF value in the yaw term, meters (0 = unbounded, the paper's
+  // term). The ESDF is the signed distance to the observed road's edge, unbounded off the road:
+  // a map road point that falls where the frame saw no road (a trace a few meters off, a road
+  // hidden behind parked cars, beyond the LiDAR's reach) cost the pose tens of meters each,
+  // so a few such points outweighed every landmark. Clamped, one road point moves w by at most
+  // 2·λ·esdf_clamp_m. [0, 100].
+  double esdf_clamp_m = 0.0;
   int road_points_v = 32;   // v, closest map road points per particle
   // Monotone transform: weight ∝ exp(w / temperature).
   double temperature = 0.1;
@@ -102,6 +111,36 @@ struct ObservationOptions {
   // w units (one confirmed landmark adds up to ≈ 0.1 at cosine ≈ 0.25); 0 disables. [0, 1]; [0, 500] m.
   double miss_penalty = 0.07;
   double miss_range_m = 25.0;
+  // The landmark term as a likelihood that expects errors (beyond the paper; false: Algorithm 1's
+  // Σ c·d). Under realistic vision-language features the frame's best point for a query is almost
+  // never the object: of 112,611 matches within the camera range over 11 development drives, 558
+  // lay within 4 m of an object of the query's kind, and below cosine 0.30 one in 400
+  // (docs/perception.md). Σ c·d rewards every such match by its cosine (≈ 0.25), so noise
+  // outweighed the few true detections and ALT-Pilot(L) tracked no better than dead reckoning.
+  // Mixture: a match with cosine c is the landmark with probability π(c) = σ(slope·(c − center))
+  // (a logistic fit of the measured precision: 0.76 at c ≥ 0.40, 0.57 at 0.35–0.40, 0.14 at
+  // 0.30–0.35, 0.003 below), else clutter uniform over the camera's view (area A). Per visible
+  // landmark, ln(1 − π + π·A·N(r; 0, σ²)), r the distance between the landmark seen from the
+  // particle and the match, σ² = landmark_sigma_m² + (landmark_sigma_per_m · range)² (the map's
+  // click error and the LiDAR point on the object's near side): a wrong match or a wrong map
+  // entry costs at most ln(1 − π), a right one gains up to ln(A/(2πσ²)) ≈ 2.8 nats. In nats (not
+  // divided by the temperature). center, slope: logistic of π; σ > 0 m, per_m ≥ 0.
+  // π is at most match_max_probability: even a perfect match may be another object of the kind
+  // (precision 0.76 at the highest cosines, and half the world's objects are not on a crowdsourced
+  // map), so a match never costs a particle more than ln(1 − 0.5) for putting the landmark elsewhere.
+  // (0, 1).
+  bool mixture_landmarks = true;
+  double match_max_probability = 0.5;
+  double match_logit_center = 0.36;
+  double match_logit_slope = 35.0;
+  double landmark_sigma_m = 3.0;
+  double landmark_sigma_per_m = 0.05;
+  // Evidence counted once (beyond the paper): the filter runs every 0.2 m, and consecutive frames
+  // see the same road and the same landmarks with the same map errors, so a frame's
+  // log-likelihood is multiplied by min(1, displacement / evidence_length_m): a frame counts in
+  // full only once the car has moved this far (m) since the previous update. 0 disables.
+  // [0, 1000] m.
+  double evidence_length_m = 2.0;
   // Ablation switches of ALT-Pilot's additions to Algorithm 1 (the "altpilot-noscale" and
   // "altpilot-noneg" methods set them): the particles' odometry-scale state (observes_scale), and
   // negative information (the miss penalty, and unexplained detections as evidence against the

@@ -121,10 +121,75 @@ TEST_F(ObservationModelTest, LandmarkOutsideTheFovContributesNothing) {
   const std::vector<Particle> ps = {At(0, 0, 0)};
   EXPECT_EQ(Weights("altpilot-l", ps, behind)[0], Weights("altpilot-l", ps, none)[0]);
   EXPECT_EQ(Weights("altpilot-l", ps, none)[0], 0.0);
-  // A visible perfectly placed landmark adds c·(α + σ(β/ε)) / T.
-  const ObservationOptions o;
-  EXPECT_NEAR(Weights("altpilot-l", ps, ahead)[0],
+  // A visible perfectly placed landmark adds c·(α + σ(β/ε)) / T (Algorithm 1) ...
+  ObservationOptions o;
+  o.mixture_landmarks = false;
+  EXPECT_NEAR(Weights("altpilot-l", ps, ahead, o)[0],
               0.9 * (o.alpha + 1.0 / (1.0 + std::exp(-o.beta / o.epsilon))) / o.temperature, 1e-5);
+  // ... or ln(1 − π + π·A/(2πσ²)) nats (the mixture), A the camera's view, σ² at its range.
+  const ObservationOptions m;
+  const double pi = m.match_max_probability / (1.0 + std::exp(-m.match_logit_slope * (0.9 - m.match_logit_center)));
+  const double range = (Eigen::Vector2d(10, 2) - CameraView().position).norm();
+  const double s2 = m.landmark_sigma_m * m.landmark_sigma_m + std::pow(m.landmark_sigma_per_m * range, 2);
+  const double area = 0.5 * (M_PI / 2) * 40.0 * 40.0;
+  EXPECT_NEAR(Weights("altpilot-l", ps, ahead, m)[0], std::log(1 - pi + pi * area / (2 * M_PI * s2)), 1e-9);
+}
+
+TEST_F(ObservationModelTest, MixtureBoundsWhatAWrongLandmarkCostsAndIgnoresPoorMatches) {
+  // One landmark 20 m ahead; the particles put it from 0 to 12 m away from the match.
+  Observation o;
+  o.landmarks.push_back(Landmark({20, 0}));
+  std::vector<Particle> ps;
+  for (double back = 0; back <= 12; back += 1) ps.push_back(At(-back, 0, 0));
+  ObservationOptions m;
+  m.miss_penalty = 0;
+  const double pi = m.match_max_probability / (1.0 + std::exp(-m.match_logit_slope * (0.9 - m.match_logit_center)));
+  const std::vector<double> lw = Weights("altpilot-l", ps, o, m);
+  for (size_t i = 1; i < lw.size(); ++i) {
+    EXPECT_LT(lw[i], lw[i - 1]) << i;                 // the farther, the less likely
+    EXPECT_GE(lw[i], std::log(1 - pi) - 1e-12) << i;  // but never below the clutter bound
+  }
+  EXPECT_NEAR(lw.back(), std::log(1 - pi), 0.05);
+  // A poor match (cosine 0.2: π ≈ 0.002) is nearly clutter wherever the particle is, while
+  // Algorithm 1 rewards it by its cosine.
+  o.landmarks[0].similarity = 0.2f;
+  const std::vector<double> poor = Weights("altpilot-l", ps, o, m);
+  for (double w : poor) EXPECT_LT(std::abs(w), 0.1);
+  ObservationOptions a1 = m;
+  a1.mixture_landmarks = false;
+  EXPECT_GT(Weights("altpilot-l", ps, o, a1)[0], 0.5);
+}
+
+TEST_F(ObservationModelTest, EsdfClampBoundsEachRoadPoint) {
+  // Every cell of this frame says "far from any road": unbounded, 32 road points cost 32 × 50 m.
+  perception::Grid off = esdf_;
+  std::fill(off.data.begin(), off.data.end(), -50.0f);
+  Observation o;
+  o.esdf = &off;
+  ObservationOptions m;
+  const std::vector<Particle> ps = {At(0, 0, 0)};
+  const double unbounded = Weights("altpilot", ps, o, m)[0];
+  m.esdf_clamp_m = 2.0;
+  const double bounded = Weights("altpilot", ps, o, m)[0];
+  // The road points inside the grid (those outside add nothing either way), each −50 or −2.
+  EXPECT_LT(unbounded, -10.0);
+  EXPECT_NEAR(bounded, unbounded * 2.0 / 50.0, 1e-9);
+}
+
+TEST_F(ObservationModelTest, EvidenceLengthCountsOverlappingFramesOnce) {
+  const std::vector<Particle> ps = {At(0, 0, 0), At(3, 1, 0.1), At(-4, -2, -0.2)};
+  ObservationOptions m;
+  m.evidence_length_m = 2.0;
+  Observation o = obs_;
+  const std::vector<double> whole = Weights("altpilot", ps, o, m);  // displacement unknown: in full
+  o.displacement_m = 0.2;
+  const std::vector<double> tenth = Weights("altpilot", ps, o, m);
+  o.displacement_m = 5.0;
+  const std::vector<double> beyond = Weights("altpilot", ps, o, m);
+  for (size_t i = 0; i < ps.size(); ++i) {
+    EXPECT_NEAR(tenth[i], 0.1 * whole[i], 1e-9 * std::abs(whole[i]) + 1e-12) << i;
+    EXPECT_EQ(beyond[i], whole[i]) << i;
+  }
 }
 
 TEST_F(ObservationModelTest, AnExpectedLandmarkPerceptionDoesNotSeeCountsAgainstThePose) {
@@ -139,8 +204,9 @@ TEST_F(ObservationModelTest, AnExpectedLandmarkPerceptionDoesNotSeeCountsAgainst
   }
   // The truth expects both in view, a pose facing the other way expects nothing.
   const std::vector<Particle> ps = {At(0, 0, 0), At(0, 0, M_PI)};
-  const ObservationOptions on;
-  ObservationOptions off;
+  ObservationOptions on;
+  on.mixture_landmarks = false;  // Algorithm 1's landmark term (the mixture's is below)
+  ObservationOptions off = on;
   off.miss_penalty = 0;
   const std::vector<double> with = Weights("altpilot-l", ps, o, on), without = Weights("altpilot-l", ps, o, off);
   EXPECT_EQ(with[1], 0.0);

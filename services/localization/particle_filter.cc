@@ -98,6 +98,30 @@ absl::Status ValidateFilterOptions(const FilterOptions& o) {
   if (!(o.recovery_fraction >= 0 && o.recovery_fraction <= 1)) {
     return OutOfRange("recovery_fraction", o.recovery_fraction, "in [0, 1]");
   }
+  if (o.sequential_innovation) {
+    if (!(o.innovation_chance > 0 && o.innovation_chance < o.innovation_precision && o.innovation_precision < 1)) {
+      return OutOfRange("innovation_chance", o.innovation_chance, "in (0, innovation_precision), precision < 1");
+    }
+    if (!(o.lost_log_odds > 0 && o.lost_log_odds <= 1000)) return OutOfRange("lost_log_odds", o.lost_log_odds, "in (0, 1000]");
+    if (!(o.innovation_memory_m >= 0 && o.innovation_memory_m <= 100000)) {
+      return OutOfRange("innovation_memory_m", o.innovation_memory_m, "in [0, 100000] m");
+    }
+    if (!(o.innovation_object_radius_m > 0 && o.innovation_object_radius_m <= 1000)) {
+      return OutOfRange("innovation_object_radius_m", o.innovation_object_radius_m, "in (0, 1000] m");
+    }
+  }
+  if (!(o.recovery_global_after_m >= 0 && o.recovery_global_after_m <= 100000)) {
+    return OutOfRange("recovery_global_after_m", o.recovery_global_after_m, "in [0, 100000] m");
+  }
+  if (!(o.recovery_local_sd_m > 0 && o.recovery_local_sd_m <= 10000)) {
+    return OutOfRange("recovery_local_sd_m", o.recovery_local_sd_m, "in (0, 10000] m");
+  }
+  if (!(o.recovery_local_growth >= 0 && o.recovery_local_growth <= 10)) {
+    return OutOfRange("recovery_local_growth", o.recovery_local_growth, "in [0, 10]");
+  }
+  if (!(o.recovery_local_heading_sd_rad >= 0 && o.recovery_local_heading_sd_rad <= M_PI)) {
+    return OutOfRange("recovery_local_heading_sd_rad", o.recovery_local_heading_sd_rad, "in [0, pi]");
+  }
   if (o.display_subsample < 0) return OutOfRange("display_subsample", o.display_subsample, ">= 0");
   return absl::OkStatus();
 }
@@ -133,12 +157,17 @@ ParticleFilter::ParticleFilter(FilterOptions options, std::unique_ptr<Observatio
 
 void ParticleFilter::ResetAfterInit() {
   since_explained_m_ = 0;
+  lost_m_ = 0;
   for (Particle& p : particles_) p.weight = 1.0 / particles_.size();
   initialized_ = true;
   updates_ = 0;
   ess_ = static_cast<double>(particles_.size());
   have_averages_ = false;
   unlikely_streak_ = 0;
+  lost_ = false;
+  lost_log_odds_ = 0;
+  driven_m_ = 0;
+  seen_objects_.clear();
   recovering_ = motion_only_ = false;
   confirmed_ = true;  // InitializeAround: the caller's pose is the confirmation; Global clears it
   global_start_ = false;
@@ -194,6 +223,8 @@ absl::Status ParticleFilter::Predict(const geo::Pose2& odometry_delta) {
   if (!odometry_delta.IsFinite()) return absl::InvalidArgumentError("Predict: odometry delta is NaN or infinite");
   if (!initialized_) return absl::FailedPreconditionError("Predict: the filter is not initialized");
   since_explained_m_ += odometry_delta.translation().norm();
+  if (health_ == Health::kLost) lost_m_ += odometry_delta.translation().norm();
+  driven_m_ += odometry_delta.translation().norm();
   for (Particle& p : particles_) {
     const geo::Pose2 q = SampleMotion(p.pose(), odometry_delta, options_.motion, rng_, &p.scale);
     p.x = q.x(), p.y = q.y(), p.theta = q.theta();
@@ -263,6 +294,7 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
       const bool tight = m.position_variance_m2 < options_.localized_variance_m2;
       have_evidence = agreement.has_value() && (health_ != Health::kLocalizing || tight);
       if (have_evidence) unlikely = *agreement < options_.lost_agreement_threshold;
+      if (have_evidence && options_.sequential_innovation) SequentialTest(*result);
       // A tight set is not yet a claim: it must also have been confirmed by agreeing evidence,
       // judged at a tight set, on confirm_agreements frames in a row since the last global start
       // or LOST (a featureless road collapses a set anywhere, and one look-alike landmark agrees).
@@ -286,12 +318,14 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
     agreeing_streak_ = tight ? agreeing_streak_ + 1 : 0;
     if (agreeing_streak_ >= options_.confirm_agreements) confirmed_ = true;
   }
+  const bool sequential = options_.sequential_innovation && model_->judges_by_agreement();
   if (!have_evidence) {
     // Neither evidence of being lost nor of being right: the streak stands.
   } else {
     unlikely_streak_ = unlikely ? unlikely_streak_ + 1 : 0;
   }
-  const bool lost = unlikely_streak_ >= options_.lost_after_updates;
+  lost_ = sequential ? lost_log_odds_ >= options_.lost_log_odds : unlikely_streak_ >= options_.lost_after_updates;
+  const bool lost = lost_;
   // A pose just confirmed: commit to it. The other hypotheses the mixture kept hold only their
   // small masses but many particles, so ESS would not trigger a resampling that drops them, and
   // road geometry alone then grew one 168 m off past the confirmed pose (demo seed 6).
@@ -302,9 +336,11 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   if (lost || commit || ess_ < options_.resample_ess_fraction * static_cast<double>(particles_.size())) Resample();
   if (lost && model_->supports_relocalization()) {
     const double thrun = have_averages_ ? 1.0 - std::exp(log_w_fast_ - log_w_slow_) : 1.0;
-    if (absl::Status s = Inject(std::min(kMaxInjectedFraction, std::max(options_.recovery_fraction, thrun)));
-        !s.ok()) {
-      return s;
+    const double fraction = std::min(kMaxInjectedFraction, std::max(options_.recovery_fraction, thrun));
+    if (lost_m_ >= options_.recovery_global_after_m) {
+      if (absl::Status s = Inject(fraction); !s.ok()) return s;
+    } else {
+      InjectLocal(fraction);
     }
   }
   UpdateHealth();
@@ -365,8 +401,59 @@ absl::Status ParticleFilter::Inject(double fraction) {
   return absl::OkStatus();
 }
 
+void ParticleFilter::InjectLocal(double fraction) {
+  const int n = static_cast<int>(particles_.size());
+  const int k = static_cast<int>(std::lround(fraction * n));
+  if (k <= 0) return;
+  const double sd = options_.recovery_local_sd_m + options_.recovery_local_growth * lost_m_;
+  const std::vector<Particle> kept = particles_;  // resampled: each particle equally likely
+  const std::vector<int> order = random::Permutation(n, rng_);
+  std::uniform_int_distribution<int> pick(0, n - 1);
+  for (int i = 0; i < k && i < n; ++i) {
+    const Particle& from = kept[pick(rng_)];
+    const auto [zx, zy] = random::StandardNormalPair(rng_);
+    const auto [zt, zs] = random::StandardNormalPair(rng_);
+    particles_[order[i]] = {from.x + sd * zx, from.y + sd * zy,
+                            geo::WrapAngle(from.theta + options_.recovery_local_heading_sd_rad * zt), 1.0 / n,
+                            options_.motion.scale_sd > 0 ? 1.0 + options_.motion.scale_sd * std::clamp(zs, -3.0, 3.0)
+                                                         : from.scale};
+  }
+  double total = 0;
+  for (const Particle& p : particles_) total += p.weight;
+  for (Particle& p : particles_) p.weight /= total;
+  recovering_ = true;
+}
+
+void ParticleFilter::SequentialTest(const AgreementResult& result) {
+  // Forget objects the car has driven past; count each of this frame's objects once.
+  seen_objects_.erase(std::remove_if(seen_objects_.begin(), seen_objects_.end(),
+                                     [&](const SeenObject& o) {
+                                       return driven_m_ - o.driven_m > options_.innovation_memory_m;
+                                     }),
+                      seen_objects_.end());
+  const auto is_new = [&](const Eigen::Vector2d& p) {
+    for (SeenObject& o : seen_objects_) {
+      if ((o.position - p).norm() <= options_.innovation_object_radius_m) {
+        o.driven_m = driven_m_;  // still in view: remembered from now on
+        return false;
+      }
+    }
+    seen_objects_.push_back({p, driven_m_});
+    return true;
+  };
+  const double p = options_.innovation_precision, q = options_.innovation_chance;
+  const double for_right = std::log(p / q), against_right = std::log((1 - q) / (1 - p));
+  for (const Eigen::Vector2d& k : result.explained) {
+    if (is_new(k)) lost_log_odds_ = std::max(0.0, lost_log_odds_ - for_right);
+  }
+  for (const Eigen::Vector2d& k : result.contradicted) {
+    if (is_new(k)) lost_log_odds_ = std::min(options_.lost_log_odds + 2 * for_right, lost_log_odds_ + against_right);
+  }
+}
+
 void ParticleFilter::UpdateHealth() {
-  if (unlikely_streak_ >= options_.lost_after_updates) {
+  if (health_ != Health::kLost || !lost_) lost_m_ = 0;
+  if (lost_) {
     health_ = Health::kLost;
     confirmed_ = false;
     agreeing_streak_ = 0;

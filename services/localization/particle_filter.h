@@ -86,11 +86,50 @@ struct FilterOptions {
   // streets within 2 m of driving (demo seed 1). Tracking a confirmed pose is unaffected; every
   // model gets it after a global start (see Unconfirmed()). (0, 1].
   double unconfirmed_tempering = 0.3;
+  // The innovation test as a sequential probability-ratio test (CUSUM, Page 1954) over distinct
+  // objects instead of frames (false: the older test, lost_after_updates frames in a row whose
+  // agreement is below lost_agreement_threshold). Consecutive frames see the same objects, and a
+  // vision-language model's mistakes persist (an object that looks like a bench does so in every
+  // frame): five frames of one misread object made a right set LOST, and the recovery then went
+  // to a look-alike place. Now each confident detection is an object in the map frame (seen from
+  // the mean); an object counts once while it stays within innovation_memory_m of driving. The
+  // log-odds S ≥ 0 that the set is wrong moves by the log-likelihood ratio of what the object
+  // says: explained (a landmark of its kind where it was seen) S −= ln(precision / chance);
+  // counted against the set S += ln((1 − chance) / (1 − precision)). precision: the fraction of
+  // confident detections that a right pose explains; chance: the fraction a wrong pose explains
+  // by coincidence. Measured on development drives under the simulator's realistic world (half
+  // the objects mapped, click noise, vision-language features; poses < 3 m from the truth:
+  // 1 of 61 detections explained; > 20 m: 0 of 1,178): 0.05 and 0.005, so a contradiction says
+  // almost nothing (+0.046) and an explanation much (−2.3). With near-oracle features and a
+  // perfect map (the oracle world) they are 0.9 and 0.05. LOST when S ≥ lost_log_odds (4.6: odds
+  // of 100 to 1); S is capped at lost_log_odds + 2·ln(precision / chance), so two explained
+  // objects end a LOST spell.
+  // precision, chance in (0, 1) with chance < precision; lost_log_odds > 0; memory ≥ 0 m;
+  // radius > 0 m.
+  bool sequential_innovation = true;
+  double innovation_precision = 0.05;
+  double innovation_chance = 0.005;
+  double lost_log_odds = 4.6;
+  double innovation_memory_m = 30.0;
+  double innovation_object_radius_m = 5.0;
   double alpha_slow = 0.001;  // α_slow of Table 8.3: w_slow += α_slow (w_avg − w_slow)
   double alpha_fast = 0.1;    // α_fast of Table 8.3 (0 < α_slow < α_fast ≤ 1)
   // While LOST, each update replaces max(recovery_fraction, 1 − w_fast/w_slow) of the set (at most
   // half) with poses from the global distribution, right after resampling. [0, 1].
   double recovery_fraction = 0.1;
+  // Where the recovery's poses come from. A set that went LOST is most often near the truth and
+  // merely spread or biased (a few wrong landmarks, a curb the map does not have); poses from the
+  // whole map then won on look-alike places (ALT-Pilot's held-out APE ran into hundreds of meters
+  // after LOST). So for the first recovery_global_after_m of driving while LOST the injected
+  // poses are drawn around the current set: a random particle displaced by N(0, sd²) in x and y,
+  // sd = recovery_local_sd_m + recovery_local_growth·(m driven while LOST), and heading
+  // N(0, recovery_local_heading_sd_rad²); only after that from the global distribution (a car
+  // that really was kidnapped far away). recovery_global_after_m = 0: global at once (plain
+  // augmented MCL). [0, 100000] m; sd in (0, 10000] m; growth in [0, 10]; heading sd in [0, π].
+  double recovery_global_after_m = 30.0;
+  double recovery_local_sd_m = 5.0;
+  double recovery_local_growth = 0.3;
+  double recovery_local_heading_sd_rad = 0.2;
   int display_subsample = 200;  // particles in Estimate::subsample; ≥ 0
   uint64_t seed = 1;            // all randomness of the filter derives from it
 };
@@ -167,7 +206,10 @@ class ParticleFilter {
   void Resample();
   void NoteExplained(const std::vector<Eigen::Vector2d>& landmarks);  // into streak_landmarks_
   absl::Status Inject(double fraction);
+  void InjectLocal(double fraction);  // around the current set (recovery_local_*)
   void UpdateHealth();
+  // One frame's objects into the sequential test (FilterOptions::sequential_innovation).
+  void SequentialTest(const AgreementResult& result);
 
   const FilterOptions options_;
   const std::unique_ptr<ObservationModel> model_;
@@ -190,6 +232,15 @@ class ParticleFilter {
   int agreeing_streak_ = 0;
   std::vector<Eigen::Vector2d> streak_landmarks_;  // distinct landmarks the agreeing streak explained
   double since_explained_m_ = 0;  // driven since a detection was last explained
+  double lost_m_ = 0;             // driven while LOST (0 otherwise)
+  bool lost_ = false;             // the innovation test's verdict
+  double lost_log_odds_ = 0;      // S of the sequential test
+  double driven_m_ = 0;           // since initialization
+  struct SeenObject {
+    Eigen::Vector2d position;
+    double driven_m;
+  };
+  std::vector<SeenObject> seen_objects_;  // counted by the sequential test within its memory
 };
 
 }  // namespace altpilot::localization

@@ -192,7 +192,11 @@ TEST(ParticleFilter, NullObservationIsMotionOnlyWithoutReweighting) {
 
 TEST(ParticleFilter, KidnappedCarGoesLostAndRecovers) {
   Drive drive(Ladder(), {100, 0});
-  auto f = MakeFilter(drive.measured());
+  // Plain augmented MCL (global injection from the first LOST update); the re-spread around the
+  // set that comes first by default is RecoveryRespreadsAroundTheSetBeforeInjectingGlobally.
+  FilterOptions o;
+  o.recovery_global_after_m = 0;
+  auto f = MakeFilter(drive.measured(), o);
   ASSERT_TRUE(f->InitializeGlobal().ok());
   for (int i = 0; i < 40; ++i) drive.Step(*f);
   ASSERT_TRUE(Converged(drive, *f));
@@ -353,7 +357,7 @@ class AgreeingModel : public GaussianModel {
   AgreeingModel(std::shared_ptr<Measured> m, std::shared_ptr<std::vector<Eigen::Vector2d>> landmarks)
       : GaussianModel(std::move(m)), landmarks_(std::move(landmarks)) {}
   std::optional<AgreementResult> Agreement(const Particle&, const Observation&, bool) const override {
-    return AgreementResult{1.0, *landmarks_};
+    return AgreementResult{1.0, *landmarks_, {}};
   }
   bool judges_by_agreement() const override { return true; }
 
@@ -377,6 +381,80 @@ TEST(ParticleFilter, ConfirmationNeedsDistinctLandmarks) {
     for (int i = 0; i < 3; ++i) drive.Step(**f);
     EXPECT_EQ((*f)->estimate().health, Health::kLocalized) << needed;
   }
+}
+
+// Every frame holds one confident detection that contradicts the pose, at `object` (map frame).
+class ContradictingModel : public GaussianModel {
+ public:
+  ContradictingModel(std::shared_ptr<Measured> m, std::shared_ptr<Eigen::Vector2d> object)
+      : GaussianModel(std::move(m)), object_(std::move(object)) {}
+  std::optional<AgreementResult> Agreement(const Particle&, const Observation&, bool) const override {
+    AgreementResult r;
+    r.fraction = 0.0;
+    r.contradicted = {*object_};
+    return r;
+  }
+  bool judges_by_agreement() const override { return true; }
+
+ private:
+  std::shared_ptr<Eigen::Vector2d> object_;
+};
+
+TEST(ParticleFilter, SequentialTestCountsAPersistentMisdetectionOnce) {
+  Drive drive(Ladder(), {100, 0});
+  auto object = std::make_shared<Eigen::Vector2d>(130, 5);
+  FilterOptions o;
+  o.innovation_precision = 0.9;  // ln(0.95 / 0.1) = 2.25 per contradicting object
+  o.innovation_chance = 0.05;
+  auto f = ParticleFilter::Create(o, std::make_unique<ContradictingModel>(drive.measured(), object), Ladder());
+  ASSERT_TRUE(f.ok()) << f.status();
+  ASSERT_TRUE((*f)->InitializeAround(drive.truth(), Eigen::Vector3d(1, 1, 0.01).asDiagonal()).ok());
+  // One object the vision model misreads, in view for 40 m: one piece of evidence, not twenty.
+  for (int i = 0; i < 20; ++i) {
+    drive.Step(**f);
+    ASSERT_EQ((*f)->estimate().health, Health::kLocalized) << i;
+  }
+  // A new contradicting object every frame: with the first, three make the log-odds 6.75 ≥ 4.6.
+  for (int i = 1; i <= 3; ++i) {
+    *object += Eigen::Vector2d(20, 0);
+    drive.Step(**f);
+    EXPECT_EQ((*f)->estimate().health == Health::kLost, i >= 2) << i;
+  }
+  // The frame-streak test instead goes LOST on the one persistent object.
+  o.sequential_innovation = false;
+  auto g = ParticleFilter::Create(o, std::make_unique<ContradictingModel>(drive.measured(), object), Ladder());
+  ASSERT_TRUE(g.ok()) << g.status();
+  ASSERT_TRUE((*g)->InitializeAround(drive.truth(), Eigen::Vector3d(1, 1, 0.01).asDiagonal()).ok());
+  for (int i = 0; i < o.lost_after_updates; ++i) drive.Step(**g);
+  EXPECT_EQ((*g)->estimate().health, Health::kLost);
+}
+
+TEST(ParticleFilter, RecoveryRespreadsAroundTheSetBeforeInjectingGlobally) {
+  Drive drive(Ladder(), {100, 0});
+  FilterOptions o;
+  o.recovery_global_after_m = 30;
+  auto f = MakeFilter(drive.measured(), o);
+  ASSERT_TRUE(f->InitializeAround(drive.truth(), Eigen::Vector3d(1, 1, 0.01).asDiagonal()).ok());
+  for (int i = 0; i < 10; ++i) drive.Step(*f);
+  drive.measured()->offset = -30;  // every frame unlikely: LOST after lost_after_updates
+  const auto farthest = [&] {
+    double d = 0;
+    for (const Particle& p : f->particles()) d = std::max(d, std::hypot(p.x - drive.truth().x(), p.y - drive.truth().y()));
+    return d;
+  };
+  int lost_steps = 0;
+  for (int i = 0; i < 30; ++i) {
+    drive.Step(*f);
+    if (f->estimate().health != Health::kLost) continue;
+    const double driven_lost = 2.0 * lost_steps++;  // 2 m per step since the update that went LOST
+    if (driven_lost < o.recovery_global_after_m - 2) {
+      // sd = 5 m + 0.3 per m lost: every injected pose within a few sd of the set.
+      EXPECT_LT(farthest(), 6 * (o.recovery_local_sd_m + o.recovery_local_growth * driven_lost) + 10) << i;
+      EXPECT_TRUE(f->estimate().recovering);
+    }
+  }
+  EXPECT_GT(lost_steps, 20);
+  EXPECT_GT(farthest(), 150.0) << "after recovery_global_after_m the poses come from the whole map";
 }
 
 TEST(FilterInternals, WeightedMedianIgnoresAFewFarParticles) {

@@ -77,6 +77,28 @@ inline double LandmarkTerm(const ParticleFrame& pf, const CameraFrame& cam, doub
   return similarity * DistanceFactor(std::sqrt(ex * ex + ey * ey), o);
 }
 
+// The mixture landmark term of ObservationOptions::mixture_landmarks for one landmark, in nats:
+// ln(1 − π + π·A·N(r; 0, σ²)) when k_j is visible from the particle, else 0. `pi` = π(c) and
+// `area` = A are per match and per frame; sigma2 = σ² at the match's range.
+inline double MixtureLandmarkTerm(const ParticleFrame& pf, const CameraFrame& cam, double kx, double ky, double lx,
+                                  double ly, double pi, double area_over_2pi, double sigma2) {
+  const Eigen::Vector2d q = pf.ToVehicle(kx, ky);
+  if (!cam.Sees(q)) return 0.0;
+  const double ex = q.x() - lx, ey = q.y() - ly;
+  return std::log(1.0 - pi + pi * area_over_2pi / sigma2 * std::exp(-0.5 * (ex * ex + ey * ey) / sigma2));
+}
+
+// π(c) of ObservationOptions::mixture_landmarks.
+inline double MatchProbability(double similarity, const ObservationOptions& o) {
+  return o.match_max_probability / (1.0 + std::exp(-o.match_logit_slope * (similarity - o.match_logit_center)));
+}
+
+// The frame's evidence factor of ObservationOptions::evidence_length_m.
+inline double EvidenceFactor(double displacement_m, const ObservationOptions& o) {
+  if (!(o.evidence_length_m > 0.0) || !std::isfinite(displacement_m)) return 1.0;
+  return std::clamp(displacement_m / o.evidence_length_m, 0.0, 1.0);
+}
+
 // The negative-information test of ObservationOptions::miss_penalty: is map landmark k inside the
 // camera's field of view and within sqrt(range_sq) of the camera, seen from the particle?
 inline bool ExpectedInView(const ParticleFrame& pf, const CameraFrame& cam, double kx, double ky, double range_sq) {
@@ -86,13 +108,15 @@ inline bool ExpectedInView(const ParticleFrame& pf, const CameraFrame& cam, doub
 }
 
 // The frame's ESDF prepared for look-ups (the grid must outlive the view).
+// `clamp_m` > 0 bounds every look-up to [−clamp_m, clamp_m] (ObservationOptions::esdf_clamp_m).
 struct EsdfView {
   double x_min, y_min, inv_res;
   int rows, cols;
   const float* data;
-  explicit EsdfView(const perception::Grid& g)
+  double lo, hi;
+  explicit EsdfView(const perception::Grid& g, double clamp_m = 0.0)
       : x_min(g.x_min), y_min(g.y_min), inv_res(1.0 / g.resolution_m), rows(g.rows), cols(g.cols),
-        data(g.data.data()) {}
+        data(g.data.data()), lo(clamp_m > 0.0 ? -clamp_m : -HUGE_VAL), hi(clamp_m > 0.0 ? clamp_m : HUGE_VAL) {}
 };
 
 // Ẽ(r) = E(p⁻¹ ∘ r), nearest cell of the vehicle-frame ESDF; 0 outside the grid (no evidence).
@@ -105,7 +129,7 @@ inline double EsdfAt(const EsdfView& e, const ParticleFrame& pf, const Eigen::Ve
   const double fc = (-pf.s * dx + pf.c * dy - e.y_min) * e.inv_res;
   const bool in = (fr >= 0.0) & (fc >= 0.0) & (fr < e.rows) & (fc < e.cols);
   const int ir = in ? static_cast<int>(fr) : 0, ic = in ? static_cast<int>(fc) : 0;
-  const double v = e.data[static_cast<size_t>(ir) * e.cols + ic];
+  const double v = std::clamp(static_cast<double>(e.data[static_cast<size_t>(ir) * e.cols + ic]), e.lo, e.hi);
   return in ? v : 0.0;
 }
 

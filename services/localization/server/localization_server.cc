@@ -1,5 +1,8 @@
 #include "services/localization/server/localization_server.h"
 
+#include <initializer_list>
+#include <utility>
+
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
 
@@ -55,6 +58,41 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
   ALTPILOT_ASSIGN_OR_RETURN(obs.miss_penalty, c.GetDouble("observation.miss_penalty", obs.miss_penalty));
   ALTPILOT_ASSIGN_OR_RETURN(obs.maplite_effective_points,
                             c.GetDouble("observation.maplite_effective_points", obs.maplite_effective_points));
+  // The filter's and the observation model's model settings (services/localization/*.h; ranges
+  // are checked by ValidateLocalizerOptions below).
+  FilterOptions& filter = p.defaults.filter;
+  for (const auto& [key, field] : std::initializer_list<std::pair<const char*, double*>>{
+           {"filter.recovery_global_after_m", &filter.recovery_global_after_m},
+           {"filter.recovery_local_sd_m", &filter.recovery_local_sd_m},
+           {"filter.recovery_local_growth", &filter.recovery_local_growth},
+           {"filter.recovery_fraction", &filter.recovery_fraction},
+           {"filter.unconfirmed_tempering", &filter.unconfirmed_tempering},
+           {"filter.lost_agreement_threshold", &filter.lost_agreement_threshold},
+           {"filter.unmapped_evidence_after_m", &filter.unmapped_evidence_after_m},
+           {"filter.innovation_precision", &filter.innovation_precision},
+           {"filter.innovation_chance", &filter.innovation_chance},
+           {"filter.lost_log_odds", &filter.lost_log_odds},
+           {"filter.innovation_memory_m", &filter.innovation_memory_m},
+           {"filter.innovation_object_radius_m", &filter.innovation_object_radius_m},
+           {"observation.lambda", &obs.lambda},
+           {"observation.esdf_clamp_m", &obs.esdf_clamp_m},
+           {"observation.match_max_probability", &obs.match_max_probability},
+           {"observation.match_logit_center", &obs.match_logit_center},
+           {"observation.match_logit_slope", &obs.match_logit_slope},
+           {"observation.landmark_sigma_m", &obs.landmark_sigma_m},
+           {"observation.landmark_sigma_per_m", &obs.landmark_sigma_per_m},
+           {"observation.evidence_length_m", &obs.evidence_length_m},
+           {"observation.temperature", &obs.temperature},
+           {"observation.miss_range_m", &obs.miss_range_m},
+       }) {
+    ALTPILOT_ASSIGN_OR_RETURN(*field, c.GetDouble(key, *field));
+  }
+  ALTPILOT_ASSIGN_OR_RETURN(obs.mixture_landmarks, c.GetBool("observation.mixture_landmarks", obs.mixture_landmarks));
+  ALTPILOT_ASSIGN_OR_RETURN(filter.sequential_innovation,
+                            c.GetBool("filter.sequential_innovation", filter.sequential_innovation));
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("filter.lost_after_updates", filter.lost_after_updates));
+  if (auto s = InRange("filter.lost_after_updates", v, 1, 1000000); !s.ok()) return s;
+  filter.lost_after_updates = static_cast<int>(v);
   if (auto s = ValidateLocalizerOptions(p.defaults); !s.ok()) return s;
   return p;
 }

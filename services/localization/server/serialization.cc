@@ -1,6 +1,8 @@
 #include "services/localization/server/serialization.h"
 
 #include <cmath>
+#include <initializer_list>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
 
@@ -142,6 +144,39 @@ absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& c, const Loc
             &oo.maplite_outlier));
   chain(Set(b.has_maplite_effective_points(), b.maplite_effective_points(), "observation.maplite_effective_points",
             "finite", kAny, &oo.maplite_effective_points));
+
+  if (b.has_mixture_landmarks()) oo.mixture_landmarks = b.mixture_landmarks();
+  for (const auto& [has, value, name, field] : std::initializer_list<std::tuple<bool, double, const char*, double*>>{
+           {b.has_esdf_clamp_m(), b.esdf_clamp_m(), "observation.esdf_clamp_m", &oo.esdf_clamp_m},
+           {b.has_match_max_probability(), b.match_max_probability(), "observation.match_max_probability",
+            &oo.match_max_probability},
+           {b.has_match_logit_center(), b.match_logit_center(), "observation.match_logit_center",
+            &oo.match_logit_center},
+           {b.has_match_logit_slope(), b.match_logit_slope(), "observation.match_logit_slope", &oo.match_logit_slope},
+           {b.has_landmark_sigma_m(), b.landmark_sigma_m(), "observation.landmark_sigma_m", &oo.landmark_sigma_m},
+           {b.has_landmark_sigma_per_m(), b.landmark_sigma_per_m(), "observation.landmark_sigma_per_m",
+            &oo.landmark_sigma_per_m},
+           {b.has_evidence_length_m(), b.evidence_length_m(), "observation.evidence_length_m", &oo.evidence_length_m},
+           {b.has_agreement_min_similarity(), b.agreement_min_similarity(), "observation.agreement_min_similarity",
+            &oo.agreement_min_similarity},
+           {b.has_miss_penalty(), b.miss_penalty(), "observation.miss_penalty", &oo.miss_penalty},
+           {f.has_innovation_precision(), f.innovation_precision(), "filter.innovation_precision",
+            &fo.innovation_precision},
+           {f.has_innovation_chance(), f.innovation_chance(), "filter.innovation_chance", &fo.innovation_chance},
+           {f.has_lost_log_odds(), f.lost_log_odds(), "filter.lost_log_odds", &fo.lost_log_odds},
+           {f.has_innovation_memory_m(), f.innovation_memory_m(), "filter.innovation_memory_m",
+            &fo.innovation_memory_m},
+           {f.has_recovery_global_after_m(), f.recovery_global_after_m(), "filter.recovery_global_after_m",
+            &fo.recovery_global_after_m},
+           {f.has_recovery_local_sd_m(), f.recovery_local_sd_m(), "filter.recovery_local_sd_m",
+            &fo.recovery_local_sd_m},
+           {f.has_recovery_local_growth(), f.recovery_local_growth(), "filter.recovery_local_growth",
+            &fo.recovery_local_growth},
+       }) {
+    // Ranges are checked by ValidateLocalizerOptions below, which names the field.
+    chain(Set(has, value, name, "finite", [](double x) { return std::isfinite(x); }, field));
+  }
+  if (f.has_sequential_innovation()) fo.sequential_innovation = f.sequential_innovation();
 
   const v1::CameraViewSettings& v = c.camera();
   CameraView& cv = o.camera;
