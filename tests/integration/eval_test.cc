@@ -149,6 +149,22 @@ TEST(Eval, BadInputIsRefusedBeforeAnyRun) {
   EvalOptions out = o;
   out.out_dir = "/proc/altpilot-eval-out";
   EXPECT_EQ(ValidateEvalOptions(out).code(), absl::StatusCode::kPermissionDenied);
+  // Localization settings (--set): a valid key passes, an out-of-range value and a value of the
+  // wrong type are refused naming the key, and they are not for gRPC runs.
+  EvalOptions set = o;
+  set.localization_overrides = {"observation.mixture_landmarks=false", "filter.recovery_global_after_m=0"};
+  EXPECT_TRUE(ValidateEvalOptions(set).ok()) << ValidateEvalOptions(set);
+  set.localization_overrides = {"observation.landmark_sigma_m=-1"};
+  st = ValidateEvalOptions(set);
+  EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(st.message().find("landmark_sigma_m"), std::string::npos) << st;
+  set.localization_overrides = {"filter.lost_log_odds=many"};
+  st = ValidateEvalOptions(set);
+  EXPECT_EQ(st.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(st.message().find("lost_log_odds"), std::string::npos) << st;
+  set.localization_overrides = {"observation.mixture_landmarks=false"};
+  set.via_grpc = true;
+  EXPECT_EQ(ValidateEvalOptions(set).code(), absl::StatusCode::kInvalidArgument);
 
   // The command exits non-zero, before running anything.
   testing::ChildProcess child({testing::BinDir() + "/altpilot", "eval", "--map", Town(), "--methods", "altpilot,x",

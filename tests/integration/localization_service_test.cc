@@ -253,6 +253,24 @@ TEST_F(LocalizationServiceTest, BadRequestsGetClearStatuses) {
   zero.mutable_config()->mutable_filter()->set_particles(50000000);
   EXPECT_EQ(Initialize(zero, &est).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
 
+  // The model settings beyond the paper: accepted in range, refused naming the field out of it.
+  v1::InitializeRequest model = AroundRequest(StartPose(), 1);
+  model.mutable_config()->mutable_observation()->set_mixture_landmarks(false);
+  model.mutable_config()->mutable_observation()->set_evidence_length_m(1.0);
+  model.mutable_config()->mutable_filter()->set_recovery_global_after_m(0);
+  model.mutable_config()->mutable_filter()->set_sequential_innovation(false);
+  EXPECT_TRUE(Initialize(model, &est).ok());
+  model.mutable_config()->mutable_filter()->set_sequential_innovation(true);
+  model.mutable_config()->mutable_filter()->set_innovation_chance(0.5);  // above the precision (0.05)
+  st = Initialize(model, &est);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("innovation_chance"), std::string::npos) << st.error_message();
+  v1::InitializeRequest sigma = AroundRequest(StartPose(), 1);
+  sigma.mutable_config()->mutable_observation()->set_landmark_sigma_m(std::nan(""));
+  st = Initialize(sigma, &est);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("landmark_sigma_m"), std::string::npos) << st.error_message();
+
   v1::InitializeRequest method = AroundRequest(StartPose(), 1);
   method.mutable_config()->set_method("teleport");
   EXPECT_EQ(Initialize(method, &est).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
