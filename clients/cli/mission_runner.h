@@ -51,9 +51,11 @@ struct MissionSpec {
 };
 
 // The localization settings of the oracle world (MissionSpec::oracle_world), as config overrides:
-// the detection thresholds and detection rates of near-oracle camera features, and Algorithm 1's
-// landmark term with every frame counted (the mixture and the evidence length model realistic
-// features and map errors; docs/localization.md).
+// the filter as it was built for near-oracle camera features and a map that is the world:
+// their detection thresholds, Algorithm 1's landmark term with every frame counted, the
+// frame-streak innovation test and global recovery at once (the mixture, the evidence length,
+// the sequential test's rates and the local recovery model the realistic world;
+// docs/localization.md). The closed-loop plumbing tests drive on it.
 std::vector<std::string> OracleWorldOverrides();
 
 struct MissionResult {
