@@ -294,7 +294,7 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
       const bool tight = m.position_variance_m2 < options_.localized_variance_m2;
       have_evidence = agreement.has_value() && (health_ != Health::kLocalizing || tight);
       if (have_evidence) unlikely = *agreement < options_.lost_agreement_threshold;
-      if (have_evidence && options_.sequential_innovation) SequentialTest(*result);
+      if (have_evidence && options_.sequential_innovation && model_->judges_by_agreement()) SequentialTest(*result);
       // A tight set is not yet a claim: it must also have been confirmed by agreeing evidence,
       // judged at a tight set, on confirm_agreements frames in a row since the last global start
       // or LOST (a featureless road collapses a set anywhere, and one look-alike landmark agrees).
