@@ -26,3 +26,8 @@ altpilot_library(altpilot_auth SRCS auth/token_auth.cc
   DEPS absl::status absl::statusor absl::synchronization absl::time
   PRIVATE_DEPS yaml-cpp absl::strings OpenSSL::Crypto)
 altpilot_test(auth_test SRCS auth/token_auth_test.cc DEPS altpilot_auth)
+
+altpilot_library(altpilot_untrusted_json SRCS json/untrusted_json.cc
+  DEPS nlohmann_json::nlohmann_json absl::status absl::statusor
+  PRIVATE_DEPS absl::strings)
+altpilot_test(untrusted_json_test SRCS json/untrusted_json_test.cc DEPS altpilot_untrusted_json)

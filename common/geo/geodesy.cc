@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/TransverseMercator.hpp>
 #include <GeographicLib/UTMUPS.hpp>
 
@@ -83,5 +84,11 @@ absl::StatusOr<LatLon> MapProjection::ToLatLonChecked(const Eigen::Vector2d& xy)
 }
 
 std::string MapProjection::ZoneLabel() const { return absl::StrCat(zone_, northern() ? "N" : "S"); }
+
+double GeodesicDistanceM(const LatLon& a, const LatLon& b) {
+  double distance = 0.0;
+  GeographicLib::Geodesic::WGS84().Inverse(a.lat, a.lon, b.lat, b.lon, distance);
+  return distance;
+}
 
 }  // namespace altpilot::geo

@@ -19,6 +19,9 @@ struct LatLon {
 // itself accepts up to the poles' neighbourhood as transverse Mercator does), |lon| <= 180.
 absl::Status ValidateLatLon(const LatLon& ll, const std::string& what = "position");
 
+// The WGS84 geodesic distance between two coordinates, meters (GeographicLib::Geodesic).
+double GeodesicDistanceM(const LatLon& a, const LatLon& b);
+
 // The map frame: transverse Mercator of one UTM zone (k0 = 0.9996, central meridian of the zone),
 // easting/northing shifted so that `origin` maps to (0, 0). The northing has no southern false
 // northing, so a frame that spans the equator stays continuous. x = east, y = north, meters.

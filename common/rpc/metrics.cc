@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include <google/protobuf/descriptor.h>
 #include <grpcpp/support/interceptor.h>
 
 namespace altpilot::rpc {
@@ -34,6 +35,27 @@ const char* CodeName(grpc::StatusCode code) {
     case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
     default: return "OTHER";
   }
+}
+
+// The method's label: its full name when some compiled-in service declares it (a finite set),
+// else "unknown". Any client may call any path; each distinct one as a label value would be a
+// new series (2,000 random calls once made 46,000 series and a 5 MB /metrics).
+std::string MethodLabel(const char* method) {
+  if (method == nullptr) return "unknown";
+  const std::string_view path(method);
+  static constexpr std::string_view kGrpcOwn[] = {
+      "/grpc.health.v1.Health/Check", "/grpc.health.v1.Health/Watch",
+      "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo",
+      "/grpc.reflection.v1.ServerReflection/ServerReflectionInfo"};
+  for (const std::string_view own : kGrpcOwn) {
+    if (path == own) return std::string(path);
+  }
+  const size_t slash = path.rfind('/');
+  if (path.size() < 4 || path[0] != '/' || slash == 0 || slash == std::string_view::npos) return "unknown";
+  const google::protobuf::ServiceDescriptor* service =
+      google::protobuf::DescriptorPool::generated_pool()->FindServiceByName(std::string(path.substr(1, slash - 1)));
+  if (service == nullptr || service->FindMethodByName(std::string(path.substr(slash + 1))) == nullptr) return "unknown";
+  return std::string(path);
 }
 
 class MetricsInterceptor : public grpc::experimental::Interceptor {
@@ -77,7 +99,7 @@ void RpcMetrics::Record(const std::string& method, grpc::StatusCode code, double
 
 grpc::experimental::Interceptor* MetricsInterceptorFactory::CreateServerInterceptor(
     grpc::experimental::ServerRpcInfo* info) {
-  return new MetricsInterceptor(metrics_, info->method() ? info->method() : "unknown");
+  return new MetricsInterceptor(metrics_, MethodLabel(info->method()));
 }
 
 }  // namespace altpilot::rpc

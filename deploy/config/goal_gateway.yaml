@@ -6,7 +6,9 @@ server:
 rest:
   address: 127.0.0.1:8080           # REST/JSON for apps and the dashboard ("" disables); printed as "rest: http://…/v1/"
   max_body_bytes: 65536             # larger bodies: 413
-  threads: 32                       # workers; each open dashboard event stream holds one
+  threads: 256                      # connections served at once (a thread each, started on demand)
+  max_streams: 64                   # open event streams (dashboards watching a vehicle) in all ...
+  max_streams_per_token: 4          # ... and per token; more: 429
   # dashboard_dir: clients/dashboard/dist   # default: the source tree's build of the dashboard
   # tls: {cert: edge.pem, key: edge.key}   # HTTPS (PEM); unset: plain HTTP (loopback, or behind a TLS proxy)
 map_service: 127.0.0.1:50051        # landmarks by meaning and the road map

@@ -9,6 +9,8 @@ map:
   osm: ""                           # OSM file loaded at start (.osm, .osm.gz, .osm.bz2, .osm.pbf); "" = none
   import_landmarks: true            # upsert the file's tagged nodes into the landmark store (idempotent)
   sample_spacing_m: 1.0             # spacing of centerline samples for ClosestRoadPoints
+  max_extent_km: 300                # a file whose drivable roads span more (corner to corner) is refused
+  max_segment_km: 30                # ... as is one with two consecutive way nodes farther apart
   lane_width_m: 3.25                # width = lanes × this when a way has lanes but no width
   extra_highways: []                # highway types to drive on besides the defaults, e.g. [track]
 landmarks:

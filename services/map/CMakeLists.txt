@@ -7,7 +7,7 @@ altpilot_library(altpilot_map
        landmark_store_factory.cc landmark_catalog.cc geojson.cc map_state.cc
   DEPS altpilot_geo altpilot_text Eigen3::Eigen absl::status absl::statusor absl::synchronization
   PRIVATE_DEPS altpilot_osm_tags altpilot_osmium altpilot_logging SQLite::SQLite3 PostgreSQL::PostgreSQL
-               nlohmann_json::nlohmann_json absl::strings absl::str_format)
+               nlohmann_json::nlohmann_json altpilot_untrusted_json absl::strings absl::str_format)
 
 altpilot_test(osm_tag_mapping_test SRCS osm_tag_mapping_test.cc DEPS altpilot_osm_tags)
 # Test fixtures (OSM files written by tests), shared with the integration tests.

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "absl/strings/str_cat.h"
+#include "common/json/untrusted_json.h"
 
 namespace altpilot::map {
 
@@ -22,60 +23,83 @@ std::string LandmarksToGeoJson(const std::vector<Landmark>& landmarks) {
     if (!lm.id.empty()) f["id"] = lm.id;
     features.push_back(std::move(f));
   }
-  return json{{"type", "FeatureCollection"}, {"features", features}}.dump(2);
+  // Lenient: a store written before tags were checked strictly may hold invalid UTF-8; an export
+  // must still answer (U+FFFD in its place), not throw.
+  return altpilot::json::DumpLenient(json{{"type", "FeatureCollection"}, {"features", std::move(features)}}, 2);
 }
 
 absl::StatusOr<std::vector<Landmark>> LandmarksFromGeoJson(std::string_view text, LandmarkSource default_source) {
-  json doc = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
-  if (doc.is_discarded()) return absl::InvalidArgumentError("GeoJSON: not valid JSON");
-  if (!doc.is_object() || !doc.contains("type") || !doc["type"].is_string()) {
+  // The document is walked by reference: a copy of an untrusted tree would be work (and, deep
+  // enough, stack) proportional to what an attacker sends.
+  auto parsed = altpilot::json::ParseUntrustedJson(text, "GeoJSON");
+  if (!parsed.ok()) return parsed.status();
+  const json& doc = *parsed;
+  const auto member = [](const json& object, const char* key) -> const json* {
+    const auto it = object.find(key);
+    return it == object.end() ? nullptr : &*it;
+  };
+  const json* type = doc.is_object() ? member(doc, "type") : nullptr;
+  if (type == nullptr || !type->is_string()) {
     return absl::InvalidArgumentError("GeoJSON: expected an object with a \"type\"");
   }
-  json features;
-  if (doc["type"] == "FeatureCollection") {
-    if (!doc.contains("features") || !doc["features"].is_array()) {
+  const json single = *type == "Feature" ? json::array({doc}) : json();
+  const json* features = nullptr;
+  if (*type == "FeatureCollection") {
+    features = member(doc, "features");
+    if (features == nullptr || !features->is_array()) {
       return absl::InvalidArgumentError("GeoJSON: FeatureCollection without a \"features\" array");
     }
-    features = doc["features"];
-  } else if (doc["type"] == "Feature") {
-    features = json::array({doc});
+  } else if (*type == "Feature") {
+    features = &single;
   } else {
     return absl::InvalidArgumentError("GeoJSON: type must be FeatureCollection or Feature");
   }
   std::vector<Landmark> out;
-  for (size_t i = 0; i < features.size(); ++i) {
-    const json& f = features[i];
+  for (size_t i = 0; i < features->size(); ++i) {
+    const json& f = (*features)[i];
     auto fail = [&](const std::string& why) {
       return absl::InvalidArgumentError(absl::StrCat("GeoJSON feature ", i, ": ", why));
     };
     if (!f.is_object()) return fail("not an object");
-    if (!f.contains("geometry") || !f["geometry"].is_object()) return fail("no geometry");
-    const json& g = f["geometry"];
-    if (g.value("type", "") != "Point") return fail("geometry must be a Point");
-    if (!g.contains("coordinates") || !g["coordinates"].is_array() || g["coordinates"].size() < 2 ||
-        !g["coordinates"][0].is_number() || !g["coordinates"][1].is_number()) {
+    const json* g = member(f, "geometry");
+    if (g == nullptr || !g->is_object()) return fail("no geometry");
+    const json* g_type = member(*g, "type");
+    if (g_type == nullptr || !g_type->is_string() || *g_type != "Point") return fail("geometry must be a Point");
+    const json* coords = member(*g, "coordinates");
+    if (coords == nullptr || !coords->is_array() || coords->size() < 2 || !(*coords)[0].is_number() ||
+        !(*coords)[1].is_number()) {
       return fail("coordinates must be [lon, lat]");
     }
     Landmark lm;
-    lm.position = {g["coordinates"][1].get<double>(), g["coordinates"][0].get<double>()};
+    lm.position = {(*coords)[1].get<double>(), (*coords)[0].get<double>()};
     lm.source = default_source;
-    const json props = f.contains("properties") && f["properties"].is_object() ? f["properties"] : json::object();
-    if (props.contains("tag") && props["tag"].is_string()) {
-      lm.tag = props["tag"].get<std::string>();
-    } else if (props.contains("name") && props["name"].is_string()) {
-      lm.tag = props["name"].get<std::string>();
+    const json* props = member(f, "properties");
+    if (props != nullptr && !props->is_object()) props = nullptr;
+    const auto string_property = [&](const char* key) -> const std::string* {
+      const json* v = props == nullptr ? nullptr : member(*props, key);
+      return v != nullptr && v->is_string() ? &v->get_ref<const std::string&>() : nullptr;
+    };
+    if (const std::string* tag = string_property("tag")) {
+      lm.tag = *tag;
+    } else if (const std::string* name = string_property("name")) {
+      lm.tag = *name;
     } else {
       return fail("properties.tag (a string) is missing");
     }
-    if (props.contains("source") && props["source"].is_string()) {
-      auto src = ParseLandmarkSource(props["source"].get<std::string>());
+    for (const char* optional : {"source", "osm_ref"}) {
+      const json* v = props == nullptr ? nullptr : member(*props, optional);
+      if (v != nullptr && !v->is_string() && !v->is_null()) return fail(absl::StrCat("properties.", optional, " must be a string"));
+    }
+    if (const std::string* source = string_property("source")) {
+      auto src = ParseLandmarkSource(*source);
       if (!src.ok()) return fail(std::string(src.status().message()));
       lm.source = *src;
     }
-    if (props.contains("osm_ref") && props["osm_ref"].is_string()) lm.osm_ref = props["osm_ref"].get<std::string>();
-    if (f.contains("id")) {
-      if (f["id"].is_string()) lm.id = f["id"].get<std::string>();
-      else if (f["id"].is_number_integer()) lm.id = std::to_string(f["id"].get<int64_t>());
+    if (const std::string* osm_ref = string_property("osm_ref")) lm.osm_ref = *osm_ref;
+    if (const json* id = member(f, "id")) {
+      if (id->is_string()) lm.id = id->get<std::string>();
+      else if (id->is_number_integer()) lm.id = std::to_string(id->get<int64_t>());
+      else if (!id->is_null()) return fail("id must be a string or an integer");
     }
     lm.tag = NormalizeTag(lm.tag);
     if (auto s = ValidateLandmark(lm); !s.ok()) return fail(std::string(s.message()));

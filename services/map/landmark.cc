@@ -1,42 +1,23 @@
 #include "services/map/landmark.h"
 
 #include <cctype>
+#include <optional>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "common/text/utf8.h"
 
 namespace altpilot::map {
 namespace {
 
-// Validates UTF-8 and rejects control characters (C0, DEL, C1).
+// Well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF: protobuf and
+// JSON refuse those, so a store holding one could no longer be listed) without control
+// characters (C0, DEL, C1).
 bool IsPrintableUtf8(std::string_view s) {
-  size_t i = 0;
-  while (i < s.size()) {
-    const auto c = static_cast<unsigned char>(s[i]);
-    int extra = 0;
-    uint32_t cp = 0;
-    if (c < 0x80) {
-      if (c < 0x20 || c == 0x7f) return false;
-      ++i;
-      continue;
-    } else if ((c & 0xe0) == 0xc0) {
-      extra = 1, cp = c & 0x1f;
-    } else if ((c & 0xf0) == 0xe0) {
-      extra = 2, cp = c & 0x0f;
-    } else if ((c & 0xf8) == 0xf0) {
-      extra = 3, cp = c & 0x07;
-    } else {
-      return false;
-    }
-    if (i + extra >= s.size()) return false;
-    for (int k = 1; k <= extra; ++k) {
-      const auto cc = static_cast<unsigned char>(s[i + k]);
-      if ((cc & 0xc0) != 0x80) return false;
-      cp = (cp << 6) | (cc & 0x3f);
-    }
-    if (cp >= 0x80 && cp < 0xa0) return false;
-    i += extra + 1;
+  for (size_t pos = 0; pos < s.size();) {
+    const std::optional<char32_t> cp = text::NextCodePoint(s, &pos);
+    if (!cp || *cp < 0x20 || (*cp >= 0x7f && *cp < 0xa0)) return false;
   }
   return true;
 }
@@ -112,6 +93,11 @@ absl::Status ValidateLandmark(const Landmark& lm) {
     }
   }
   if (lm.id.size() > 64) return absl::InvalidArgumentError("landmark id is longer than 64 characters");
+  // A NUL would be stored and read back cut short (two ids collapsing into one that cannot be
+  // deleted); a control character cannot be typed back by anyone.
+  if (!IsPrintableUtf8(lm.id)) {
+    return absl::InvalidArgumentError("landmark id must be printable UTF-8 text (no NUL or control characters)");
+  }
   return absl::OkStatus();
 }
 

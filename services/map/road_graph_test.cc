@@ -144,6 +144,36 @@ TEST(RoadGraph, CompressedAndPbfFilesLoadTheSame) {
   }
 }
 
+// Sampling cost is bounded by the file's size: two far-apart nodes (a 22,000 km road of 2.5 GB
+// of samples) are refused at once, naming the limit.
+TEST(RoadGraph, MapsThatSpanTooFarAreRefusedBeforeSampling) {
+  const auto load = [](const std::vector<std::pair<double, double>>& lat_lon, const MapOptions& o = {}) {
+    OsmFixture f;
+    std::vector<int64_t> ids;
+    for (const auto& [lat, lon] : lat_lon) ids.push_back(f.NodeLatLon(lat, lon));
+    f.Way(ids, {{"highway", "residential"}});
+    const std::string path = TempPath("far.osm");
+    EXPECT_TRUE(f.Write(path).ok());
+    return RoadMap::Load(path, o).status();
+  };
+  absl::Status s = load({{48.2, 16.37}, {-48.2, -163.6}});
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("more than max_extent_km (300)"), std::string::npos) << s;
+  // Across the antimeridian: 15 km apart on the earth, half a world apart in one map frame.
+  s = load({{-17.0, 179.93}, {-17.0, -179.93}});
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("across the antimeridian"), std::string::npos) << s;
+  // Inside the extent, one segment too long.
+  s = load({{48.2, 16.37}, {48.2, 16.4}, {48.2, 17.2}});
+  EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("way 1 has two consecutive nodes"), std::string::npos) << s;
+  MapOptions wide;
+  wide.max_segment_km = 100;
+  EXPECT_TRUE(load({{48.2, 16.37}, {48.2, 16.4}, {48.2, 17.2}}, wide).ok());
+  wide.max_segment_km = 0;
+  EXPECT_EQ(load({{48.2, 16.37}, {48.2, 16.4}}, wide).code(), absl::StatusCode::kInvalidArgument);
+}
+
 TEST(RoadGraph, BadFilesGiveClearErrors) {
   EXPECT_EQ(RoadMap::Load("/nonexistent/map.osm").status().code(), absl::StatusCode::kNotFound);
   const std::string empty = TempPath("empty.osm");

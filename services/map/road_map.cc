@@ -19,6 +19,12 @@ absl::Status ValidateMapOptions(const MapOptions& options) {
   if (!(options.sample_spacing_m >= 0.1 && options.sample_spacing_m <= 50)) {
     return absl::InvalidArgumentError("map options: sample_spacing_m must be in [0.1, 50] meters");
   }
+  if (!(options.max_extent_km > 0 && options.max_extent_km <= 20000)) {
+    return absl::InvalidArgumentError("map options: max_extent_km must be in (0, 20000]");
+  }
+  if (!(options.max_segment_km > 0 && options.max_segment_km <= options.max_extent_km)) {
+    return absl::InvalidArgumentError("map options: max_segment_km must be in (0, max_extent_km]");
+  }
   return ValidateRoadOptions(options.roads);
 }
 
@@ -44,6 +50,16 @@ absl::StatusOr<std::shared_ptr<const RoadMap>> RoadMap::Load(const std::string& 
   if (box.min.lat > box.max.lat) {
     return absl::FailedPreconditionError(absl::StrCat("map file '", path, "' has no drivable road with located nodes"));
   }
+  if (box.max.lon - box.min.lon > 180) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "map file '", path, "': the drivable roads span ", absl::SixDigits(box.max.lon - box.min.lon),
+        " degrees of longitude (across the antimeridian, or half the earth); one map frame cannot hold them"));
+  }
+  if (const double km = geo::GeodesicDistanceM(box.min, box.max) / 1000.0; km > options.max_extent_km) {
+    return absl::InvalidArgumentError(absl::StrCat("map file '", path, "': the drivable roads span ", absl::SixDigits(km),
+                                                   " km corner to corner, more than max_extent_km (",
+                                                   options.max_extent_km, "); cut the extract to one region"));
+  }
   auto projection = geo::MapProjection::ForCenter({(box.min.lat + box.max.lat) / 2, (box.min.lon + box.max.lon) / 2});
   if (!projection.ok()) return projection.status();
 
@@ -53,6 +69,18 @@ absl::StatusOr<std::shared_ptr<const RoadMap>> RoadMap::Load(const std::string& 
   auto graph = BuildRoadGraph(extract->highway_ways, m->projection_, options.roads, &build_stats);
   if (!graph.ok()) return absl::Status(graph.status().code(), absl::StrCat("map file '", path, "': ", graph.status().message()));
   m->graph_ = std::move(*graph);
+  // Checked in the map frame, where the samples are drawn: this also catches a way across the
+  // antimeridian, whose nodes are close on the earth but half a world apart in any one frame.
+  for (const RoadEdge& edge : m->graph_.edges) {
+    for (size_t i = 1; i < edge.polyline.size(); ++i) {
+      const double km = (edge.polyline[i] - edge.polyline[i - 1]).norm() / 1000.0;
+      if (!(km <= options.max_segment_km)) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "map file '", path, "': way ", edge.osm_way_id, " has two consecutive nodes ", absl::SixDigits(km),
+            " km apart, more than max_segment_km (", options.max_segment_km, "); is a node misplaced?"));
+      }
+    }
+  }
   m->index_ = std::make_unique<RoadIndex>(m->graph_, options.sample_spacing_m);
 
   for (const auto& b : extract->buildings) {

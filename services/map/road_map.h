@@ -21,6 +21,12 @@ struct MapOptions {
   RoadOptions roads;
   // Spacing of the centerline samples used for the "v closest road points" query (meters).
   double sample_spacing_m = 1.0;
+  // What a map file may span, so that the cost of sampling it is bounded by its size: the
+  // diagonal of the drivable network's box, and the distance between two consecutive nodes of a
+  // drivable way (a real long straight segment is a few km). A 257-byte file with two nodes on
+  // opposite sides of the earth would otherwise be a 20,000 km road of 2.5 GB of samples.
+  double max_extent_km = 300.0;
+  double max_segment_km = 30.0;
 };
 
 absl::Status ValidateMapOptions(const MapOptions& options);

@@ -208,6 +208,11 @@ TEST_F(MapServiceTest, BadInputGetsTheRightStatus) {
   EXPECT_EQ(Create(std::string(100, 'x'), 48.2, 16.37, &lm).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(Create("bench", std::nan(""), 16.37, &lm).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(Create("bench", 48.2, 1e300, &lm).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  // UTF-8 a byte-pattern check let through (overlong NUL, a surrogate): once stored, listing the
+  // store failed for every client.
+  for (const std::string& bad : {std::string("be\xc0\x80nch"), std::string("\xed\xa0\x80"), std::string("\xf4\x90\x80\x80")}) {
+    EXPECT_FALSE(Create(bad, 48.2, 16.37, &lm).ok()) << ::testing::PrintToString(bad);
+  }
 
   v1::GetLandmarkRequest greq;
   greq.set_id("lm_does_not_exist");
@@ -241,6 +246,21 @@ TEST_F(MapServiceTest, BadInputGetsTheRightStatus) {
   st = stub_->ImportGeoJson(ctx.get(), bad_json, &bresp);
   EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(st.error_message().find("feature 0"), std::string::npos) << st.error_message();
+
+  // Hostile documents: a number where a string belongs (97 bytes once aborted the service), and
+  // 100,000 levels of nesting (a recursive copy overflowed its stack). Both refused; it still answers.
+  for (const std::string& hostile :
+       {std::string(R"({"type":"Feature","geometry":{"type":1,"coordinates":[0,0]},"properties":{"tag":"a"}})"),
+        R"({"type":"FeatureCollection","features":)" + std::string(100000, '[') + std::string(100000, ']') + "}"}) {
+    v1::ImportGeoJsonRequest attack;
+    attack.set_geojson(hostile);
+    ctx = rpc::MakeClientContext(milliseconds(5000));
+    EXPECT_EQ(stub_->ImportGeoJson(ctx.get(), attack, &bresp).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  }
+  v1::GetMapInfoRequest info_req;
+  v1::MapInfo info;
+  ctx = rpc::MakeClientContext(milliseconds(5000));
+  EXPECT_TRUE(stub_->GetMapInfo(ctx.get(), info_req, &info).ok()) << "the map service died on a hostile document";
 
   v1::UpdateLandmarkRequest ureq;
   ureq.set_id("lm_does_not_exist");

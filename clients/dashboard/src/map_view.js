@@ -3,6 +3,7 @@
 // cloud uses the canvas renderer (vehicle_layer.js).
 import L from 'leaflet';
 import { toLatLng } from './geometry.js';
+import { el } from './util.js';
 
 const MAJOR = new Set(['motorway', 'trunk', 'primary', 'secondary', 'tertiary',
                        'motorway_link', 'trunk_link', 'primary_link', 'secondary_link']);
@@ -81,7 +82,8 @@ export class MapView {
         renderer: this.svg, className: 'landmark', radius: 5, weight: 1.5, color: '#ffffff',
         fillColor: SOURCE_COLORS[landmark.source] ?? '#6b46c1', fillOpacity: 0.95,
       });
-      marker.bindTooltip(landmark.tag, { direction: 'top', offset: [0, -4] });
+      // Tags come from anyone who can write landmarks: text nodes, never HTML (a string is innerHTML).
+      marker.bindTooltip(el('span', { text: landmark.tag }), { direction: 'top', offset: [0, -4] });
       marker.bindPopup(() => popup(landmark), { minWidth: 220 });
       marker.addTo(this.landmarkLayer);
       const node = marker.getElement();
@@ -105,7 +107,7 @@ export class MapView {
       L.circleMarker(toLatLng(p), {
         renderer: this.svg, className: 'landmark-hit', radius: 11, weight: 3, color: '#e8590c',
         fill: false, interactive: false,
-      }).bindTooltip(landmark.tag, { permanent: true, direction: 'right', offset: [10, 0],
+      }).bindTooltip(el('span', { text: landmark.tag }), { permanent: true, direction: 'right', offset: [10, 0],
                                       className: 'hit-label' }).addTo(this.hitLayer);
       points.push(toLatLng(p));
     }

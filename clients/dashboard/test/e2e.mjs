@@ -18,6 +18,8 @@ const TIMEOUT_S = Number(env.TIMEOUT_S || 300);
 const EXPECT_ARRIVED = (env.EXPECT_ARRIVED ?? '1') !== '0';
 const LOAD_S = 60;
 const TAG = 'e2e fountain';
+// A tag as a hostile writer would store it: shown as text, it must never run (stored XSS).
+const HOSTILE_TAG = '<img src=x onerror=__xssRan=1>';
 
 function usage(problem) {
   console.error(`e2e: ${problem}\nusage: DASHBOARD_URL=http://HOST:PORT/ RIDER_TOKEN=… OPERATOR_TOKEN=… `
@@ -133,13 +135,13 @@ async function drive(page, record) {
 }
 
 // Annotate mode, a click on a road's midpoint, the tag typed and saved; the message it shows.
-async function annotate(page, skip) {
+async function annotate(page, skip, tag = TAG) {
   if ((await page.getByTestId('annotate').getAttribute('aria-pressed')) !== 'true') await page.getByTestId('annotate').click();
   const point = await roadPoint(page, skip);
   const box = await page.getByTestId('map').boundingBox();
   await page.mouse.click(box.x + point.px, box.y + point.py);
   await page.getByTestId('tag-input').waitFor({ state: 'visible', timeout: 10000 });
-  await page.getByTestId('tag-input').fill(TAG);
+  await page.getByTestId('tag-input').fill(tag);
   const before = await text(page, 'message');
   await page.getByTestId('tag-save').click();
   const shown = await waitFor('a message after saving', async () => {
@@ -177,6 +179,7 @@ async function full() {
     const still = await landmarksTagged(URL_, env.OPERATOR_TOKEN, TAG);
     if (still.length !== after.length) throw new Failure(`the rider's "${TAG}" was stored (${still.length} now, ${after.length} before)`);
     step(`rider refused: "${denied.message}"`);
+    await hostileTagIsText(page);
     const uncaught = problems.filter((p) => p.startsWith('uncaught'));
     if (uncaught.length) throw new Failure(`the page threw: ${uncaught.join('; ')}`);
     await page.waitForTimeout(300);  // Leaflet fades a popup in over 0.2 s
@@ -188,6 +191,40 @@ async function full() {
   } finally {
     await close();
   }
+}
+
+// The operator stores a tag that is HTML; the rider hovers its marker: the tooltip shows the text,
+// holds no element made from it, and nothing ran.
+async function hostileTagIsText(page) {
+  const { x, y } = await roadPoint(page, 2);
+  const saved = await createLandmark(env.OPERATOR_TOKEN, HOSTILE_TAG, x, y);
+  await open(page, env.RIDER_TOKEN);
+  await mapLoaded(page);
+  const marker = page.locator(`path.landmark[data-id="${saved.id}"]`);
+  await waitFor('the hostile-tag marker', async () => ({ done: await marker.count() === 1 }), 10);
+  await marker.hover({ force: true });
+  const shown = await waitFor('its tooltip', async () => {
+    const tip = await page.evaluate(() => [...document.querySelectorAll('.leaflet-tooltip')]
+      .map((t) => ({ text: t.textContent, elements: t.querySelectorAll('img, script, [onerror]').length })));
+    return { done: tip.some((t) => t.text === HOSTILE_TAG), tip, detail: JSON.stringify(tip) };
+  }, 10);
+  const ran = await page.evaluate(() => window.__xssRan);
+  const elements = shown.tip.reduce((n, t) => n + t.elements, 0);
+  if (ran !== undefined || elements > 0) {
+    throw new Failure(`the tag "${HOSTILE_TAG}" became HTML in the tooltip (${elements} element(s), ran: ${ran})`);
+  }
+  step(`the tag "${HOSTILE_TAG}" is shown to the rider as text`);
+}
+
+// A landmark created through the gateway's REST API (operator role); its JSON answer.
+async function createLandmark(token, tag, x, y) {
+  const res = await fetch(new URL('/v1/landmarks', URL_), {
+    method: 'POST', headers: { Authorization: `Bearer ${token}`, 'Content-Type': 'application/json' },
+    body: JSON.stringify({ tag, positionMap: { x, y } }),
+  });
+  const body = await res.text();
+  if (!res.ok) throw new Failure(`POST /v1/landmarks "${tag}" answered ${res.status}: ${body.slice(0, 300)}`);
+  return JSON.parse(body);
 }
 
 // The page is opened while the gateway runs; after "page-loaded" on stdout the caller stops the

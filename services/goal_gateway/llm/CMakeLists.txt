@@ -3,8 +3,8 @@
 altpilot_library(altpilot_goal_llm
   SRCS llm_goal_parser.cc internal/base_url.cc internal/text.cc
   DEPS absl::status absl::statusor
-  PRIVATE_DEPS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json absl::strings absl::synchronization
-    absl::time)
+  PRIVATE_DEPS PkgConfig::HTTPLIB nlohmann_json::nlohmann_json altpilot_untrusted_json altpilot_utf8 absl::strings
+    absl::synchronization absl::time)
 
 if(ALTPILOT_BUILD_TESTS)
   # A scripted OpenAI-compatible server (httplib) and reply builders, for the tests below.

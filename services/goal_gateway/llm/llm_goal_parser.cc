@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/time.h"
+#include "common/json/untrusted_json.h"
 #include "services/goal_gateway/llm/internal/base_url.h"
 #include "services/goal_gateway/llm/internal/scoped_sigpipe_block.h"
 #include "services/goal_gateway/llm/internal/text.h"
@@ -72,8 +73,9 @@ std::string ServerError(const Json& error) {
 
 // What a non-2xx reply says: its "error" if it is OpenAI-style JSON, else the start of the body.
 std::string ErrorExcerpt(std::string_view body) {
-  const Json json = Json::parse(body, nullptr, /*allow_exceptions=*/false);
-  if (const Json* error = Find(json, "error"); error != nullptr) return ServerError(*error);
+  const absl::StatusOr<Json> json = altpilot::json::ParseUntrustedJson(body, "the reply");
+  if (!json.ok()) return Excerpt(body, kErrorExcerptBytes);
+  if (const Json* error = Find(*json, "error"); error != nullptr) return ServerError(*error);
   return Excerpt(body, kErrorExcerptBytes);
 }
 
@@ -111,8 +113,9 @@ absl::StatusOr<std::string> ParseGoalToolCall(std::string_view response_body,
                                              " bytes, more than max_response_bytes (",
                                              options.max_response_bytes, ")"));
   }
-  const Json response = Json::parse(response_body, nullptr, /*allow_exceptions=*/false);
-  if (response.is_discarded()) return InvalidArgumentError("the reply is not JSON");
+  const absl::StatusOr<Json> parsed = altpilot::json::ParseUntrustedJson(response_body, "the reply");
+  if (!parsed.ok()) return parsed.status();
+  const Json& response = *parsed;
   if (!response.is_object()) return InvalidArgumentError("the reply is not a JSON object");
   if (const Json* error = Find(response, "error"); error != nullptr) {
     return InvalidArgumentError(
@@ -165,13 +168,14 @@ absl::StatusOr<std::string> ParseGoalToolCall(std::string_view response_body,
   if (arguments_text == nullptr || !arguments_text->is_string()) {
     return InvalidArgumentError("the arguments of 'goal' are not a JSON string");
   }
-  const Json arguments = Json::parse(arguments_text->get_ref<const std::string&>(), nullptr,
-                                     /*allow_exceptions=*/false);
-  if (arguments.is_discarded()) {
+  const absl::StatusOr<Json> parsed_arguments =
+      altpilot::json::ParseUntrustedJson(arguments_text->get_ref<const std::string&>(), "the arguments of 'goal'");
+  if (!parsed_arguments.ok()) {
     return InvalidArgumentError(
         absl::StrCat("the arguments of 'goal' are not JSON: ",
                      Excerpt(arguments_text->get_ref<const std::string&>(), kErrorExcerptBytes)));
   }
+  const Json& arguments = *parsed_arguments;
   if (!arguments.is_object()) {
     return InvalidArgumentError("the arguments of 'goal' are not a JSON object");
   }

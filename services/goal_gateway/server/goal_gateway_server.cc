@@ -70,8 +70,18 @@ absl::StatusOr<GoalGatewayServerConfig> GoalGatewayServerConfigFrom(const Config
   ALTPILOT_ASSIGN_OR_RETURN(g.rest.tls_cert, c.GetString("rest.tls.cert", g.rest.tls_cert));
   ALTPILOT_ASSIGN_OR_RETURN(g.rest.tls_key, c.GetString("rest.tls.key", g.rest.tls_key));
   ALTPILOT_ASSIGN_OR_RETURN(n, c.GetInt("rest.threads", g.rest.threads));
-  if (n < 2 || n > 1024) return absl::InvalidArgumentError("rest.threads must be in [2, 1024]");
+  if (n < 8 || n > 4096) return absl::InvalidArgumentError("rest.threads must be in [8, 4096]");
   g.rest.threads = static_cast<int>(n);
+  ALTPILOT_ASSIGN_OR_RETURN(n, c.GetInt("rest.max_streams", g.rest.max_streams));
+  if (n < 1 || n >= g.rest.threads) {
+    return absl::InvalidArgumentError("rest.max_streams must be in [1, rest.threads) (each stream holds a thread)");
+  }
+  g.rest.max_streams = static_cast<int>(n);
+  ALTPILOT_ASSIGN_OR_RETURN(n, c.GetInt("rest.max_streams_per_token", g.rest.max_streams_per_token));
+  if (n < 1 || n > g.rest.max_streams) {
+    return absl::InvalidArgumentError("rest.max_streams_per_token must be in [1, rest.max_streams]");
+  }
+  g.rest.max_streams_per_token = static_cast<int>(n);
 
   GatewayOptions& o = g.gateway;
   ALTPILOT_ASSIGN_OR_RETURN(o.map_service, c.GetString("map_service", o.map_service));

@@ -10,13 +10,54 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
+#include "absl/container/flat_hash_map.h"
+#include "absl/hash/hash.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/synchronization/mutex.h"
 #include "common/logging.h"
 #include "common/rpc/server_runner.h"
+#include "services/goal_gateway/server/elastic_task_queue.h"
 
 namespace altpilot::goal_gateway::server {
+
+// Open event streams, in all and per token (kept as a hash: the token itself is not stored).
+class StreamSlots {
+ public:
+  StreamSlots(int max_total, int max_per_token) : max_total_(max_total), max_per_token_(max_per_token) {}
+
+  absl::Status Acquire(size_t token) {
+    absl::MutexLock lock(&mu_);
+    if (total_ >= max_total_) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat("the gateway has ", total_, " event streams open, its limit; retry later"));
+    }
+    int& mine = per_token_[token];
+    if (mine >= max_per_token_) {
+      return absl::ResourceExhaustedError(absl::StrCat(
+          "this token has ", mine, " event streams open, its limit; close one (another tab?) first"));
+    }
+    ++mine;
+    ++total_;
+    return absl::OkStatus();
+  }
+
+  void Release(size_t token) {
+    absl::MutexLock lock(&mu_);
+    --total_;
+    if (--per_token_[token] <= 0) per_token_.erase(token);
+  }
+
+ private:
+  const int max_total_;
+  const int max_per_token_;
+  absl::Mutex mu_;
+  int total_ ABSL_GUARDED_BY(mu_) = 0;
+  absl::flat_hash_map<size_t, int> per_token_ ABSL_GUARDED_BY(mu_);
+};
+
 namespace {
 
 using google::protobuf::Message;
@@ -47,8 +88,9 @@ std::string CodeName(absl::StatusCode code) {
   return s;
 }
 
-void Error(httplib::Response& res, const absl::Status& s) {
-  res.status = HttpCode(s.code());
+// `http_status` 0: the code's mapping (HttpCode); 413, 415: the statuses no gRPC code maps to.
+void Error(httplib::Response& res, const absl::Status& s, int http_status = 0) {
+  res.status = http_status != 0 ? http_status : HttpCode(s.code());
   if (s.code() == absl::StatusCode::kUnauthenticated) res.set_header("WWW-Authenticate", "Bearer");
   const nlohmann::json body = {
       {"error", {{"code", res.status}, {"status", CodeName(s.code())}, {"message", std::string(s.message())}}}};
@@ -75,10 +117,11 @@ void Reply(httplib::Response& res, const Message& m) {
 // The JSON body into `m`; false (and `res` set) when it is not JSON for that message.
 bool ParseBody(const httplib::Request& req, httplib::Response& res, Message* m) {
   const std::string type = req.get_header_value("Content-Type");
-  if (!type.empty() && type.find("application/json") == std::string::npos) {
-    res.status = 415;
-    Error(res, absl::InvalidArgumentError(absl::StrCat("send JSON (Content-Type: application/json), not ", type)));
-    res.status = 415;
+  // The media type before any parameters (";charset=utf-8"), exactly: "text/plain;x=application/json" is not JSON.
+  std::string media_type = absl::AsciiStrToLower(type.substr(0, type.find(';')));
+  absl::StripAsciiWhitespace(&media_type);
+  if (!type.empty() && media_type != "application/json") {
+    Error(res, absl::InvalidArgumentError(absl::StrCat("send JSON (Content-Type: application/json), not ", type)), 415);
     return false;
   }
   google::protobuf::util::JsonParseOptions o;
@@ -152,10 +195,25 @@ absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions&
     s->http_ = std::make_unique<httplib::Server>();
   }
   s->http_->set_payload_max_length(options.max_body_bytes);
-  const int threads = std::max(2, options.threads);
-  s->http_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  const size_t threads = static_cast<size_t>(std::max(8, options.threads));
+  s->http_->new_task_queue = [threads] {
+    return new ElasticTaskQueue({.min_threads = 4, .max_threads = threads, .idle_timeout = std::chrono::seconds(30)});
+  };
+  s->streams_ = std::make_shared<StreamSlots>(std::max(1, options.max_streams), std::max(1, options.max_streams_per_token));
   s->http_->set_read_timeout(10, 0);
   s->http_->set_write_timeout(10, 0);
+  s->http_->set_keep_alive_timeout(5);
+  // The dashboard runs only its own bundle (no inline script: a tag that slipped into the DOM as
+  // HTML still could not run); Leaflet positions with inline styles; tiles are not fetched.
+  s->http_->set_default_headers({
+      {"X-Content-Type-Options", "nosniff"},
+      {"Content-Security-Policy",
+       "default-src 'self'; script-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data:; "
+       "connect-src 'self'; object-src 'none'; base-uri 'none'; form-action 'self'; frame-ancestors 'none'"},
+      {"X-Frame-Options", "DENY"},
+      // The event stream's token may ride in the URL (EventSource sends no headers).
+      {"Referrer-Policy", "no-referrer"},
+  });
   if (!options.dashboard_dir.empty() && std::filesystem::is_regular_file(options.dashboard_dir + "/index.html")) {
     s->dashboard_ = s->http_->set_mount_point("/", options.dashboard_dir);
   } else if (!options.dashboard_dir.empty()) {
@@ -200,6 +258,21 @@ void RestServer::Routes() {
   httplib::Server& h = *http_;
   const auto auth = [](const httplib::Request& req) { return req.get_header_value("Authorization"); };
 
+  // A body over the limit is refused from its Content-Length, before a byte of it is read (else
+  // the answer waits for the whole body, or for the read timeout when the client never sends it).
+  const size_t max_body = options_.max_body_bytes;
+  h.set_pre_routing_handler([max_body](const httplib::Request& req, httplib::Response& res) {
+    const std::string length = req.get_header_value("Content-Length");
+    uint64_t bytes = 0;
+    if (length.empty() || !absl::SimpleAtoi(length, &bytes) || bytes <= max_body) {
+      return httplib::Server::HandlerResponse::Unhandled;
+    }
+    Error(res, absl::InvalidArgumentError(absl::StrCat("the request body has ", bytes, " bytes, more than the ",
+                                                       max_body, " allowed")),
+          413);
+    res.set_header("Connection", "close");  // the unread body must not be taken for the next request
+    return httplib::Server::HandlerResponse::Handled;
+  });
   h.Get("/v1/healthz", [](const httplib::Request&, httplib::Response& res) {
     res.set_content("{\"status\":\"SERVING\"}\n", "application/json");
   });
@@ -258,8 +331,9 @@ void RestServer::Routes() {
     Answer(res, g->ListVehicles(auth(req), v1::ListVehiclesRequest()));
   });
   std::shared_ptr<std::atomic<bool>> stopping = stopping_;
-  h.Get(R"(/v1/vehicles/([A-Za-z0-9_\-]{1,64})/events)", [g, auth, stopping](const httplib::Request& req,
-                                                                          httplib::Response& res) {
+  std::shared_ptr<StreamSlots> streams = streams_;
+  h.Get(R"(/v1/vehicles/([A-Za-z0-9_\-]{1,64})/events)", [g, auth, stopping, streams](const httplib::Request& req,
+                                                                                   httplib::Response& res) {
     std::string authorization = auth(req);
     if (authorization.empty() && req.has_param("access_token")) {
       authorization = "Bearer " + req.get_param_value("access_token");
@@ -268,6 +342,9 @@ void RestServer::Routes() {
     auto watch = g->WatchVehicle(authorization, req.matches[1],
                                  [latest](const v1::MissionStatus& s) { latest->Offer(s); });
     if (!watch.ok()) return Error(res, watch.status());
+    // Counted once the token is known to be good: a stream holds a thread for as long as it is open.
+    const size_t token = absl::Hash<std::string>{}(authorization);
+    if (auto slot = streams->Acquire(token); !slot.ok()) return Error(res, slot);
     std::shared_ptr<VehicleWatch> relay(std::move(*watch));
     res.set_header("Cache-Control", "no-cache");
     auto last_write = std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
@@ -289,13 +366,12 @@ void RestServer::Routes() {
           *last_write = std::chrono::steady_clock::now();
           return sink.write(chunk.data(), chunk.size());  // false once the client has gone
         },
-        [relay](bool) {});  // the relay lives until the stream ends
+        [relay, streams, token](bool) { streams->Release(token); });  // the relay lives until the stream ends
   });
   h.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;  // a handler already wrote the error
     if (res.status == 413) {
-      Error(res, absl::InvalidArgumentError("the request body is too large"));
-      res.status = 413;
+      Error(res, absl::InvalidArgumentError("the request body is too large"), 413);
     } else if (res.status == 404) {
       Error(res, absl::NotFoundError(absl::StrCat("no route ", req.method, " ", req.path, " (see docs/goal_gateway.md)")));
     }

@@ -15,6 +15,8 @@ class Server;
 
 namespace altpilot::goal_gateway::server {
 
+class StreamSlots;
+
 struct RestOptions {
   // "host:port"; port 0 picks a free one.
   std::string address = "127.0.0.1:8080";
@@ -22,8 +24,13 @@ struct RestOptions {
   size_t max_body_bytes = 64 * 1024;
   // The built dashboard (clients/dashboard/dist) served at "/"; empty or missing: not served.
   std::string dashboard_dir;
-  // Worker threads. Each open event stream (a dashboard watching a vehicle) holds one.
-  int threads = 32;
+  // Connections served at once. Each holds a thread while open (cpp-httplib), started on demand
+  // (ElasticTaskQueue), so idle or slow sockets cannot starve the rest below this bound.
+  int threads = 256;
+  // Open event streams (a dashboard watching a vehicle holds one for hours) in all and per
+  // token; more are refused with 429.
+  int max_streams = 64;
+  int max_streams_per_token = 4;
   // HTTPS with this certificate and key (PEM files); both empty: plain HTTP (loopback, or behind
   // a TLS-terminating proxy). Clients authenticate with their bearer tokens, not certificates.
   std::string tls_cert, tls_key;
@@ -44,7 +51,9 @@ struct RestOptions {
 //   GET    /v1/healthz             no token needed
 //   GET    /                       the dashboard, when RestOptions::dashboard_dir holds it
 // Errors: the gRPC code mapped to HTTP (400, 401, 403, 404, 409, 413, 415, 429, 503, 504) with
-// {"error": {"code", "status", "message"}}.
+// {"error": {"code", "status", "message"}}, "code" the HTTP status. A body whose Content-Length
+// is over max_body_bytes is refused before it is read. Every answer carries nosniff and, for the
+// dashboard, a Content-Security-Policy that allows only the page's own scripts.
 class RestServer {
  public:
   static absl::StatusOr<std::unique_ptr<RestServer>> Start(const RestOptions& options, GoalGateway* gateway);
@@ -68,6 +77,7 @@ class RestServer {
   bool dashboard_ = false;
   // Set by Shutdown: open event streams end (they hold the server's worker threads).
   std::shared_ptr<std::atomic<bool>> stopping_ = std::make_shared<std::atomic<bool>>(false);
+  std::shared_ptr<StreamSlots> streams_;
   std::thread thread_;
   std::string host_;
   int port_ = 0;

@@ -22,6 +22,8 @@ absl::StatusOr<MapServerConfig> MapServerConfigFrom(const Config& c) {
   ALTPILOT_ASSIGN_OR_RETURN(m.osm_path, c.GetString("map.osm", ""));
   ALTPILOT_ASSIGN_OR_RETURN(m.import_landmarks, c.GetBool("map.import_landmarks", true));
   ALTPILOT_ASSIGN_OR_RETURN(m.map.sample_spacing_m, c.GetDouble("map.sample_spacing_m", m.map.sample_spacing_m));
+  ALTPILOT_ASSIGN_OR_RETURN(m.map.max_extent_km, c.GetDouble("map.max_extent_km", m.map.max_extent_km));
+  ALTPILOT_ASSIGN_OR_RETURN(m.map.max_segment_km, c.GetDouble("map.max_segment_km", m.map.max_segment_km));
   ALTPILOT_ASSIGN_OR_RETURN(m.map.roads.lane_width_m, c.GetDouble("map.lane_width_m", m.map.roads.lane_width_m));
   ALTPILOT_ASSIGN_OR_RETURN(m.map.roads.extra_highways, c.GetStringList("map.extra_highways", {}));
   if (auto s = ValidateMapOptions(m.map); !s.ok()) return s;

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_split.h"
 #include "common/text/internal/tokenizer.h"
+#include "common/text/utf8.h"
 #include "services/goal_gateway/language/internal/intent_table.h"
 
 namespace altpilot::goal_gateway::internal {
@@ -131,17 +132,10 @@ std::optional<NormalizedText> NormalizeText(std::string_view text) {
   out.reserve(text.size());
   size_t chars = 0;
   for (size_t i = 0; i < text.size(); ++chars) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    const size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-    if (len == 0 || i + len > text.size()) return std::nullopt;
-    char32_t cp = len == 1 ? c : len == 2 ? (c & 0x1F) : len == 3 ? (c & 0x0F) : (c & 0x07);
-    for (size_t k = 1; k < len; ++k) {
-      const unsigned char cc = static_cast<unsigned char>(text[i + k]);
-      if ((cc >> 6) != 0x2) return std::nullopt;
-      cp = (cp << 6) | (cc & 0x3F);
-    }
-    constexpr char32_t kMinForLength[] = {0, 0, 0x80, 0x800, 0x10000};
-    if (cp < kMinForLength[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return std::nullopt;
+    const size_t start = i;
+    const std::optional<char32_t> code_point = altpilot::text::NextCodePoint(text, &i);
+    if (!code_point) return std::nullopt;
+    const char32_t cp = *code_point;
     const bool invisible = (cp >= 0x80 && cp <= 0x9F) || (cp >= 0x200B && cp <= 0x200F) ||
                            (cp >= 0x2028 && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069) ||
                            cp == 0xFEFF;
@@ -153,9 +147,8 @@ std::optional<NormalizedText> NormalizeText(std::string_view text) {
     } else if (cp == 0x152 || cp == 0x153) {
       out.append("oe");
     } else {
-      out.append(text.substr(i, len));
+      out.append(text.substr(start, i - start));
     }
-    i += len;
   }
   return NormalizedText{.text = std::move(out), .chars = chars};
 }

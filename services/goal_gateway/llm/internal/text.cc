@@ -6,6 +6,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "common/text/utf8.h"
 
 namespace altpilot::goal_gateway::internal {
 namespace {
@@ -13,32 +14,6 @@ namespace {
 bool IsControlByte(char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7F; }
 
 bool IsContinuationByte(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
-
-// The code point starting at text[*pos], advancing *pos; nullopt on malformed UTF-8.
-std::optional<uint32_t> NextCodePoint(std::string_view text, size_t* pos) {
-  const auto lead = static_cast<unsigned char>(text[*pos]);
-  size_t length = 1;
-  uint32_t code_point = lead;
-  if (lead >= 0xF0 && lead <= 0xF4) {
-    length = 4;
-    code_point = lead & 0x07;
-  } else if (lead >= 0xE0) {
-    length = 3;
-    code_point = lead & 0x0F;
-  } else if (lead >= 0xC2 && lead <= 0xDF) {
-    length = 2;
-    code_point = lead & 0x1F;
-  } else if (lead >= 0x80) {
-    return std::nullopt;
-  }
-  if (lead >= 0xF5 || *pos + length > text.size()) return std::nullopt;
-  for (size_t i = 1; i < length; ++i) {
-    if (!IsContinuationByte(text[*pos + i])) return std::nullopt;
-    code_point = (code_point << 6) | (static_cast<unsigned char>(text[*pos + i]) & 0x3F);
-  }
-  *pos += length;
-  return code_point;
-}
 
 bool IsUnprintable(uint32_t c) {
   return c < 0x20 || (c >= 0x7F && c <= 0x9F) || c == 0x2028 || c == 0x2029 ||
@@ -81,7 +56,7 @@ absl::StatusOr<std::string> ValidateDescription(std::string_view raw, size_t max
   if (description.empty()) return absl::InvalidArgumentError("the description is empty");
   size_t chars = 0;
   for (size_t pos = 0; pos < description.size(); ++chars) {
-    const std::optional<uint32_t> code_point = NextCodePoint(description, &pos);
+    const std::optional<char32_t> code_point = altpilot::text::NextCodePoint(description, &pos);
     if (!code_point) return absl::InvalidArgumentError("the description is not valid UTF-8");
     if (IsUnprintable(*code_point)) {
       char code[16];
