@@ -311,7 +311,7 @@ TEST_F(GoalGatewayTest, SubmittedGoalsBecomeMissionsAndSurviveARestart) {
 // A raw TCP connection to the REST port: what an idle, slow or hostile client holds open.
 class RawSocket {
  public:
-  explicit RawSocket(int port) : fd_(socket(AF_INET, SOCK_STREAM, 0)) {
+  explicit RawSocket(int port) : fd_(socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0)) {
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<uint16_t>(port));

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <thread>
 
+#include <grpcpp/generic/generic_stub.h>
 #include <gtest/gtest.h>
 
 #include "altpilot/v1/map.grpc.pb.h"
@@ -257,10 +258,9 @@ TEST_F(MapServiceTest, BadInputGetsTheRightStatus) {
     ctx = rpc::MakeClientContext(milliseconds(5000));
     EXPECT_EQ(stub_->ImportGeoJson(ctx.get(), attack, &bresp).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   }
-  v1::GetMapInfoRequest info_req;
-  v1::MapInfo info;
+  v1::MapInfo still;
   ctx = rpc::MakeClientContext(milliseconds(5000));
-  EXPECT_TRUE(stub_->GetMapInfo(ctx.get(), info_req, &info).ok()) << "the map service died on a hostile document";
+  EXPECT_TRUE(stub_->GetMapInfo(ctx.get(), v1::GetMapInfoRequest(), &still).ok()) << "the map service died on a hostile document";
 
   v1::UpdateLandmarkRequest ureq;
   ureq.set_id("lm_does_not_exist");
@@ -284,6 +284,27 @@ TEST_F(MapServiceTest, HealthReflectionAndMetrics) {
             std::string::npos)
       << metrics.substr(0, 2000);
   EXPECT_NE(metrics.find("altpilot_rpc_latency_seconds_bucket"), std::string::npos);
+
+  // Paths no service declares are counted under one label, not one series each.
+  grpc::GenericStub generic(channel_);
+  grpc::CompletionQueue cq;
+  for (int i = 0; i < 40; ++i) {
+    grpc::ClientContext c;
+    c.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    grpc::ByteBuffer request, response;
+    auto call = generic.PrepareUnaryCall(&c, "/probe.Random" + std::to_string(i) + "/Method", request, &cq);
+    call->StartCall();
+    grpc::Status status;
+    call->Finish(&response, &status, reinterpret_cast<void*>(1));
+    void* tag = nullptr;
+    bool ok = false;
+    ASSERT_TRUE(cq.Next(&tag, &ok));
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::UNIMPLEMENTED);
+  }
+  const std::string after = testing::HttpGet(server_->metrics_port(), "/metrics");
+  EXPECT_EQ(after.find("probe.Random"), std::string::npos) << "a random method became a label value";
+  EXPECT_NE(after.find("altpilot_rpc_requests_total{code=\"UNIMPLEMENTED\",method=\"unknown\"} 40"), std::string::npos)
+      << after.substr(0, 3000);
 }
 
 TEST_F(MapServiceTest, ConcurrentWritersAllLand) {

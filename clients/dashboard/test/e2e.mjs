@@ -206,6 +206,7 @@ async function hostileTagIsText(page) {
   const shown = await waitFor('its tooltip', async () => {
     const tip = await page.evaluate(() => [...document.querySelectorAll('.leaflet-tooltip')]
       .map((t) => ({ text: t.textContent, elements: t.querySelectorAll('img, script, [onerror]').length })));
+    if (tip.some((t) => t.elements > 0)) return { fail: `the tag became HTML: ${JSON.stringify(tip)}` };
     return { done: tip.some((t) => t.text === HOSTILE_TAG), tip, detail: JSON.stringify(tip) };
   }, 10);
   const ran = await page.evaluate(() => window.__xssRan);
