@@ -184,18 +184,35 @@ absl::StatusOr<text::Feature> LandmarkCatalog::FeatureOf(const std::string& id) 
 
 absl::StatusOr<int> LandmarkCatalog::Subscribe(uint64_t after_revision, Listener listener) {
   absl::MutexLock wl(&write_mu_);
-  if (const uint64_t now = store_->Revision(); after_revision > now) {
-    // The watcher has seen revisions this store never made: it is another store (new, or
-    // restored from a backup). Silence would leave the watcher's mirror stale for good.
-    return absl::OutOfRangeError(absl::StrCat("after_revision ", after_revision, " is ahead of this store's revision ",
-                                              now, " (a new or restored store): watch again from revision 0"));
-  }
+  if (auto s = CheckWatchStartLocked(after_revision); !s.ok()) return s;
   auto backlog = store_->ChangesSince(after_revision, 0);
   if (!backlog.ok()) return backlog.status();
   for (const auto& c : *backlog) listener(c);
   const int id = next_listener_++;
   listeners_[id] = std::move(listener);
   return id;
+}
+
+absl::StatusOr<int> LandmarkCatalog::Watch(uint64_t after_revision, Listener listener) {
+  absl::MutexLock wl(&write_mu_);
+  if (auto s = CheckWatchStartLocked(after_revision); !s.ok()) return s;
+  const int id = next_listener_++;
+  listeners_[id] = std::move(listener);
+  return id;
+}
+
+absl::Status LandmarkCatalog::CheckWatchStartLocked(uint64_t after_revision) const {
+  if (const uint64_t now = store_->Revision(); after_revision > now) {
+    // The watcher has seen revisions this store never made: it is another store (new, or
+    // restored from a backup). Silence would leave the watcher's mirror stale for good.
+    return absl::OutOfRangeError(absl::StrCat("after_revision ", after_revision, " is ahead of this store's revision ",
+                                              now, " (a new or restored store): watch again from revision 0"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<LandmarkChange>> LandmarkCatalog::ChangesSince(uint64_t after, size_t limit) const {
+  return store_->ChangesSince(after, limit);
 }
 
 void LandmarkCatalog::Unsubscribe(int id) {

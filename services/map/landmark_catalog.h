@@ -60,7 +60,13 @@ class LandmarkCatalog {
   // until Unsubscribe. Returns the subscription id; OUT_OF_RANGE when `after_revision` is ahead of
   // the store (the watcher mirrored another store).
   absl::StatusOr<int> Subscribe(uint64_t after_revision, Listener listener);
+  // Calls `listener` with each change from now on, without a replay: for a watcher that reads
+  // what it missed from ChangesSince, a page at a time. OUT_OF_RANGE as Subscribe.
+  absl::StatusOr<int> Watch(uint64_t after_revision, Listener listener);
   void Unsubscribe(int id);
+  // The store's compacted change log after `after` (LandmarkStore::ChangesSince); no catalog lock
+  // is taken, so a listener may call it.
+  absl::StatusOr<std::vector<LandmarkChange>> ChangesSince(uint64_t after, size_t limit) const;
 
   size_t size() const;
   uint64_t revision() const;
@@ -77,6 +83,7 @@ class LandmarkCatalog {
   void ApplyLocked(const LandmarkChange& change, FeatureBatch* features) ABSL_EXCLUSIVE_LOCKS_REQUIRED(write_mu_);
   void CacheFeatures(const FeatureBatch& features) ABSL_EXCLUSIVE_LOCKS_REQUIRED(write_mu_);
   void RebuildMatrixLocked() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
+  absl::Status CheckWatchStartLocked(uint64_t after_revision) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(write_mu_);
 
   struct Entry {
     Landmark landmark;

@@ -15,7 +15,9 @@ namespace altpilot::map {
 // Durable storage of landmarks. Every write is atomic and durable when the call returns OK: a
 // crash right after loses nothing, and a failed write leaves the store as it was. Each write gets
 // the next store revision and is appended to a change log, so a client that was away can catch up
-// with ChangesSince(). Implementations are thread-safe.
+// with ChangesSince(). The log is compacted as it is written: it keeps each landmark's latest
+// change only (a deletion stays as a tombstone), so catching up costs at most one change per
+// landmark ever stored, however many writes there were. Implementations are thread-safe.
 class LandmarkStore {
  public:
   virtual ~LandmarkStore() = default;
@@ -32,7 +34,9 @@ class LandmarkStore {
   // the same osm_ref, else is created. Unchanged landmarks produce no change (re-importing the
   // same file does nothing). Returns the changes made.
   virtual absl::StatusOr<std::vector<LandmarkChange>> Upsert(const std::vector<Landmark>& landmarks) = 0;
-  // Changes with revision > `after`, oldest first, at most `limit` (0 = no limit).
+  // The latest change of each landmark changed after revision `after`, by revision (oldest
+  // first), at most `limit` (0 = no limit). Replaying them onto a mirror at `after` gives the
+  // store as of the last one.
   virtual absl::StatusOr<std::vector<LandmarkChange>> ChangesSince(uint64_t after, size_t limit) const = 0;
   virtual uint64_t Revision() const = 0;
   virtual absl::StatusOr<size_t> Count() const = 0;

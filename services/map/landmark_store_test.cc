@@ -128,14 +128,51 @@ TEST_P(LandmarkStoreTest, CrudWithRevisions) {
   EXPECT_EQ(store_->Update(up).status().code(), absl::StatusCode::kNotFound);
   EXPECT_EQ(store_->Revision(), 3u);
 
+  // The log is compacted: the landmark's latest change only, its deletion as a tombstone.
   auto log = store_->ChangesSince(0, 0);
   ASSERT_TRUE(log.ok());
-  ASSERT_EQ(log->size(), 3u);
-  EXPECT_EQ((*log)[0].kind, LandmarkChange::Kind::kCreated);
-  EXPECT_EQ((*log)[1].kind, LandmarkChange::Kind::kUpdated);
-  EXPECT_EQ((*log)[2].kind, LandmarkChange::Kind::kDeleted);
-  EXPECT_EQ((*log)[2].landmark.tag, "park bench");
+  ASSERT_EQ(log->size(), 1u);
+  EXPECT_EQ((*log)[0].kind, LandmarkChange::Kind::kDeleted);
+  EXPECT_EQ((*log)[0].revision, 3u);
+  EXPECT_EQ((*log)[0].landmark.tag, "park bench");
   EXPECT_EQ(store_->ChangesSince(2, 0)->size(), 1u);
+  EXPECT_EQ(store_->ChangesSince(3, 0)->size(), 0u);
+}
+
+// 210,000 writes once made a log no new car could replay; compacted, catching up costs one change
+// per landmark, and the store's revision still counts every write.
+TEST_P(LandmarkStoreTest, TheChangeLogKeepsOneEntryPerLandmark) {
+  auto a = store_->Create(Make("bench"));
+  auto b = store_->Create(Make("stop sign"));
+  ASSERT_TRUE(a.ok() && b.ok());
+  Landmark moving = a->landmark;
+  for (int i = 0; i < 300; ++i) {
+    moving.position.lat += 1e-6;
+    moving.tag = i % 2 ? "bench" : "park bench";
+    ASSERT_TRUE(store_->Update(moving).ok()) << i;
+  }
+  ASSERT_TRUE(store_->Delete(b->landmark.id).ok());
+  EXPECT_EQ(store_->Revision(), 303u);
+  auto log = store_->ChangesSince(0, 0);
+  ASSERT_TRUE(log.ok()) << log.status();
+  ASSERT_EQ(log->size(), 2u);
+  EXPECT_EQ((*log)[0].landmark.id, a->landmark.id);
+  EXPECT_EQ((*log)[0].revision, 302u);
+  EXPECT_EQ((*log)[0].landmark.tag, "bench");
+  EXPECT_NEAR((*log)[0].landmark.position.lat, moving.position.lat, 1e-12);
+  EXPECT_EQ((*log)[1].kind, LandmarkChange::Kind::kDeleted);
+  EXPECT_EQ((*log)[1].revision, 303u);
+  // A mirror that stopped at revision 150 gets the same two: replayed, it is the store.
+  EXPECT_EQ(store_->ChangesSince(150, 0)->size(), 2u);
+  EXPECT_EQ(store_->ChangesSince(302, 0)->size(), 1u);
+  // After a reopen the revisions go on from the last write, not from the compacted log's length.
+  store_.reset();
+  auto reopened = OpenLandmarkStore(spec_);
+  ASSERT_TRUE(reopened.ok()) << reopened.status();
+  EXPECT_EQ((*reopened)->Revision(), 303u);
+  auto c = (*reopened)->Create(Make("tree"));
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c->revision, 304u);
 }
 
 TEST_P(LandmarkStoreTest, InvalidInputIsRejectedAndChangesNothing) {
@@ -344,13 +381,15 @@ TEST_F(PostgresLandmarkStoreTest, ConcurrentClientsKeepEveryAcknowledgedWrite) {
   auto reader = Open();
   ASSERT_NE(reader, nullptr);
   EXPECT_EQ(reader->Revision(), by_revision.size());
+  // The compacted log: exactly each landmark's last acknowledged change.
   auto log = reader->ChangesSince(0, 0);
   ASSERT_TRUE(log.ok()) << log.status();
-  ASSERT_EQ(log->size(), by_revision.size());
+  ASSERT_EQ(log->size(), last_by_id.size());
   for (const LandmarkChange& change : *log) {
-    const LandmarkChange& mine = by_revision[change.revision];
+    ASSERT_EQ(last_by_id.count(change.landmark.id), 1u) << change.landmark.id;
+    const LandmarkChange& mine = last_by_id[change.landmark.id];
+    EXPECT_EQ(change.revision, mine.revision) << change.landmark.id;
     EXPECT_EQ(change.kind, mine.kind) << change.revision;
-    EXPECT_EQ(change.landmark.id, mine.landmark.id) << change.revision;
     EXPECT_EQ(change.landmark.tag, mine.landmark.tag) << change.revision;
   }
   auto all = reader->List(std::nullopt, 0);
@@ -374,8 +413,9 @@ TEST_F(PostgresLandmarkStoreTest, ClientsShareOneSchemaAndSeeEachOthersWrites) {
   const std::string migrations_sql = "SELECT version, applied_at FROM schema_migrations ORDER BY version";
   auto migrations = server_->Query(db_, migrations_sql);
   ASSERT_TRUE(migrations.ok()) << migrations.status();
-  ASSERT_EQ(migrations->size(), 1u);
+  ASSERT_EQ(migrations->size(), 2u);
   EXPECT_EQ((*migrations)[0][0], "1");
+  EXPECT_EQ((*migrations)[1][0], "2");
 
   auto late = Open();  // a later start finds the schema current and migrates nothing
   ASSERT_NE(late, nullptr);

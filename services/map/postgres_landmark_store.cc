@@ -23,7 +23,7 @@ using internal::PgQuery;
 using internal::PgResult;
 using internal::PgText;
 
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;
 // pg_advisory_xact_lock key that serializes schema migrations ("altplmk1").
 constexpr int64_t kMigrationLockKey = 0x616c74706c6d6b31;
 
@@ -53,6 +53,12 @@ constexpr const char* kMigrations[] = {
       encoder text NOT NULL,
       vec bytea NOT NULL,
       PRIMARY KEY (id, encoder));
+    )sql",
+    // 2: the change log keeps one entry per landmark, its latest (deletions as tombstones), so
+    // its size is bounded by the landmarks ever stored, not by the writes.
+    R"sql(
+    CREATE INDEX changes_id ON changes (id);
+    DELETE FROM changes WHERE revision NOT IN (SELECT MAX(revision) FROM changes GROUP BY id);
     )sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);
@@ -117,6 +123,12 @@ absl::StatusOr<LandmarkChange> WriteChange(PGconn* c, LandmarkChange::Kind kind,
                        "INSERT INTO changes (revision, kind, time_ms, id, lat, lon, tag, source, osm_ref, created_ms, "
                        "updated_ms) VALUES ($1, $2, $3, $4, $5, $6, $7, $8, $9, $10, $11)",
                        log);
+      !r.ok()) {
+    return r.status();
+  }
+  // Compaction: the landmark's earlier entries are superseded by this one.
+  if (auto r = PgQuery(c, "DELETE FROM changes WHERE id = $1 AND revision < $2",
+                       PgParams().Text(lm.id).Int(static_cast<int64_t>(revision)));
       !r.ok()) {
     return r.status();
   }

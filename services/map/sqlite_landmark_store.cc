@@ -13,7 +13,7 @@
 namespace altpilot::map {
 namespace {
 
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;
 
 // Migrations, applied in order; migration i takes the schema from version i to i + 1.
 constexpr const char* kMigrations[] = {
@@ -38,6 +38,13 @@ constexpr const char* kMigrations[] = {
       encoder TEXT NOT NULL,
       vec BLOB NOT NULL,
       PRIMARY KEY (id, encoder));
+    )sql",
+    // 2: the change log keeps one entry per landmark, its latest (deletions as tombstones), so
+    // its size is bounded by the landmarks ever stored, not by the writes (AUTOINCREMENT never
+    // reuses a revision, so the store's revision survives the compaction).
+    R"sql(
+    CREATE INDEX changes_id ON changes(id);
+    DELETE FROM changes WHERE revision NOT IN (SELECT MAX(revision) FROM changes GROUP BY id);
     )sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);
@@ -233,6 +240,10 @@ absl::StatusOr<LandmarkChange> SqliteLandmarkStore::WriteLocked(LandmarkChange::
   log.Bind(9, lm.created_ms).Bind(10, lm.updated_ms);
   if (auto s = log.Run(); !s.ok()) return s;
   lm.revision = static_cast<uint64_t>(sqlite3_last_insert_rowid(db_));
+  // Compaction: the landmark's earlier entries are superseded by this one.
+  Stmt superseded(db_, "DELETE FROM changes WHERE id = ?1 AND revision < ?2");
+  if (auto s = superseded.ok(); !s.ok()) return s;
+  if (auto s = superseded.Bind(1, lm.id).Bind(2, static_cast<int64_t>(lm.revision)).Run(); !s.ok()) return s;
 
   if (kind == LandmarkChange::Kind::kDeleted) {
     Stmt del(db_, "DELETE FROM landmarks WHERE id = ?1");

@@ -176,16 +176,70 @@ TEST_F(MapServiceTest, LandmarkCrudSearchAndWatch) {
   ctx = rpc::MakeClientContext(milliseconds(2000));
   EXPECT_EQ(stub_->GetLandmark(ctx.get(), greq, &got).error_code(), grpc::StatusCode::NOT_FOUND);
 
-  // 4 imported + create + update + delete, in revision order.
+  // 4 imported, then the new landmark's changes in revision order, until its deletion. The log
+  // is compacted, so a watcher that was busy writing may get a landmark's latest change only.
   std::vector<v1::LandmarkChange> changes;
   v1::LandmarkChange change;
-  while (changes.size() < 7 && reader->Read(&change)) changes.push_back(change);
-  ASSERT_EQ(changes.size(), 7u);
-  for (size_t i = 1; i < changes.size(); ++i) EXPECT_EQ(changes[i].revision(), changes[i - 1].revision() + 1);
-  EXPECT_EQ(changes[4].kind(), v1::LandmarkChange::CREATED);
-  EXPECT_EQ(changes[5].kind(), v1::LandmarkChange::UPDATED);
-  EXPECT_EQ(changes[6].kind(), v1::LandmarkChange::DELETED);
-  EXPECT_EQ(changes[6].landmark_id(), lm.id());
+  while (reader->Read(&change)) {
+    changes.push_back(change);
+    if (change.kind() == v1::LandmarkChange::DELETED && change.landmark_id() == lm.id()) break;
+  }
+  ASSERT_GE(changes.size(), 5u);
+  for (size_t i = 1; i < changes.size(); ++i) EXPECT_GT(changes[i].revision(), changes[i - 1].revision());
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(changes[i].kind(), v1::LandmarkChange::CREATED);
+  for (size_t i = 4; i < changes.size(); ++i) EXPECT_EQ(changes[i].landmark_id(), lm.id());
+  EXPECT_EQ(changes.back().kind(), v1::LandmarkChange::DELETED);
+  EXPECT_EQ(changes.back().revision(), 7u);
+  watch_ctx.TryCancel();
+  reader->Finish().IgnoreError();
+}
+
+// A store with many more writes than landmarks: a new watcher gets one change per landmark, in
+// pages of the log (more than one page here), ending at the store's revision, then live changes.
+TEST_F(MapServiceTest, ANewWatcherReplaysTheCompactedLogInPages) {
+  ASSERT_TRUE(Load(osm_).ok());  // 4 OSM landmarks
+  std::string geojson = R"({"type":"FeatureCollection","features":[)";
+  for (int i = 0; i < 1200; ++i) {
+    if (i) geojson += ",";
+    geojson += R"({"type":"Feature","geometry":{"type":"Point","coordinates":[)" + std::to_string(16.37 + i * 1e-5) +
+               R"(,48.2]},"properties":{"tag":"street lamp"}})";
+  }
+  geojson += "]}";
+  v1::ImportGeoJsonRequest import;
+  import.set_geojson(geojson);
+  v1::ImportGeoJsonResponse imported;
+  auto ctx = rpc::MakeClientContext(milliseconds(30000));
+  ASSERT_TRUE(stub_->ImportGeoJson(ctx.get(), import, &imported).ok());
+  v1::Landmark moving;
+  ASSERT_TRUE(Create("bench", 48.2001, 16.3701, &moving).ok());
+  for (int i = 0; i < 200; ++i) {
+    v1::UpdateLandmarkRequest up;
+    up.set_id(moving.id());
+    up.set_tag(i % 2 ? "bench" : "park bench");
+    up.add_update_mask("tag");
+    v1::Landmark out;
+    ctx = rpc::MakeClientContext(milliseconds(5000));
+    ASSERT_TRUE(stub_->UpdateLandmark(ctx.get(), up, &out).ok()) << i;
+  }
+  const uint64_t revision = 4 + 1200 + 1 + 200;
+
+  grpc::ClientContext watch_ctx;
+  watch_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  auto reader = stub_->WatchLandmarks(&watch_ctx, v1::WatchLandmarksRequest());
+  std::vector<v1::LandmarkChange> replay;
+  v1::LandmarkChange change;
+  while (replay.size() < 1205 && reader->Read(&change)) replay.push_back(change);
+  ASSERT_EQ(replay.size(), 1205u);
+  for (size_t i = 1; i < replay.size(); ++i) ASSERT_GT(replay[i].revision(), replay[i - 1].revision());
+  EXPECT_EQ(replay.back().landmark_id(), moving.id());
+  EXPECT_EQ(replay.back().revision(), revision);
+  EXPECT_EQ(replay.back().landmark().tag(), "bench");
+  // Live after the replay.
+  v1::Landmark fresh;
+  ASSERT_TRUE(Create("fountain", 48.2002, 16.3702, &fresh).ok());
+  ASSERT_TRUE(reader->Read(&change));
+  EXPECT_EQ(change.landmark_id(), fresh.id());
+  EXPECT_EQ(change.revision(), revision + 1);
   watch_ctx.TryCancel();
   reader->Finish().IgnoreError();
 }

@@ -22,18 +22,23 @@ absl::Status CheckCount(int64_t value, int64_t max, const char* field) {
   return absl::OkStatus();
 }
 
-// Streams landmark changes to one client. Owned by gRPC; deletes itself in OnDone.
-// The catalog calls Enqueue under its write lock; Enqueue only queues and starts a write.
+// Streams landmark changes to one client, read from the store's compacted change log a page at
+// a time: the next page is read when the last of the previous one is written, so a replay of any
+// length holds one page in memory, and a slow client falls behind without being cut off. The
+// catalog's listener (called under its write lock, after the commit) only wakes an idle reactor,
+// which then reads the new change from the store like any other. Owned by gRPC; deletes itself
+// in OnDone.
 class WatchReactor : public grpc::ServerWriteReactor<v1::LandmarkChange> {
  public:
-  WatchReactor(MapState* state, uint64_t after, size_t max_backlog) : state_(state), max_backlog_(max_backlog) {
-    auto sub = state_->catalog().Subscribe(after, [this](const LandmarkChange& c) { Enqueue(c); });
+  WatchReactor(MapState* state, uint64_t after, size_t page) : state_(state), page_size_(page), last_sent_(after) {
+    auto sub = state_->catalog().Watch(after, [this](const LandmarkChange&) { Wake(); });
     absl::MutexLock lock(&mu_);
     if (!sub.ok()) {
       FinishLocked(rpc::ToGrpcStatus(sub.status()));
       return;
     }
     subscription_ = *sub;
+    WriteNextLocked();
   }
 
   void OnWriteDone(bool ok) override {
@@ -62,23 +67,25 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::LandmarkChange> {
   }
 
  private:
-  void Enqueue(const LandmarkChange& change) {
+  void Wake() {
     absl::MutexLock lock(&mu_);
-    if (finished_) return;
-    if (queue_.size() >= max_backlog_) {
-      FinishLocked(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                                absl::StrCat("watcher fell more than ", max_backlog_,
-                                             " changes behind; reconnect with after_revision = the last revision seen")));
-      return;
-    }
-    queue_.push_back(ToProto(change, ProjectionOf(state_->CurrentOrNull())));
     WriteNextLocked();
   }
 
   void WriteNextLocked() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    if (writing_ || finished_ || queue_.empty()) return;
-    current_ = std::move(queue_.front());
-    queue_.pop_front();
+    if (writing_ || finished_) return;
+    if (page_.empty()) {
+      auto more = state_->catalog().ChangesSince(last_sent_, page_size_);
+      if (!more.ok()) {
+        FinishLocked(rpc::ToGrpcStatus(more.status()));
+        return;
+      }
+      page_.assign(std::make_move_iterator(more->begin()), std::make_move_iterator(more->end()));
+    }
+    if (page_.empty()) return;  // caught up: the next commit wakes us
+    last_sent_ = page_.front().revision;
+    current_ = ToProto(page_.front(), ProjectionOf(state_->CurrentOrNull()));
+    page_.pop_front();
     writing_ = true;
     StartWrite(&current_);
   }
@@ -90,12 +97,13 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::LandmarkChange> {
   }
 
   MapState* state_;
-  const size_t max_backlog_;
+  const size_t page_size_;
   absl::Mutex mu_;
   int subscription_ ABSL_GUARDED_BY(mu_) = 0;
   bool writing_ ABSL_GUARDED_BY(mu_) = false;
   bool finished_ ABSL_GUARDED_BY(mu_) = false;
-  std::deque<v1::LandmarkChange> queue_ ABSL_GUARDED_BY(mu_);
+  uint64_t last_sent_ ABSL_GUARDED_BY(mu_);
+  std::deque<LandmarkChange> page_ ABSL_GUARDED_BY(mu_);
   v1::LandmarkChange current_ ABSL_GUARDED_BY(mu_);
 };
 
@@ -428,7 +436,7 @@ grpc::ServerUnaryReactor* MapGrpcService::ExportGeoJson(grpc::CallbackServerCont
 
 grpc::ServerWriteReactor<v1::LandmarkChange>* MapGrpcService::WatchLandmarks(grpc::CallbackServerContext*,
                                                                              const v1::WatchLandmarksRequest* req) {
-  return new WatchReactor(state_, req->after_revision(), static_cast<size_t>(limits_.max_watch_backlog));
+  return new WatchReactor(state_, req->after_revision(), static_cast<size_t>(limits_.watch_page));
 }
 
 }  // namespace altpilot::map::server

@@ -17,8 +17,8 @@ struct MapServiceLimits {
   int max_search_k = 1000;
   int max_list = 100000;
   int default_list = 1000;
-  // Changes a slow WatchLandmarks client may have queued before the stream is ended.
-  int max_watch_backlog = 200000;
+  // Changes WatchLandmarks reads from the store at a time (and holds per stream).
+  int watch_page = 512;
   // Worker pool for loads and durable writes.
   int worker_threads = 2;
   int max_queued = 64;
