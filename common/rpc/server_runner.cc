@@ -77,6 +77,7 @@ absl::StatusOr<std::unique_ptr<ServerRunner>> ServerRunner::Start(const ServerOp
   }
   if (auto* health = runner->server_->GetHealthCheckService()) {
     health->SetServingStatus(true);
+    for (const std::string& name : options.health_names) health->SetServingStatus(name, true);
   }
   ALTPILOT_LOG(INFO) << options.name << " listening on " << runner->address()
                      << (runner->metrics_port_ ? absl::StrCat(", metrics on :", runner->metrics_port_, "/metrics")

@@ -24,6 +24,9 @@ struct ServerOptions {
   int max_message_bytes = 64 << 20;
   // Name used in logs.
   std::string name = "altpilot";
+  // Full names of the gRPC services served ("altpilot.v1.MapService"): the health service answers
+  // each of them as well as the server as a whole ("").
+  std::vector<std::string> health_names;
 };
 
 // Starts a gRPC server for a set of services with what every altpilot service has: gRPC health

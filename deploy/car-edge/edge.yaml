@@ -7,6 +7,7 @@ tls: {ca: deploy/car-edge/certs/ca.pem, cert: deploy/car-edge/certs/edge.pem, ke
 map:
   server: {address: 10.200.0.1:50051, metrics_address: 10.200.0.1:9151}
   landmarks: {store: /var/lib/altpilot/landmarks.db}   # or postgresql://… for a fleet store
+  map: {load_dirs: [/var/lib/altpilot/maps]}           # LoadMap reads only files under these
 goal_gateway:
   server: {address: 10.200.0.1:50055, metrics_address: 10.200.0.1:9155}
   rest: {address: 10.200.0.1:8080, tls: {cert: deploy/car-edge/certs/edge.pem, key: deploy/car-edge/certs/edge.key}}   # HTTPS

@@ -98,6 +98,11 @@ absl::StatusOr<OsmExtract> ReadOsmFile(const std::string& path) {
   if (std::filesystem::is_directory(path, ec)) {
     return absl::InvalidArgumentError(absl::StrCat("map path '", path, "' is a directory, not an OSM file"));
   }
+  // Before anything opens it: opening a FIFO blocks until someone writes to it.
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("map path '", path, "' is not a regular file (a FIFO, device or socket?)"));
+  }
   if (!std::ifstream(path).good()) {
     return absl::PermissionDeniedError(absl::StrCat("map file '", path, "' cannot be read (permissions?)"));
   }

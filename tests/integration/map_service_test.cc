@@ -1,8 +1,12 @@
 // The map service over real gRPC on loopback: a server on port 0 in this process, a fixture map
 // written by the test, the generated stub as the client.
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
@@ -244,6 +248,49 @@ TEST_F(MapServiceTest, ANewWatcherReplaysTheCompactedLogInPages) {
   reader->Finish().IgnoreError();
 }
 
+// LoadMap opens files on the server: with map.load_dirs only under those directories, and never
+// anything but a regular file (a FIFO once blocked a worker for good).
+TEST_F(MapServiceTest, LoadMapReadsOnlyRegularFilesUnderItsDirectories) {
+  const std::string fifo = map::testing::TempPath("map.fifo");
+  std::remove(fifo.c_str());
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const grpc::Status blocked = Load(fifo);
+  EXPECT_EQ(blocked.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(blocked.error_message().find("not a regular file"), std::string::npos) << blocked.error_message();
+  std::remove(fifo.c_str());
+
+  const std::string dir = std::filesystem::path(osm_).parent_path() / ("maps-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string inside = dir + "/town.osm";
+  std::filesystem::copy_file(osm_, inside, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::remove(dir + "/escape.osm");
+  std::filesystem::create_symlink(osm_, dir + "/escape.osm");
+  server_.reset();
+  map::server::MapServerConfig config;
+  config.server.address = "127.0.0.1:0";
+  config.server.metrics_address = "";
+  config.store_path = ":memory:";
+  config.limits.load_dirs = {dir};
+  auto server = map::server::MapServer::Start(config);
+  ASSERT_TRUE(server.ok()) << server.status();
+  server_ = std::move(*server);
+  channel_ = rpc::MakeChannel(server_->address());
+  stub_ = v1::MapService::NewStub(channel_);
+
+  EXPECT_TRUE(Load(inside).ok());
+  EXPECT_TRUE(Load(dir + "/./town.osm").ok());
+  // Outside, through "..", through a symlink, or not there at all: one answer, which says nothing
+  // about what exists.
+  for (const std::string& path : {osm_, dir + "/../" + std::filesystem::path(osm_).filename().string(),
+                                  dir + "/escape.osm", std::string("/etc/shadow"), std::string("/no/such/file.osm")}) {
+    const grpc::Status refused = Load(path);
+    EXPECT_EQ(refused.error_code(), grpc::StatusCode::PERMISSION_DENIED) << path;
+    EXPECT_NE(refused.error_message().find("map.load_dirs"), std::string::npos) << refused.error_message();
+  }
+  EXPECT_EQ(Load(dir + "/missing.osm").error_code(), grpc::StatusCode::NOT_FOUND);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_F(MapServiceTest, BadInputGetsTheRightStatus) {
   v1::MapInfo info;
   auto ctx = rpc::MakeClientContext(milliseconds(2000));
@@ -325,6 +372,7 @@ TEST_F(MapServiceTest, BadInputGetsTheRightStatus) {
 
 TEST_F(MapServiceTest, HealthReflectionAndMetrics) {
   EXPECT_EQ(testing::HealthCheck(channel_, ""), 1);
+  EXPECT_EQ(testing::HealthCheck(channel_, "altpilot.v1.MapService"), 1);  // SERVING, by its own name too
   const std::string services = testing::ReflectionListServices(channel_);
   EXPECT_NE(services.find("altpilot.v1.MapService"), std::string::npos);
   ASSERT_TRUE(Load(osm_).ok());

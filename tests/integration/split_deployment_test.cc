@@ -199,7 +199,9 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
                                         source + "/deploy/car-edge/edge.yaml",
                                         "--set", "map.landmarks.store=" + dir_ + "/edge/landmarks.db",
                                         "--set", "goal_gateway.goals.store=" + dir_ + "/edge/goals.db",
-                                        "--set", "goal_gateway.auth.tokens_file=" + dir_ + "/tokens.yaml"};
+                                        "--set", "goal_gateway.auth.tokens_file=" + dir_ + "/tokens.yaml",
+                                        // The car's simulator writes the given map here (one filesystem).
+                                        "--set", "map.map.load_dirs=[" + dir_ + "/work]"};
   for (const std::string& a : tls("edge")) edge_argv.push_back(a);
   for (const std::string& a : {"goal_gateway.rest.tls.cert=" + certs + "/edge.pem", "goal_gateway.rest.tls.key=" + certs + "/edge.key"}) {
     edge_argv.push_back("--set");

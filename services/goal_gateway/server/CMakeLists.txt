@@ -12,3 +12,5 @@ target_compile_definitions(altpilot_goal_gateway_server PRIVATE
 
 altpilot_test(elastic_task_queue_test SRCS elastic_task_queue_test.cc
   DEPS altpilot_goal_gateway_server PkgConfig::HTTPLIB absl::synchronization)
+altpilot_test(rest_metrics_test SRCS rest_metrics_test.cc
+  DEPS altpilot_goal_gateway_server PkgConfig::HTTPLIB prometheus-cpp::core)

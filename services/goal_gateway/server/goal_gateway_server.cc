@@ -134,11 +134,13 @@ absl::StatusOr<std::unique_ptr<GoalGatewayServer>> GoalGatewayServer::Start(cons
   if (!gateway.ok()) return gateway.status();
   s->gateway_ = std::move(*gateway);
   s->service_ = std::make_unique<GoalGrpcService>(s->gateway_.get(), config.workers, 64);
-  auto runner = rpc::ServerRunner::Start(config.server, {s->service_.get()});
+  rpc::ServerOptions named = config.server;
+  named.health_names = {v1::GoalService::service_full_name()};
+  auto runner = rpc::ServerRunner::Start(named, {s->service_.get()});
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);
   if (!config.rest.address.empty()) {
-    auto rest = RestServer::Start(config.rest, s->gateway_.get());
+    auto rest = RestServer::Start(config.rest, s->gateway_.get(), &s->runner_->registry());
     if (!rest.ok()) return rest.status();
     s->rest_ = std::move(*rest);
   }

@@ -9,6 +9,8 @@
 #include <google/protobuf/util/json_util.h>
 #include <httplib.h>
 #include <nlohmann/json.hpp>
+#include <prometheus/counter.h>
+#include <prometheus/registry.h>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/hash/hash.h"
@@ -166,9 +168,24 @@ absl::Status ParseCount(const httplib::Request& req, const char* name, uint32_t*
   return absl::OkStatus();
 }
 
+// The route a request took, from a fixed set: the metric's label.
+std::string RouteLabel(const httplib::Request& req) {
+  const std::string& p = req.path;
+  const bool known_method = req.method == "GET" || req.method == "POST" || req.method == "PATCH" || req.method == "DELETE";
+  const std::string method = known_method ? req.method : "OTHER";
+  for (const char* route : {"/v1/healthz", "/v1/goals:resolve", "/v1/goals", "/v1/landmarks:search", "/v1/landmarks",
+                            "/v1/map/roads", "/v1/map", "/v1/vehicles"}) {
+    if (p.rfind(route, 0) != 0) continue;
+    if (std::string_view(route) == "/v1/vehicles" && p.size() > 12) return method + " /v1/vehicles/{id}/events";
+    return absl::StrCat(method, " ", route);
+  }
+  return p.rfind("/v1/", 0) == 0 ? "unknown /v1" : "dashboard";
+}
+
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions& options, GoalGateway* gateway) {
+absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions& options, GoalGateway* gateway,
+                                                              prometheus::Registry* metrics) {
   auto hp = rpc::ParseHostPort(options.address);
   if (!hp.ok()) return hp.status();
   std::unique_ptr<RestServer> s(new RestServer());
@@ -221,6 +238,16 @@ absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions&
                           << " (build it: cd clients/dashboard && npm ci && npm run build)";
   }
   s->Routes();
+  if (metrics != nullptr) {
+    auto& family = prometheus::BuildCounter()
+                       .Name("altpilot_rest_requests_total")
+                       .Help("REST answers by route and HTTP status (401, 413, 429 included)")
+                       .Register(*metrics);
+    // Called once per answered request, refusals before routing included.
+    s->http_->set_logger([&family](const httplib::Request& req, const httplib::Response& res) {
+      family.Add({{"route", RouteLabel(req)}, {"code", std::to_string(res.status)}}).Increment();
+    });
+  }
   if (hp->second == 0) {
     s->port_ = s->http_->bind_to_any_port(s->host_);
   } else if (s->http_->bind_to_port(s->host_, hp->second)) {

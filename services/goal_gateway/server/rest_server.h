@@ -12,6 +12,9 @@
 namespace httplib {
 class Server;
 }
+namespace prometheus {
+class Registry;
+}
 
 namespace altpilot::goal_gateway::server {
 
@@ -56,7 +59,10 @@ struct RestOptions {
 // dashboard, a Content-Security-Policy that allows only the page's own scripts.
 class RestServer {
  public:
-  static absl::StatusOr<std::unique_ptr<RestServer>> Start(const RestOptions& options, GoalGateway* gateway);
+  // With `metrics`, every answer is counted in altpilot_rest_requests_total{route, code} (route:
+  // one of a fixed set, so a client cannot make new series).
+  static absl::StatusOr<std::unique_ptr<RestServer>> Start(const RestOptions& options, GoalGateway* gateway,
+                                                           prometheus::Registry* metrics = nullptr);
   ~RestServer();
 
   int port() const { return port_; }

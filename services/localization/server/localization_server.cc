@@ -103,6 +103,7 @@ absl::StatusOr<std::unique_ptr<LocalizationServer>> LocalizationServer::Start(co
   s->service_ = std::make_unique<LocalizationGrpcService>(s->source_, config.defaults, config.limits);
   rpc::ServerOptions named = config.server;
   named.name = "localization service";
+  named.health_names = {v1::LocalizationService::service_full_name()};
   auto runner = rpc::ServerRunner::Start(named, {s->service_.get()});
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);

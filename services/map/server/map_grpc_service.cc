@@ -1,8 +1,11 @@
 #include "services/map/server/map_grpc_service.h"
 
+#include <algorithm>
 #include <deque>
+#include <filesystem>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "common/rpc/reactors.h"
 #include "common/rpc/status.h"
 #include "services/map/geojson.h"
@@ -136,8 +139,31 @@ absl::StatusOr<geo::LatLon> MapGrpcService::ResolvePosition(const v1::LatLon* ll
   return (*m)->projection().ToLatLonChecked(*p);
 }
 
+namespace {
+
+absl::Status CheckLoadPath(const std::string& path, const std::vector<std::string>& load_dirs) {
+  if (load_dirs.empty()) return absl::OkStatus();
+  const auto refused = [&] {
+    return absl::PermissionDeniedError(absl::StrCat("LoadMap reads only files under the map service's map.load_dirs (",
+                                                    absl::StrJoin(load_dirs, ", "), ")"));
+  };
+  std::error_code ec;
+  const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, ec);
+  if (ec) return refused();
+  for (const std::string& dir : load_dirs) {
+    const std::filesystem::path root = std::filesystem::weakly_canonical(dir, ec);
+    if (ec) continue;
+    const auto [end, _] = std::mismatch(root.begin(), root.end(), resolved.begin(), resolved.end());
+    if (end == root.end()) return absl::OkStatus();
+  }
+  return refused();
+}
+
+}  // namespace
+
 grpc::ServerUnaryReactor* MapGrpcService::LoadMap(grpc::CallbackServerContext* ctx, const v1::LoadMapRequest* req,
                                                   v1::MapInfo* resp) {
+  if (auto s = CheckLoadPath(req->path(), limits_.load_dirs); !s.ok()) return rpc::FinishNow(ctx, s);
   return Offload(ctx, [this, req, resp]() -> absl::Status {
     auto m = state_->Load(req->path(), req->import_landmarks());
     if (!m.ok()) return m.status();

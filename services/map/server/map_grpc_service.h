@@ -2,6 +2,8 @@
 #define ALTPILOT_SERVICES_MAP_SERVER_MAP_GRPC_SERVICE_H_
 
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "altpilot/v1/map.grpc.pb.h"
 #include "common/rpc/bounded_executor.h"
@@ -17,6 +19,10 @@ struct MapServiceLimits {
   int max_search_k = 1000;
   int max_list = 100000;
   int default_list = 1000;
+  // Directories LoadMap may read from (a path resolves, symlinks and "..", inside one of them);
+  // empty: any regular file the service can read. Set it on a service others can reach: a path
+  // outside is refused with the same PERMISSION_DENIED whether or not it exists.
+  std::vector<std::string> load_dirs;
   // Changes WatchLandmarks reads from the store at a time (and holds per stream).
   int watch_page = 512;
   // Worker pool for loads and durable writes.

@@ -26,6 +26,10 @@ absl::StatusOr<MapServerConfig> MapServerConfigFrom(const Config& c) {
   ALTPILOT_ASSIGN_OR_RETURN(m.map.max_segment_km, c.GetDouble("map.max_segment_km", m.map.max_segment_km));
   ALTPILOT_ASSIGN_OR_RETURN(m.map.roads.lane_width_m, c.GetDouble("map.lane_width_m", m.map.roads.lane_width_m));
   ALTPILOT_ASSIGN_OR_RETURN(m.map.roads.extra_highways, c.GetStringList("map.extra_highways", {}));
+  ALTPILOT_ASSIGN_OR_RETURN(m.limits.load_dirs, c.GetStringList("map.load_dirs", {}));
+  for (const std::string& dir : m.limits.load_dirs) {
+    if (dir.empty()) return absl::InvalidArgumentError("map.load_dirs: an entry is empty");
+  }
   if (auto s = ValidateMapOptions(m.map); !s.ok()) return s;
   ALTPILOT_ASSIGN_OR_RETURN(m.store_path, c.GetString("landmarks.store", m.store_path));
   ALTPILOT_ASSIGN_OR_RETURN(m.encoder.kind, c.GetString("text_encoder.kind", m.encoder.kind));
@@ -56,6 +60,7 @@ absl::StatusOr<std::unique_ptr<MapServer>> MapServer::Start(const MapServerConfi
   s->service_ = std::make_unique<MapGrpcService>(s->state_.get(), config.limits);
   rpc::ServerOptions server_options = config.server;
   server_options.name = "map service";
+  server_options.health_names = {v1::MapService::service_full_name()};
   auto runner = rpc::ServerRunner::Start(server_options, {s->service_.get()});
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);

@@ -66,6 +66,7 @@ absl::StatusOr<std::unique_ptr<PerceptionServer>> PerceptionServer::Start(const 
   s->service_ = std::make_unique<PerceptionGrpcService>(*perception, shared_text, config.workers);
   rpc::ServerOptions named = config.server;
   named.name = "perception service";
+  named.health_names = {v1::PerceptionService::service_full_name()};
   auto runner = rpc::ServerRunner::Start(named, {s->service_.get()});
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);

@@ -53,7 +53,7 @@ namespace {
 // What the pilot's status stream says, as Prometheus metrics (for the fleet's Grafana):
 //   altpilot_pilot_stage_latency_seconds{stage}  vehicle, perception, localization, planner, tick
 //   altpilot_localization_particles, altpilot_localization_health (1 LOCALIZING, 2 LOCALIZED,
-//   3 LOST), altpilot_localization_position_sd_m, altpilot_pilot_mission_state (MissionState)
+//   3 LOST), altpilot_localization_position_sd_meters, altpilot_pilot_mission_state (MissionState)
 // The listener runs under the pilot's lock: it only sets gauges and observes histograms.
 Pilot::Listener MetricsListener(prometheus::Registry& registry) {
   auto& latency = prometheus::BuildHistogram()
@@ -75,7 +75,7 @@ Pilot::Listener MetricsListener(prometheus::Registry& registry) {
   prometheus::Gauge* particles = gauge("altpilot_localization_particles", "Particles of the localization estimate");
   prometheus::Gauge* health =
       gauge("altpilot_localization_health", "Localization health: 1 LOCALIZING, 2 LOCALIZED, 3 LOST");
-  prometheus::Gauge* spread = gauge("altpilot_localization_position_sd_m", "Posterior position spread (m, 1 sigma)");
+  prometheus::Gauge* spread = gauge("altpilot_localization_position_sd_meters", "Posterior position spread (m, 1 sigma)");
   prometheus::Gauge* state = gauge("altpilot_pilot_mission_state", "Mission state (altpilot.v1.MissionState number)");
   return [stages, particles, health, spread, state](const v1::MissionStatus& s) {
     state->Set(s.state());
@@ -120,6 +120,7 @@ absl::StatusOr<std::unique_ptr<PilotServer>> PilotServer::Start(const PilotServe
   s->service_ = std::make_unique<PilotGrpcService>(s->pilot_);
   rpc::ServerOptions named = config.server;
   named.name = "pilot service";
+  named.health_names = {v1::PilotService::service_full_name()};
   auto runner = rpc::ServerRunner::Start(named, {s->service_.get()});
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);

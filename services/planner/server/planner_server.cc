@@ -115,6 +115,7 @@ absl::StatusOr<std::unique_ptr<PlannerServer>> PlannerServer::Start(const Planne
   s->service_ = std::move(*service);
   rpc::ServerOptions named = config.server;
   named.name = "planner service";
+  named.health_names = {v1::PlannerService::service_full_name()};
   auto runner = rpc::ServerRunner::Start(named, {s->service_.get()});
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);

@@ -26,6 +26,7 @@ absl::StatusOr<std::unique_ptr<SimServer>> SimServer::Start(const rpc::ServerOpt
   s->service_ = std::make_unique<SimGrpcService>();
   rpc::ServerOptions named = options;
   named.name = "sim service";
+  named.health_names = {v1::SimService::service_full_name()};
   auto runner = rpc::ServerRunner::Start(named, {s->service_.get()});
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);
