@@ -1,0 +1,1 @@
+tokens: [{token: x, role: admin}]
