@@ -43,7 +43,11 @@ absl::StatusOr<std::unique_ptr<ServerRunner>> ServerRunner::Start(const ServerOp
   if (!options.metrics_address.empty()) {
     if (auto mp = ParseHostPort(options.metrics_address); !mp.ok()) return mp.status();
     try {
-      runner->exposer_ = std::make_unique<prometheus::Exposer>(options.metrics_address);
+      // civetweb's defaults (2 threads, 30 s request timeout) let two idle sockets stall every
+      // scrape for 30 s: more threads, and a connection that sends no request is dropped in 2 s.
+      runner->exposer_ = std::make_unique<prometheus::Exposer>(std::vector<std::string>{
+          "listening_ports", options.metrics_address, "num_threads", "8", "request_timeout_ms", "2000",
+          "keep_alive_timeout_ms", "2000", "enable_keep_alive", "yes"});
     } catch (const std::exception& e) {
       return absl::UnavailableError(
           absl::StrCat("cannot serve metrics on ", options.metrics_address, ": ", e.what()));

@@ -241,6 +241,15 @@ TEST_F(GoalGatewayTest, OperatorsAnnotateTheMap) {
   EXPECT_EQ(http_->Delete(("/v1/landmarks/" + id).c_str(), op)->status, 404);
   auto empty_tag = Post("/v1/landmarks", json({{"position", {{"lat", lat}, {"lon", lon}}}, {"tag", ""}}).dump(), kOperator);
   EXPECT_EQ(empty_tag->status, 400) << empty_tag->body;
+
+  // An app that retries a create after a lost answer sends the same requestId: one landmark.
+  const std::string once = json({{"position", {{"lat", lat}, {"lon", lon}}}, {"tag", "bollard"},
+                                 {"requestId", "app-7f3e-create-1"}}).dump();
+  auto first = Post("/v1/landmarks", once, kOperator);
+  auto retried = Post("/v1/landmarks", once, kOperator);
+  ASSERT_EQ(first->status, 200) << first->body;
+  ASSERT_EQ(retried->status, 200) << retried->body;
+  EXPECT_EQ(Body(retried)["id"], Body(first)["id"]);
 }
 
 TEST_F(GoalGatewayTest, BadInputGetsAClearStatus) {

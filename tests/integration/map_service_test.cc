@@ -1,8 +1,12 @@
 // The map service over real gRPC on loopback: a server on port 0 in this process, a fixture map
 // written by the test, the generated stub as the client.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -248,6 +252,40 @@ TEST_F(MapServiceTest, ANewWatcherReplaysTheCompactedLogInPages) {
   reader->Finish().IgnoreError();
 }
 
+// A client that retries a create after a lost answer (same request_id) gets the first landmark,
+// not a second one; another request id is another landmark.
+TEST_F(MapServiceTest, CreateWithARequestIdIsIdempotent) {
+  ASSERT_TRUE(Load(osm_).ok());
+  const auto create = [&](const std::string& request_id, const std::string& tag, v1::Landmark* out) {
+    v1::CreateLandmarkRequest req;
+    req.set_tag(tag);
+    req.mutable_position()->set_lat(48.2001);
+    req.mutable_position()->set_lon(16.3701);
+    req.set_request_id(request_id);
+    auto ctx = rpc::MakeClientContext(milliseconds(5000));
+    return stub_->CreateLandmark(ctx.get(), req, out);
+  };
+  const auto fountains = [&] {
+    v1::ListLandmarksResponse listed;
+    auto ctx = rpc::MakeClientContext(milliseconds(5000));
+    EXPECT_TRUE(stub_->ListLandmarks(ctx.get(), v1::ListLandmarksRequest(), &listed).ok());
+    return std::count_if(listed.landmarks().begin(), listed.landmarks().end(),
+                         [](const v1::Landmark& l) { return l.tag() == "fountain"; });
+  };
+  const auto before = fountains();
+  v1::Landmark first, retry, other;
+  ASSERT_TRUE(create("3f1c9a52-retry-me", "fountain", &first).ok());
+  ASSERT_TRUE(create("3f1c9a52-retry-me", "fountain", &retry).ok());
+  EXPECT_EQ(retry.id(), first.id());
+  EXPECT_EQ(retry.revision(), first.revision());
+  ASSERT_TRUE(create("another-request", "fountain", &other).ok());
+  EXPECT_NE(other.id(), first.id());
+  EXPECT_EQ(fountains(), before + 2);  // the first create's and the other request's
+  v1::Landmark bad;
+  EXPECT_EQ(create(std::string(65, 'r'), "fountain", &bad).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(create(std::string("a\nb"), "fountain", &bad).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+}
+
 // LoadMap opens files on the server: with map.load_dirs only under those directories, and never
 // anything but a regular file (a FIFO once blocked a worker for good).
 TEST_F(MapServiceTest, LoadMapReadsOnlyRegularFilesUnderItsDirectories) {
@@ -381,7 +419,19 @@ TEST_F(MapServiceTest, HealthReflectionAndMetrics) {
   v1::Landmark lm;
   auto ctx = rpc::MakeClientContext(milliseconds(2000));
   (void)stub_->GetLandmark(ctx.get(), greq, &lm);
+  // Idle sockets on the metrics port (once two stalled every scrape for 30 s): the scrape below
+  // must still be answered within HttpGet's 5 s.
+  std::vector<int> idle;
+  for (int i = 0; i < 4; ++i) {
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(server_->metrics_port()));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    idle.push_back(socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
+    ASSERT_EQ(connect(idle.back(), reinterpret_cast<sockaddr*>(&a), sizeof(a)), 0);
+  }
   const std::string metrics = testing::HttpGet(server_->metrics_port(), "/metrics");
+  for (int fd : idle) close(fd);
   EXPECT_NE(metrics.find("altpilot_rpc_requests_total{code=\"NOT_FOUND\",method=\"/altpilot.v1.MapService/GetLandmark\"} 1"),
             std::string::npos)
       << metrics.substr(0, 2000);

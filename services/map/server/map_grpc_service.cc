@@ -4,6 +4,8 @@
 #include <deque>
 #include <filesystem>
 
+#include <openssl/evp.h>
+
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "common/rpc/reactors.h"
@@ -159,6 +161,23 @@ absl::Status CheckLoadPath(const std::string& path, const std::vector<std::strin
   return refused();
 }
 
+// The landmark id a create with this request id makes: the same for every retry, and distinct
+// request ids cannot collide (SHA-256). "lm_r" keeps them apart from the store's own "lm_" ids.
+absl::StatusOr<std::string> IdForRequest(const std::string& request_id) {
+  const bool printable = std::none_of(request_id.begin(), request_id.end(), [](char c) {
+    return static_cast<unsigned char>(c) < 0x20 || c == 0x7f;
+  });
+  if (request_id.size() > 64 || !printable) {
+    return absl::InvalidArgumentError("request_id must be 1 to 64 printable characters");
+  }
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int n = 0;
+  EVP_Digest(request_id.data(), request_id.size(), digest, &n, EVP_sha256(), nullptr);
+  std::string id = "lm_r";
+  for (int i = 0; i < 12; ++i) absl::StrAppend(&id, absl::Hex(digest[i], absl::kZeroPad2));
+  return id;
+}
+
 }  // namespace
 
 grpc::ServerUnaryReactor* MapGrpcService::LoadMap(grpc::CallbackServerContext* ctx, const v1::LoadMapRequest* req,
@@ -310,9 +329,22 @@ grpc::ServerUnaryReactor* MapGrpcService::CreateLandmark(grpc::CallbackServerCon
   lm.position = *pos;
   lm.tag = req->tag();
   lm.source = FromProto(req->source(), LandmarkSource::kUser);
+  if (!req->request_id().empty()) {
+    auto id = IdForRequest(req->request_id());
+    if (!id.ok()) return rpc::FinishNow(ctx, id.status());
+    lm.id = *id;
+  }
   if (auto s = ValidateLandmark(lm); !s.ok()) return rpc::FinishNow(ctx, s);
   return Offload(ctx, [this, lm, resp]() -> absl::Status {
     auto c = state_->catalog().Add(lm);
+    if (!c.ok() && absl::IsAlreadyExists(c.status()) && !lm.id.empty()) {
+      // A retry of a create that went through: the first call's landmark (as it is now).
+      auto first = state_->catalog().Get(lm.id);
+      if (first.ok()) {
+        *resp = ToProto(*first, ProjectionOf(state_->CurrentOrNull()));
+        return absl::OkStatus();
+      }
+    }
     if (!c.ok()) return c.status();
     *resp = ToProto(c->landmark, ProjectionOf(state_->CurrentOrNull()));
     return absl::OkStatus();
