@@ -64,7 +64,8 @@ absl::StatusOr<std::unique_ptr<TokenAuthenticator>> TokenAuthenticator::FromYaml
   } catch (const YAML::Exception& e) {
     return absl::InvalidArgumentError(absl::StrCat("not YAML: ", e.what()));
   }
-  const YAML::Node list = root["tokens"];
+  // operator[] on a scalar or a sequence throws (a file of one word once aborted the gateway).
+  const YAML::Node list = root.IsMap() ? root["tokens"] : YAML::Node();
   if (!list || !list.IsSequence() || list.size() == 0) {
     return absl::InvalidArgumentError("expected 'tokens:' with a list of {token, role, name}");
   }
