@@ -38,18 +38,18 @@ int NestingDepth(std::string_view text, int max_depth) {
 absl::StatusOr<nlohmann::json> ParseUntrustedJson(std::string_view text, std::string_view what, int max_depth) {
   if (NestingDepth(text, max_depth) > max_depth) {
     return absl::InvalidArgumentError(
-        absl::StrCat(std::string(what), ": nested more than ", max_depth, " levels deep (objects and arrays)"));
+        absl::StrCat(std::string(what), " is nested more than ", max_depth, " levels deep (objects and arrays)"));
   }
   nlohmann::json doc = nlohmann::json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded()) {
     // Parse again for the position and reason only (the error path; the text is known to be shallow).
-    std::string reason = "not valid JSON";
+    std::string reason = "is not JSON";
     try {
       const nlohmann::json again = nlohmann::json::parse(text.begin(), text.end());
     } catch (const nlohmann::json::exception& e) {
-      reason = absl::StrCat("not valid JSON (", e.what(), ")");
+      reason = absl::StrCat("is not JSON (", e.what(), ")");
     }
-    return absl::InvalidArgumentError(absl::StrCat(std::string(what), ": ", reason));
+    return absl::InvalidArgumentError(absl::StrCat(std::string(what), " ", reason));
   }
   return doc;
 }

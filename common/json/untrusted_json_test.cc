@@ -30,7 +30,7 @@ TEST(ParseUntrustedJsonTest, RefusesADeeplyNestedDocumentWithoutRecursing) {
   auto doc = ParseUntrustedJson(deep, "the body");
   ASSERT_FALSE(doc.ok());
   EXPECT_EQ(doc.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(doc.status().message(), HasSubstr("the body: nested more than 64 levels"));
+  EXPECT_THAT(doc.status().message(), HasSubstr("the body is nested more than 64 levels"));
   const std::string objects = [] {
     std::string s;
     for (int i = 0; i < 70; ++i) s += R"({"a":)";
@@ -46,7 +46,7 @@ TEST(ParseUntrustedJsonTest, NamesWhatIsWrongWithTextThatIsNotJson) {
   for (const std::string& bad : std::vector<std::string>{"", "{", R"({"a": tru})", "[1,]", "\"\xff\""}) {
     auto doc = ParseUntrustedJson(bad, "reply");
     ASSERT_FALSE(doc.ok()) << bad;
-    EXPECT_THAT(doc.status().message(), HasSubstr("reply: not valid JSON")) << bad;
+    EXPECT_THAT(doc.status().message(), HasSubstr("reply is not JSON")) << bad;
   }
 }
 

@@ -119,9 +119,9 @@ TEST(ParseGoalToolCallTest, RejectsEverythingElseSayingWhy) {
        "answered in prose instead of calling 'goal': \"Sure! I'll take you to a bench.\""},
       {ChatCompletion("[]"), "no tool call"},
       {ChatCompletion(R"({"goal":"bench"})"), "tool_calls is not a list"},
-      {"<html>502 Bad Gateway</html>", "the reply: not valid JSON"},
+      {"<html>502 Bad Gateway</html>", "the reply is not JSON"},
       // Deep enough that a recursive copy or dump of the tree would overflow the stack.
-      {std::string(100000, '[') + std::string(100000, ']'), "the reply: nested more than 64 levels"},
+      {std::string(100000, '[') + std::string(100000, ']'), "the reply is nested more than 64 levels"},
       {ToolCallCompletion("goal", std::string(5000, '[') + std::string(5000, ']')), "not JSON: [[[["},
       {"[]", "not a JSON object"},
       {R"({"choices":[]})", "no choices"},
