@@ -202,7 +202,13 @@ async function hostileTagIsText(page) {
   await mapLoaded(page);
   const marker = page.locator(`path.landmark[data-id="${saved.id}"]`);
   await waitFor('the hostile-tag marker', async () => ({ done: await marker.count() === 1 }), 10);
-  await marker.hover({ force: true });
+  // Centered, and the pointer event sent to the marker itself: on a crowded map the car or
+  // another marker may sit on top of it.
+  await page.evaluate((id) => {
+    const { map, mapView } = window.__dashboard;
+    map.setView(mapView.markers.get(id).getLatLng(), map.getZoom(), { animate: false });
+  }, saved.id);
+  await marker.dispatchEvent('mouseover');
   const shown = await waitFor('its tooltip', async () => {
     const tip = await page.evaluate(() => [...document.querySelectorAll('.leaflet-tooltip')]
       .map((t) => ({ text: t.textContent, elements: t.querySelectorAll('img, script, [onerror]').length })));
