@@ -27,7 +27,7 @@ if(TARGET eval_test)
   add_dependencies(eval_test altpilot)
 endif()
 altpilot_test(goal_gateway_test SRCS goal_gateway_test.cc
-  DEPS altpilot_stack altpilot_goal_proto altpilot_goal_llm_testing altpilot_map_test_fixtures PkgConfig::HTTPLIB
+  DEPS altpilot_stack altpilot_goal_proto altpilot_goal_llm_testing altpilot_map_test_fixtures altpilot_test_probes PkgConfig::HTTPLIB
        nlohmann_json::nlohmann_json
   LABELS integration)
 altpilot_test(tls_test SRCS tls_test.cc

@@ -2,12 +2,6 @@
 // generated stub, against a map service loaded with an OSM fixture this test writes, and a pilot
 // that accepts the missions. Every endpoint, every auth case, the bad inputs, and that an
 // acknowledged goal survives a restart of the gateway.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <sys/time.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -19,6 +13,7 @@
 #include "clients/cli/stack.h"
 #include "common/rpc/client.h"
 #include "services/map/testing/osm_fixtures.h"
+#include "tests/integration/grpc_probe.h"
 
 // After Eigen (through stack.h): httplib pulls in <resolv.h>, whose `_res` macro breaks Eigen's
 // headers included after it.
@@ -317,64 +312,30 @@ TEST_F(GoalGatewayTest, SubmittedGoalsBecomeMissionsAndSurviveARestart) {
   EXPECT_FALSE(Body(got)["missionError"].get<std::string>().empty()) << got->body;
 }
 
-// A raw TCP connection to the REST port: what an idle, slow or hostile client holds open.
-class RawSocket {
- public:
-  explicit RawSocket(int port) : fd_(socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0)) {
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    connected_ = fd_ >= 0 && connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) == 0;
-    const timeval wait{3, 0};  // the server's read timeout is 10 s: an answer after it is too late
-    if (fd_ >= 0) setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &wait, sizeof(wait));
-  }
-  ~RawSocket() {
-    if (fd_ >= 0) close(fd_);
-  }
-  bool connected() const { return connected_; }
-  bool Send(const std::string& bytes) { return send(fd_, bytes.data(), bytes.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(bytes.size()); }
-  // What arrives within 3 s, until `until` is seen or the peer closes.
-  std::string Receive(const std::string& until) {
-    std::string got;
-    char buf[4096];
-    while (got.find(until) == std::string::npos) {
-      const ssize_t n = recv(fd_, buf, sizeof(buf), 0);
-      if (n <= 0) break;
-      got.append(buf, static_cast<size_t>(n));
-    }
-    return got;
-  }
-
- private:
-  int fd_;
-  bool connected_ = false;
-};
-
 // Idle sockets, clients that send their request a byte at a time, and open event streams each
 // hold a connection; none of them may keep the gateway from answering others (a fixed pool of 32
 // workers was starved by 32 idle sockets for the 10 s read timeout). Streams are capped per token.
 TEST_F(GoalGatewayTest, IdleSocketsAndOpenStreamsCannotStarveIt) {
-  std::vector<std::unique_ptr<RawSocket>> held;
+  std::vector<std::unique_ptr<testing::RawSocket>> held;
   for (int i = 0; i < 48; ++i) {
-    held.push_back(std::make_unique<RawSocket>(port_));
+    held.push_back(std::make_unique<testing::RawSocket>(port_));
     ASSERT_TRUE(held.back()->connected());
     if (i % 2 == 1) held.back()->Send("GET /v1/heal");  // slowloris: the rest never comes
   }
   const std::string stream_request =
       "GET /v1/vehicles/car-1/events?access_token=rider-token-for-the-test HTTP/1.1\r\nHost: x\r\n\r\n";
   for (int i = 0; i < 4; ++i) {
-    held.push_back(std::make_unique<RawSocket>(port_));
+    held.push_back(std::make_unique<testing::RawSocket>(port_));
     ASSERT_TRUE(held.back()->Send(stream_request));
     EXPECT_NE(held.back()->Receive("event: status").find("200 OK"), std::string::npos) << "stream " << i;
   }
-  RawSocket fifth(port_);
+  testing::RawSocket fifth(port_);
   ASSERT_TRUE(fifth.Send(stream_request));
   const std::string refused = fifth.Receive("}");
   EXPECT_NE(refused.find("429"), std::string::npos) << refused;
   EXPECT_NE(refused.find("this token has 4 event streams open"), std::string::npos) << refused;
   // The operator's token has streams of its own.
-  RawSocket operators(port_);
+  testing::RawSocket operators(port_);
   ASSERT_TRUE(operators.Send("GET /v1/vehicles/car-1/events?access_token=operator-token-for-the-test HTTP/1.1\r\n"
                              "Host: x\r\n\r\n"));
   EXPECT_NE(operators.Receive("event: status").find("200 OK"), std::string::npos);
@@ -390,7 +351,7 @@ TEST_F(GoalGatewayTest, IdleSocketsAndOpenStreamsCannotStarveIt) {
   EXPECT_EQ(search->status, 200);
 
   // A body announced at 100 MB is refused from its Content-Length, without waiting for it.
-  RawSocket huge(port_);
+  testing::RawSocket huge(port_);
   ASSERT_TRUE(huge.Send("POST /v1/goals:resolve HTTP/1.1\r\nHost: x\r\nAuthorization: Bearer rider-token-for-the-test\r\n"
                         "Content-Type: application/json\r\nContent-Length: 100000000\r\n\r\n{\"text\""));
   const std::string too_large = huge.Receive("}\n");

@@ -22,6 +22,26 @@ std::string ReflectionListServices(const std::shared_ptr<grpc::Channel>& channel
 // HTTP GET http://127.0.0.1:port/path; empty on failure.
 std::string HttpGet(int port, const std::string& path);
 
+// A raw TCP connection to 127.0.0.1:port: what an idle, slow or hostile client holds open.
+// Receives wait at most 3 s (servers here time reads out after 5–10 s, so an answer that comes
+// only after a timeout is not seen).
+class RawSocket {
+ public:
+  explicit RawSocket(int port);
+  ~RawSocket();
+  RawSocket(const RawSocket&) = delete;
+  RawSocket& operator=(const RawSocket&) = delete;
+
+  bool connected() const { return connected_; }
+  bool Send(const std::string& bytes);
+  // What arrives within 3 s, until `until` is seen or the peer closes.
+  std::string Receive(const std::string& until);
+
+ private:
+  int fd_;
+  bool connected_ = false;
+};
+
 }  // namespace altpilot::testing
 
 #endif  // ALTPILOT_TESTS_INTEGRATION_GRPC_PROBE_H_

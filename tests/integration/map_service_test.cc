@@ -1,8 +1,5 @@
 // The map service over real gRPC on loopback: a server on port 0 in this process, a fixture map
 // written by the test, the generated stub as the client.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -421,17 +418,13 @@ TEST_F(MapServiceTest, HealthReflectionAndMetrics) {
   (void)stub_->GetLandmark(ctx.get(), greq, &lm);
   // Idle sockets on the metrics port (once two stalled every scrape for 30 s): the scrape below
   // must still be answered within HttpGet's 5 s.
-  std::vector<int> idle;
+  std::vector<std::unique_ptr<testing::RawSocket>> idle;
   for (int i = 0; i < 4; ++i) {
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<uint16_t>(server_->metrics_port()));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    idle.push_back(socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
-    ASSERT_EQ(connect(idle.back(), reinterpret_cast<sockaddr*>(&a), sizeof(a)), 0);
+    idle.push_back(std::make_unique<testing::RawSocket>(server_->metrics_port()));
+    ASSERT_TRUE(idle.back()->connected());
   }
   const std::string metrics = testing::HttpGet(server_->metrics_port(), "/metrics");
-  for (int fd : idle) close(fd);
+  idle.clear();
   EXPECT_NE(metrics.find("altpilot_rpc_requests_total{code=\"NOT_FOUND\",method=\"/altpilot.v1.MapService/GetLandmark\"} 1"),
             std::string::npos)
       << metrics.substr(0, 2000);

@@ -30,13 +30,14 @@ absl::Status CheckCount(int64_t value, int64_t max, const char* field) {
 // Streams landmark changes to one client, read from the store's compacted change log a page at
 // a time: the next page is read when the last of the previous one is written, so a replay of any
 // length holds one page in memory, and a slow client falls behind without being cut off. The
-// catalog's listener (called under its write lock, after the commit) only wakes an idle reactor,
-// which then reads the new change from the store like any other. Owned by gRPC; deletes itself
-// in OnDone.
+// catalog's listener is called under its write lock, after the commit, in revision order: a
+// reactor that is idle has sent everything before it, so it sends that change as it is (no store
+// read on the write path); a busy one ignores it and finds it in the store when it next reads.
+// Owned by gRPC; deletes itself in OnDone.
 class WatchReactor : public grpc::ServerWriteReactor<v1::LandmarkChange> {
  public:
   WatchReactor(MapState* state, uint64_t after, size_t page) : state_(state), page_size_(page), last_sent_(after) {
-    auto sub = state_->catalog().Watch(after, [this](const LandmarkChange&) { Wake(); });
+    auto sub = state_->catalog().Watch(after, [this](const LandmarkChange& change) { Committed(change); });
     absl::MutexLock lock(&mu_);
     if (!sub.ok()) {
       FinishLocked(rpc::ToGrpcStatus(sub.status()));
@@ -72,8 +73,13 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::LandmarkChange> {
   }
 
  private:
-  void Wake() {
+  void Committed(const LandmarkChange& change) {
     absl::MutexLock lock(&mu_);
+    // Busy, or not yet through the log: the change is in the store for the next read. Idle and
+    // caught up: everything before it was sent (a change at or before last_sent_ was in the
+    // last page read).
+    if (writing_ || finished_ || !caught_up_ || change.revision <= last_sent_) return;
+    page_.push_back(change);
     WriteNextLocked();
   }
 
@@ -85,6 +91,8 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::LandmarkChange> {
         FinishLocked(rpc::ToGrpcStatus(more.status()));
         return;
       }
+      // A short page is the end of the log as of this read; commits after it reach Committed.
+      caught_up_ = more->size() < page_size_;
       page_.assign(std::make_move_iterator(more->begin()), std::make_move_iterator(more->end()));
     }
     if (page_.empty()) return;  // caught up: the next commit wakes us
@@ -108,6 +116,7 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::LandmarkChange> {
   bool writing_ ABSL_GUARDED_BY(mu_) = false;
   bool finished_ ABSL_GUARDED_BY(mu_) = false;
   uint64_t last_sent_ ABSL_GUARDED_BY(mu_);
+  bool caught_up_ ABSL_GUARDED_BY(mu_) = false;
   std::deque<LandmarkChange> page_ ABSL_GUARDED_BY(mu_);
   v1::LandmarkChange current_ ABSL_GUARDED_BY(mu_);
 };
