@@ -54,6 +54,12 @@ absl::StatusOr<nlohmann::json> ParseUntrustedJson(std::string_view text, std::st
   return doc;
 }
 
+const nlohmann::json* Member(const nlohmann::json& object, const char* key) {
+  if (!object.is_object()) return nullptr;
+  const auto it = object.find(key);
+  return it == object.end() ? nullptr : &*it;
+}
+
 std::string DumpLenient(const nlohmann::json& value, int indent) {
   return value.dump(indent, ' ', /*ensure_ascii=*/false, nlohmann::json::error_handler_t::replace);
 }

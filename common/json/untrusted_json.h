@@ -24,6 +24,10 @@ int NestingDepth(std::string_view text, int max_depth = kMaxUntrustedDepth);
 absl::StatusOr<nlohmann::json> ParseUntrustedJson(std::string_view text, std::string_view what,
                                                   int max_depth = kMaxUntrustedDepth);
 
+// The member `key` of `object`, or nullptr when `object` is not an object or lacks it: for walking
+// a document from outside by reference, checking each member's type before using it.
+const nlohmann::json* Member(const nlohmann::json& object, const char* key);
+
 // Prints a value that may hold strings that are not valid UTF-8 (nlohmann's dump throws on
 // them): each invalid byte becomes U+FFFD. Never throws.
 std::string DumpLenient(const nlohmann::json& value, int indent = -1);

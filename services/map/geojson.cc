@@ -34,18 +34,15 @@ absl::StatusOr<std::vector<Landmark>> LandmarksFromGeoJson(std::string_view text
   auto parsed = altpilot::json::ParseUntrustedJson(text, "GeoJSON");
   if (!parsed.ok()) return parsed.status();
   const json& doc = *parsed;
-  const auto member = [](const json& object, const char* key) -> const json* {
-    const auto it = object.find(key);
-    return it == object.end() ? nullptr : &*it;
-  };
-  const json* type = doc.is_object() ? member(doc, "type") : nullptr;
+  using altpilot::json::Member;
+  const json* type = doc.is_object() ? Member(doc, "type") : nullptr;
   if (type == nullptr || !type->is_string()) {
     return absl::InvalidArgumentError("GeoJSON: expected an object with a \"type\"");
   }
   const json single = *type == "Feature" ? json::array({doc}) : json();
   const json* features = nullptr;
   if (*type == "FeatureCollection") {
-    features = member(doc, "features");
+    features = Member(doc, "features");
     if (features == nullptr || !features->is_array()) {
       return absl::InvalidArgumentError("GeoJSON: FeatureCollection without a \"features\" array");
     }
@@ -61,11 +58,11 @@ absl::StatusOr<std::vector<Landmark>> LandmarksFromGeoJson(std::string_view text
       return absl::InvalidArgumentError(absl::StrCat("GeoJSON feature ", i, ": ", why));
     };
     if (!f.is_object()) return fail("not an object");
-    const json* g = member(f, "geometry");
+    const json* g = Member(f, "geometry");
     if (g == nullptr || !g->is_object()) return fail("no geometry");
-    const json* g_type = member(*g, "type");
+    const json* g_type = Member(*g, "type");
     if (g_type == nullptr || !g_type->is_string() || *g_type != "Point") return fail("geometry must be a Point");
-    const json* coords = member(*g, "coordinates");
+    const json* coords = Member(*g, "coordinates");
     if (coords == nullptr || !coords->is_array() || coords->size() < 2 || !(*coords)[0].is_number() ||
         !(*coords)[1].is_number()) {
       return fail("coordinates must be [lon, lat]");
@@ -73,10 +70,10 @@ absl::StatusOr<std::vector<Landmark>> LandmarksFromGeoJson(std::string_view text
     Landmark lm;
     lm.position = {(*coords)[1].get<double>(), (*coords)[0].get<double>()};
     lm.source = default_source;
-    const json* props = member(f, "properties");
+    const json* props = Member(f, "properties");
     if (props != nullptr && !props->is_object()) props = nullptr;
     const auto string_property = [&](const char* key) -> const std::string* {
-      const json* v = props == nullptr ? nullptr : member(*props, key);
+      const json* v = props == nullptr ? nullptr : Member(*props, key);
       return v != nullptr && v->is_string() ? &v->get_ref<const std::string&>() : nullptr;
     };
     if (const std::string* tag = string_property("tag")) {
@@ -87,7 +84,7 @@ absl::StatusOr<std::vector<Landmark>> LandmarksFromGeoJson(std::string_view text
       return fail("properties.tag (a string) is missing");
     }
     for (const char* optional : {"source", "osm_ref"}) {
-      const json* v = props == nullptr ? nullptr : member(*props, optional);
+      const json* v = props == nullptr ? nullptr : Member(*props, optional);
       if (v != nullptr && !v->is_string() && !v->is_null()) return fail(absl::StrCat("properties.", optional, " must be a string"));
     }
     if (const std::string* source = string_property("source")) {
@@ -96,7 +93,7 @@ absl::StatusOr<std::vector<Landmark>> LandmarksFromGeoJson(std::string_view text
       lm.source = *src;
     }
     if (const std::string* osm_ref = string_property("osm_ref")) lm.osm_ref = *osm_ref;
-    if (const json* id = member(f, "id")) {
+    if (const json* id = Member(f, "id")) {
       if (id->is_string()) lm.id = id->get<std::string>();
       else if (id->is_number_integer()) lm.id = std::to_string(id->get<int64_t>());
       else if (!id->is_null()) return fail("id must be a string or an integer");

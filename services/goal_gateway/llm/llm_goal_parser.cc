@@ -55,17 +55,12 @@ Json ChatRequest(std::string_view text, const LlmOptions& options) {
           {"temperature", 0}};
 }
 
-// The member `key` of `object`, or nullptr when `object` is not an object or lacks it.
-const Json* Find(const Json& object, const char* key) {
-  if (!object.is_object()) return nullptr;
-  const auto it = object.find(key);
-  return it == object.end() ? nullptr : &*it;
-}
+using altpilot::json::Member;
 
 // The text of an OpenAI-style "error" member: a string, or an object with a "message".
 std::string ServerError(const Json& error) {
   if (error.is_string()) return Excerpt(error.get_ref<const std::string&>(), kErrorExcerptBytes);
-  if (const Json* message = Find(error, "message"); message != nullptr && message->is_string()) {
+  if (const Json* message = Member(error, "message"); message != nullptr && message->is_string()) {
     return Excerpt(message->get_ref<const std::string&>(), kErrorExcerptBytes);
   }
   return Excerpt(error.dump(), kErrorExcerptBytes);
@@ -75,7 +70,7 @@ std::string ServerError(const Json& error) {
 std::string ErrorExcerpt(std::string_view body) {
   const absl::StatusOr<Json> json = altpilot::json::ParseUntrustedJson(body, "the reply");
   if (!json.ok()) return Excerpt(body, kErrorExcerptBytes);
-  if (const Json* error = Find(*json, "error"); error != nullptr) return ServerError(*error);
+  if (const Json* error = Member(*json, "error"); error != nullptr) return ServerError(*error);
   return Excerpt(body, kErrorExcerptBytes);
 }
 
@@ -117,21 +112,21 @@ absl::StatusOr<std::string> ParseGoalToolCall(std::string_view response_body,
   if (!parsed.ok()) return parsed.status();
   const Json& response = *parsed;
   if (!response.is_object()) return InvalidArgumentError("the reply is not a JSON object");
-  if (const Json* error = Find(response, "error"); error != nullptr) {
+  if (const Json* error = Member(response, "error"); error != nullptr) {
     return InvalidArgumentError(
         absl::StrCat("the server returned an error: ", ServerError(*error)));
   }
-  const Json* choices = Find(response, "choices");
+  const Json* choices = Member(response, "choices");
   if (choices == nullptr || !choices->is_array() || choices->empty()) {
     return InvalidArgumentError("the reply has no choices");
   }
-  const Json* message = Find((*choices)[0], "message");
+  const Json* message = Member((*choices)[0], "message");
   if (message == nullptr || !message->is_object()) {
     return InvalidArgumentError("choices[0] has no message");
   }
-  const Json* calls = Find(*message, "tool_calls");
+  const Json* calls = Member(*message, "tool_calls");
   if (calls == nullptr || calls->is_null() || (calls->is_array() && calls->empty())) {
-    const Json* content = Find(*message, "content");
+    const Json* content = Member(*message, "content");
     if (content != nullptr && content->is_string() &&
         !content->get_ref<const std::string&>().empty()) {
       return InvalidArgumentError(
@@ -147,16 +142,16 @@ absl::StatusOr<std::string> ParseGoalToolCall(std::string_view response_body,
   }
   const Json& call = (*calls)[0];
   if (!call.is_object()) return InvalidArgumentError("the tool call is not an object");
-  if (const Json* type = Find(call, "type");
+  if (const Json* type = Member(call, "type");
       type != nullptr && !(type->is_string() && *type == "function")) {
     return InvalidArgumentError(
         absl::StrCat("the tool call has type ", Excerpt(type->dump(), 40), ", not \"function\""));
   }
-  const Json* function = Find(call, "function");
+  const Json* function = Member(call, "function");
   if (function == nullptr || !function->is_object()) {
     return InvalidArgumentError("the tool call has no function");
   }
-  const Json* name = Find(*function, "name");
+  const Json* name = Member(*function, "name");
   if (name == nullptr || !name->is_string()) {
     return InvalidArgumentError("the tool call has no function name");
   }
@@ -164,7 +159,7 @@ absl::StatusOr<std::string> ParseGoalToolCall(std::string_view response_body,
     return InvalidArgumentError(absl::StrCat(
         "the model called '", Excerpt(name->get_ref<const std::string&>(), 40), "', not 'goal'"));
   }
-  const Json* arguments_text = Find(*function, "arguments");
+  const Json* arguments_text = Member(*function, "arguments");
   if (arguments_text == nullptr || !arguments_text->is_string()) {
     return InvalidArgumentError("the arguments of 'goal' are not a JSON string");
   }
@@ -185,7 +180,7 @@ absl::StatusOr<std::string> ParseGoalToolCall(std::string_view response_body,
                                                Excerpt(field.key(), 40), "'"));
     }
   }
-  const Json* description = Find(arguments, "description");
+  const Json* description = Member(arguments, "description");
   if (description == nullptr) {
     return InvalidArgumentError("the arguments of 'goal' have no 'description'");
   }
