@@ -78,7 +78,8 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
   v1::Truth truth;
   if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
 
-  // ALTPILOT_EVAL_TRACE=1: one stderr line per tick (error against the truth, spread, health),
+  // ALTPILOT_EVAL_TRACE=1: one stderr line per tick (error against the truth, spread, odometry scale,
+  // health),
   // for reading why a run failed.
   const bool trace = std::getenv("ALTPILOT_EVAL_TRACE") != nullptr;
   RouteFollower follower(scenario.route, options.follower);
@@ -104,15 +105,16 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
     update.set_session_id(estimate.session_id());
     *update.mutable_odometry_delta() = perceive.frame().odometry_delta();
     update.set_time_s(perceive.frame().time_s());
+    update.set_wheel_speed_m_s(perceive.frame().speed_m_s());
     if (auto s = backend.Update(update, &estimate); !s.ok()) return s;
     if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
     metrics.Add(MakeTickSample(estimate, truth.pose_given(), truth.distance_m()));
     if (trace) {
       const auto& g = truth.pose_given();
-      std::fprintf(stderr, "trace %s %s s=%d d=%.1f err=%.2f var=%.2f health=%s rec=%d\n",
+      std::fprintf(stderr, "trace %s %s s=%d d=%.1f err=%.2f var=%.2f scale=%.3f health=%s rec=%d\n",
                    spec.method.c_str(), spec.map.c_str(), spec.scenario, truth.distance_m(),
                    std::hypot(estimate.pose().pose().x() - g.x(), estimate.pose().pose().y() - g.y()), estimate.position_variance_m2(),
-                   v1::LocalizationHealth_Name(estimate.health()).c_str(), estimate.recovering() ? 1 : 0);
+                   estimate.odometry_scale(), v1::LocalizationHealth_Name(estimate.health()).c_str(), estimate.recovering() ? 1 : 0);
     }
   }
   metrics.Fill(spec.mode == kModeGlobal, &record);

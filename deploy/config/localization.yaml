@@ -25,7 +25,11 @@ observation:                        # thresholds on perception's match score (do
   landmark_sigma_per_m: 0.05        # ... this much per meter of range
   evidence_length_m: 2              # a frame counts in full only after this far since the last (m; 0: always)
   esdf_clamp_m: 0                   # bound of each road point's ESDF value in the yaw term (m; 0: unbounded)
+  esdf_road_cap_m: 3.5              # bound of its positive side: deeper inside the road says no more (m; 0: none)
+  scale_free_visibility: true       # which landmarks a particle has in view, judged at map scale (false: scaled)
 filter:                             # services/localization/particle_filter.h
+  motion_scale_sd: 0.1              # prior sd of each particle's odometry-to-map scale ([0, 0.3]; covers ±30 %)
+  motion_scale_walk_sd: 0.002       # its random walk per √m driven
   sequential_innovation: true       # LOST by a sequential test over distinct objects (false: frames in a row)
   innovation_precision: 0.05        # P(a confident detection is explained | right pose); 0.9 near-oracle
   innovation_chance: 0.005          # P(... explained | wrong pose); 0.05 near-oracle
@@ -34,6 +38,7 @@ filter:                             # services/localization/particle_filter.h
   recovery_global_after_m: 30       # while LOST, re-spread around the set for this far, then inject globally
   recovery_local_sd_m: 5            # sd of the re-spread (m) ...
   recovery_local_growth: 0.3        # ... growing by this per meter driven while LOST
+odometry_check_ratio: 0.5           # odometry below this share of the wheels' distance is a failure: the wheels' is used (0: off)
 max_landmark_queries: 64            # one per distinct landmark tag; perception matches each once per frame
 text_encoder:
   dimension: 512                    # a landmark feature given to a session must have this dimension

@@ -141,19 +141,21 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
   const double miss_range_sq = options_.miss_range_m * options_.miss_range_m;
 
   const perception::Grid empty;
-  const internal::EsdfView esdf_view(use_esdf ? *observation.esdf : empty, options_.esdf_clamp_m);  // binds a reference, no copy
+  const internal::EsdfView esdf_view(use_esdf ? *observation.esdf : empty, options_.esdf_clamp_m,
+                                     options_.esdf_road_cap_m);  // binds a reference, no copy
   log_weights->resize(particles.size());
   RoadPointCache::Scratch scratch;
   for (size_t i = 0; i < particles.size(); ++i) {
     const ParticleFrame pf(particles[i], /*scaled=*/true);
     const ParticleFrame road(particles[i], /*scaled=*/false);
+    const ParticleFrame& view = options_.scale_free_visibility ? road : pf;
     const double w_lm = grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
       return options_.mixture_landmarks
-                 ? internal::MixtureLandmarkTerm(pf, cam, l.kx, l.ky, l.lx, l.ly, l.c, area_over_2pi, l.s2)
-                 : internal::LandmarkTerm(pf, cam, l.kx, l.ky, l.lx, l.ly, l.c, options_);
+                 ? internal::MixtureLandmarkTerm(pf, view, cam, l.kx, l.ky, l.lx, l.ly, l.c, area_over_2pi, l.s2)
+                 : internal::LandmarkTerm(pf, view, cam, l.kx, l.ky, l.lx, l.ly, l.c, options_);
     });
     const double w_miss = miss_grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
-      return internal::ExpectedInView(pf, cam, l.kx, l.ky, miss_range_sq) ? 1.0 : 0.0;
+      return internal::ExpectedInView(view, cam, l.kx, l.ky, miss_range_sq) ? 1.0 : 0.0;
     });
     double w_yaw = 0.0;
     if (use_esdf) {
@@ -263,19 +265,20 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
   const CameraFrame cam(camera);
   const bool use_esdf = options.lambda != 0.0 && esdf != nullptr;
   const perception::Grid empty;
-  const internal::EsdfView esdf_view(use_esdf ? *esdf : empty, options.esdf_clamp_m);  // binds a reference, no copy
+  const internal::EsdfView esdf_view(use_esdf ? *esdf : empty, options.esdf_clamp_m, options.esdf_road_cap_m);  // binds a reference, no copy
   std::vector<double> out(particles.size());
   RoadPointCache::Scratch scratch;
   for (size_t i = 0; i < particles.size(); ++i) {
     const ParticleFrame pf(particles[i], /*scaled=*/true);
     const ParticleFrame road(particles[i], /*scaled=*/false);
+    const ParticleFrame& view = options.scale_free_visibility ? road : pf;
     double w_lm = 0.0, w_miss = 0.0;
     for (int j = 0; j < static_cast<int>(landmark_positions.size()); ++j) {
       const Eigen::Vector2d& k = landmark_positions[j];
-      if (!cam.Sees(pf.ToVehicle(k.x(), k.y()))) continue;  // step 1: k_j ∉ K̃
+      if (!cam.Sees(view.ToVehicle(k.x(), k.y()))) continue;  // step 1: k_j ∉ K̃
       const perception::LandmarkMatch m = BruteForceMatch(landmark_features, j, point_features, point_positions);
       if (options.negative_information && options.miss_penalty > 0.0 && !(m.point >= 0 && m.similarity >= options.agreement_min_similarity) &&
-          internal::ExpectedInView(pf, cam, k.x(), k.y(), options.miss_range_m * options.miss_range_m)) {
+          internal::ExpectedInView(view, cam, k.x(), k.y(), options.miss_range_m * options.miss_range_m)) {
         w_miss += 1.0;
       }
       LandmarkObservation lo;
@@ -285,9 +288,10 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
       const auto weight = MatchWeight(lo, camera, options);
       if (!weight.has_value()) continue;
       w_lm += options.mixture_landmarks
-                  ? internal::MixtureLandmarkTerm(pf, cam, k.x(), k.y(), lo.matched_point.x(), lo.matched_point.y(),
-                                                  weight->first, ViewAreaOver2Pi(camera), weight->second)
-                  : internal::LandmarkTerm(pf, cam, k.x(), k.y(), lo.matched_point.x(), lo.matched_point.y(),
+                  ? internal::MixtureLandmarkTerm(pf, view, cam, k.x(), k.y(), lo.matched_point.x(),
+                                                  lo.matched_point.y(), weight->first, ViewAreaOver2Pi(camera),
+                                                  weight->second)
+                  : internal::LandmarkTerm(pf, view, cam, k.x(), k.y(), lo.matched_point.x(), lo.matched_point.y(),
                                            weight->first, options);
     }
     double w_yaw = 0.0;

@@ -63,6 +63,12 @@ absl::Status ValidateLocalizerOptions(const LocalizerOptions& o) {
   if (o.feature_dimension < 1 || o.feature_dimension > 8192) {
     return absl::InvalidArgumentError(absl::StrCat("feature_dimension ", o.feature_dimension, " is not in [1, 8192]"));
   }
+  if (!(o.odometry_check_ratio >= 0 && o.odometry_check_ratio <= 1) ||
+      !(o.odometry_check_min_m >= 0 && o.odometry_check_min_m <= 100)) {
+    return absl::InvalidArgumentError(absl::StrCat("odometry_check_ratio ", o.odometry_check_ratio,
+                                                   " must be in [0, 1], odometry_check_min_m ",
+                                                   o.odometry_check_min_m, " in [0, 100] m"));
+  }
   if (!(o.min_update_distance_m >= 0 && o.min_update_distance_m <= 100) ||
       !(o.min_update_rotation_rad >= 0 && o.min_update_rotation_rad <= M_PI)) {
     return absl::InvalidArgumentError("min_update_distance_m must be in [0, 100], min_update_rotation_rad in [0, π]");
@@ -153,14 +159,29 @@ absl::Status Localizer::InitializeAround(const geo::Pose2& pose, const Eigen::Ma
   return filter_->InitializeAround(pose, covariance);
 }
 
-absl::Status Localizer::Update(const geo::Pose2& odometry_delta, const FrameObservation* frame) {
+absl::Status Localizer::Update(const geo::Pose2& reported_delta, const FrameObservation* frame,
+                               std::optional<double> wheel_distance_m) {
   if (!filter_->initialized()) {
     return absl::FailedPreconditionError("the session is not initialized: call Initialize first");
   }
   if (frame != nullptr) {
     if (auto s = ValidateFrame(*frame); !s.ok()) return s;
   }
-  if (!odometry_delta.IsFinite()) return absl::InvalidArgumentError("odometry delta has NaN/Inf");
+  if (!reported_delta.IsFinite()) return absl::InvalidArgumentError("odometry delta has NaN/Inf");
+  if (wheel_distance_m.has_value() && !(std::isfinite(*wheel_distance_m) && *wheel_distance_m >= 0)) {
+    return absl::InvalidArgumentError("wheel distance must be finite and >= 0");
+  }
+  geo::Pose2 odometry_delta = reported_delta;
+  const double reported = reported_delta.translation().norm();
+  if (wheel_distance_m.has_value() && options_.odometry_check_ratio > 0 &&
+      *wheel_distance_m >= options_.odometry_check_min_m && reported < options_.odometry_check_ratio * *wheel_distance_m) {
+    const Eigen::Vector2d direction = reported > 1e-6 ? Eigen::Vector2d(reported_delta.translation() / reported)
+                                                      : Eigen::Vector2d(std::cos(0.5 * reported_delta.theta()),
+                                                                        std::sin(0.5 * reported_delta.theta()));
+    const Eigen::Vector2d t = direction * *wheel_distance_m;
+    odometry_delta = geo::Pose2(t.x(), t.y(), reported_delta.theta());
+    ++odometry_replacements_;
+  }
   const geo::Pose2 moved = pending_odometry_ * odometry_delta;
   if (moved.translation().norm() < options_.min_update_distance_m &&
       std::abs(moved.theta()) < options_.min_update_rotation_rad && filter_->estimate().updates > 0) {

@@ -52,6 +52,16 @@ struct LocalizerOptions {
   // onto one particle, and the motion noise floors would random-walk it. 0 = every tick.
   double min_update_distance_m = 0.2;
   double min_update_rotation_rad = 0.05;
+  // The odometry checked against the wheels (beyond the paper): when the wheels report at least
+  // odometry_check_min_m for a tick and the odometry's translation is below odometry_check_ratio
+  // × theirs, the odometry is taken as failed (a LiDAR odometry's scan matching degenerates in
+  // featureless stretches and reports a fraction of the motion for a second or two) and its
+  // translation is replaced by the wheels' distance, in its own direction (straight ahead when it
+  // has none); its rotation is kept. Unchecked, one such failure at 8 m/s put a tight set ~10 m
+  // behind the car, and nothing but a landmark brought it back. 0 disables; ratio in [0, 1],
+  // min in [0, 100] m.
+  double odometry_check_ratio = 0.5;
+  double odometry_check_min_m = 0.2;
 };
 
 absl::Status ValidateLocalizerOptions(const LocalizerOptions& options);
@@ -101,7 +111,12 @@ class Localizer {
   // accumulates the odometry (standing()). The frame is validated before anything changes:
   // INVALID_ARGUMENT for NaN/Inf or an inconsistent grid; FAILED_PRECONDITION before Initialize.
   // Matches naming unknown queries are ignored and counted (landmarks deleted meanwhile).
-  absl::Status Update(const geo::Pose2& odometry_delta, const FrameObservation* frame);
+  // `wheel_distance_m`: the distance the wheel speed reports for the same tick (odometry_check_*),
+  // when the caller has it.
+  absl::Status Update(const geo::Pose2& odometry_delta, const FrameObservation* frame,
+                      std::optional<double> wheel_distance_m = std::nullopt);
+  // Ticks whose odometry translation was replaced by the wheels' (odometry_check_ratio).
+  int odometry_replacements() const { return odometry_replacements_; }
 
   Estimate estimate() const { return filter_->estimate(); }
   const ParticleFilter& filter() const { return *filter_; }
@@ -130,6 +145,7 @@ class Localizer {
   // Query key → the landmarks that share it (pointers into landmarks_, rebuilt on every change).
   std::map<std::string, std::vector<const LandmarkEntry*>> groups_;
   int unknown_matches_ = 0;
+  int odometry_replacements_ = 0;
   geo::Pose2 pending_odometry_;  // accumulated since the filter last ran
   bool standing_ = false;
 };

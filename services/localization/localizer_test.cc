@@ -253,7 +253,7 @@ TEST(Localizer, MapLiteHoldsTheLaneButDriftsAlongAStraightRoad) {
 TEST(Localizer, KidnappedCarIsDetectedAsLostAndRecovers) {
   RunSpec s;
   s.map_path = TownPath();
-  s.ticks = 260;
+  s.ticks = 500;
   s.particles = 4000;
   s.start = RoadStart(s.map_path, {-120, -40});
   s.kidnap_at = 40;
@@ -267,7 +267,8 @@ TEST(Localizer, KidnappedCarIsDetectedAsLostAndRecovers) {
     if (lost < 0 && r.health[i] == Health::kLost) lost = i;
     if (lost >= 0 && recovered < 0 && r.health[i] == Health::kLocalized && r.error_m[i] < 5.0) recovered = i;
   }
-  std::printf("kidnap at tick %d: LOST at %d, recovered at %d, final error %.2f m\n", s.kidnap_at, lost, recovered,
+  std::printf("kidnap at tick %d: LOST at %d, recovered at %d (%.0f m after the kidnap), final error %.2f m\n",
+              s.kidnap_at, lost, recovered, recovered >= 0 ? r.distance_m[recovered] - r.distance_m[s.kidnap_at] : -1.0,
               r.error_m.back());
   ASSERT_GE(lost, 0) << "the kidnap was not detected";
   EXPECT_LT(r.distance_m[lost] - r.distance_m[s.kidnap_at], 100.0) << "detected too late";

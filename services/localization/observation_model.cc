@@ -49,6 +49,9 @@ absl::Status ValidateObservationOptions(const ObservationOptions& o) {
   if (!(o.epsilon > 0.0 && o.epsilon <= 1e3)) return OutOfRange("epsilon", o.epsilon, "in (0, 1000] m");
   if (!(o.lambda >= 0.0 && o.lambda <= 1e3)) return OutOfRange("lambda", o.lambda, "in [0, 1000]");
   if (!(o.esdf_clamp_m >= 0.0 && o.esdf_clamp_m <= 100.0)) return OutOfRange("esdf_clamp_m", o.esdf_clamp_m, "in [0, 100] m");
+  if (!(o.esdf_road_cap_m >= 0.0 && o.esdf_road_cap_m <= 100.0)) {
+    return OutOfRange("esdf_road_cap_m", o.esdf_road_cap_m, "in [0, 100] m");
+  }
   if (!(o.match_max_probability > 0.0 && o.match_max_probability < 1.0)) {
     return OutOfRange("match_max_probability", o.match_max_probability, "in (0, 1)");
   }

@@ -76,6 +76,17 @@ struct ObservationOptions {
   // so a few such points outweighed every landmark. Clamped, one road point moves w by at most
   // 2·λ·esdf_clamp_m. [0, 100].
   double esdf_clamp_m = 0.0;
+  // Bound of the ESDF's positive side in the yaw term, meters (beyond the paper; 0 = unbounded).
+  // Inside the road the ESDF is the distance to the nearest cell perception did not see as road:
+  // about half the width on the centerline of an ordinary street, but tens of meters in a plaza, a
+  // wide junction or a roundabout such as Berlin's Großer Stern, where it grows toward whichever
+  // side of the grid is farthest from the few non-road cells. Uncapped, the term rewarded particles
+  // for putting the map's road points deeper into that area, which has nothing to do with where the
+  // mapped road is, and on a development drive into the Großer Stern pulled the set behind the car
+  // (it settled on an odometry scale of 0.74 within 35 m, tight, and was 190 m off after 450 m).
+  // Capped, a road point deeper inside the road than a two-lane street's half width says nothing
+  // more; off the road the term is unchanged. [0, 100].
+  double esdf_road_cap_m = 3.5;
   int road_points_v = 32;   // v, closest map road points per particle
   // Monotone transform: weight ∝ exp(w / temperature).
   double temperature = 0.1;
@@ -146,6 +157,14 @@ struct ObservationOptions {
   // negative information (the miss penalty, and unexplained detections as evidence against the
   // pose in the innovation test).
   bool scale_state = true;
+  // Which landmarks a particle has in view (K̃(p) and the miss term's expected set) judged at map
+  // scale, the particle's odometry scale only placing them (beyond the paper; false: in the
+  // particle's scaled frame, where a map landmark is 1/scale farther). Under realistic features
+  // most landmarks in view are not detected, so each one in view costs a particle (the miss
+  // term, and ln(1 − π) for a match elsewhere); judged in the scaled frame a particle with a low
+  // scale saw fewer of them, and the set was pulled toward ever lower scales (the same Großer
+  // Stern drive, with the ESDF capped, still fell to 0.73).
+  bool scale_free_visibility = true;
   bool negative_information = true;
   // MapLite's evidence per frame as this many independent points: the log-likelihood summed over
   // the n scored points is multiplied by maplite_effective_points / n. The points of one scan

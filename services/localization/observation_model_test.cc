@@ -110,6 +110,37 @@ TEST_F(ObservationModelTest, YawTermPrefersTheRightHeading) {
   EXPECT_GT(lw[3], lw[1]);
 }
 
+// A frame inside a plaza or a wide junction: the observed road reaches far beyond the mapped one,
+// and the ESDF (distance to the nearest non-road cell) keeps growing across it, here toward the
+// left. Uncapped, the yaw term rewards a particle for putting the map's road points deeper into
+// that area (a particle to the right of the truth sees them farther left); capped at
+// esdf_road_cap_m every road point inside the road counts the same, and the poses tie.
+TEST_F(ObservationModelTest, WideRoadAreaPullsNoPose) {
+  perception::Grid plaza = esdf_;
+  for (int r = 0; r < plaza.rows; ++r) {
+    for (int c = 0; c < plaza.cols; ++c) plaza.at(r, c) = static_cast<float>(4.0 + 0.5 * (plaza.CellCenter(r, c).y() + 20.0));
+  }
+  Observation only_esdf;
+  only_esdf.esdf = &plaza;
+  const std::vector<Particle> ps = {At(0, 0, 0), At(0, -3, 0), At(0, -6, 0)};
+  ObservationOptions paper;
+  paper.esdf_road_cap_m = 0;
+  const std::vector<double> uncapped = Weights("altpilot", ps, only_esdf, paper);
+  EXPECT_GT(uncapped[1], uncapped[0] + 1.0);
+  EXPECT_GT(uncapped[2], uncapped[1] + 1.0);
+  const std::vector<double> capped = Weights("altpilot", ps, only_esdf);
+  EXPECT_DOUBLE_EQ(capped[1], capped[0]);
+  EXPECT_DOUBLE_EQ(capped[2], capped[0]);
+  // Off the road the term is unchanged: a pose whose road points fall off the observed road
+  // still loses by their full negative distance.
+  perception::Grid edge = esdf_;
+  for (float& v : edge.data) v = std::min(v, 3.0f);
+  Observation beside;
+  beside.esdf = &edge;
+  const std::vector<double> lw = Weights("altpilot", {At(0, 0, 0), At(0, 8, 0)}, beside);
+  EXPECT_GT(lw[0], lw[1] + 1.0);
+}
+
 TEST_F(ObservationModelTest, LandmarkOutsideTheFovContributesNothing) {
   Observation none;
   Observation behind;

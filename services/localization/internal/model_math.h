@@ -69,10 +69,11 @@ inline double DistanceFactor(double dist_m, const ObservationOptions& o) {
 
 // Steps 1-4 for one landmark: c·d when k_j is visible from the particle, else 0. The distance
 // ‖p∘l − k‖ is evaluated as ‖l − p⁻¹∘k‖ in the vehicle frame (equal for a rigid transform).
-inline double LandmarkTerm(const ParticleFrame& pf, const CameraFrame& cam, double kx, double ky, double lx,
-                           double ly, double similarity, const ObservationOptions& o) {
+// `view`: the frame in which visibility is judged (ObservationOptions::scale_free_visibility).
+inline double LandmarkTerm(const ParticleFrame& pf, const ParticleFrame& view, const CameraFrame& cam, double kx,
+                           double ky, double lx, double ly, double similarity, const ObservationOptions& o) {
+  if (!cam.Sees(view.ToVehicle(kx, ky))) return 0.0;
   const Eigen::Vector2d q = pf.ToVehicle(kx, ky);
-  if (!cam.Sees(q)) return 0.0;
   const double ex = q.x() - lx, ey = q.y() - ly;
   return similarity * DistanceFactor(std::sqrt(ex * ex + ey * ey), o);
 }
@@ -80,10 +81,10 @@ inline double LandmarkTerm(const ParticleFrame& pf, const CameraFrame& cam, doub
 // The mixture landmark term of ObservationOptions::mixture_landmarks for one landmark, in nats:
 // ln(1 − π + π·A·N(r; 0, σ²)) when k_j is visible from the particle, else 0. `pi` = π(c) and
 // `area` = A are per match and per frame; sigma2 = σ² at the match's range.
-inline double MixtureLandmarkTerm(const ParticleFrame& pf, const CameraFrame& cam, double kx, double ky, double lx,
-                                  double ly, double pi, double area_over_2pi, double sigma2) {
+inline double MixtureLandmarkTerm(const ParticleFrame& pf, const ParticleFrame& view, const CameraFrame& cam, double kx,
+                                  double ky, double lx, double ly, double pi, double area_over_2pi, double sigma2) {
+  if (!cam.Sees(view.ToVehicle(kx, ky))) return 0.0;
   const Eigen::Vector2d q = pf.ToVehicle(kx, ky);
-  if (!cam.Sees(q)) return 0.0;
   const double ex = q.x() - lx, ey = q.y() - ly;
   return std::log(1.0 - pi + pi * area_over_2pi / sigma2 * std::exp(-0.5 * (ex * ex + ey * ey) / sigma2));
 }
@@ -114,9 +115,11 @@ struct EsdfView {
   int rows, cols;
   const float* data;
   double lo, hi;
-  explicit EsdfView(const perception::Grid& g, double clamp_m = 0.0)
+  // `road_cap_m` > 0 bounds the positive side further (ObservationOptions::esdf_road_cap_m).
+  explicit EsdfView(const perception::Grid& g, double clamp_m = 0.0, double road_cap_m = 0.0)
       : x_min(g.x_min), y_min(g.y_min), inv_res(1.0 / g.resolution_m), rows(g.rows), cols(g.cols),
-        data(g.data.data()), lo(clamp_m > 0.0 ? -clamp_m : -HUGE_VAL), hi(clamp_m > 0.0 ? clamp_m : HUGE_VAL) {}
+        data(g.data.data()), lo(clamp_m > 0.0 ? -clamp_m : -HUGE_VAL),
+        hi(std::min(clamp_m > 0.0 ? clamp_m : HUGE_VAL, road_cap_m > 0.0 ? road_cap_m : HUGE_VAL)) {}
 };
 
 // Ẽ(r) = E(p⁻¹ ∘ r), nearest cell of the vehicle-frame ESDF; 0 outside the grid (no evidence).

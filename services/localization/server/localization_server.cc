@@ -63,6 +63,9 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
   FilterOptions& filter = p.defaults.filter;
   for (const auto& [key, field] : std::initializer_list<std::pair<const char*, double*>>{
            {"filter.recovery_global_after_m", &filter.recovery_global_after_m},
+           {"odometry_check_ratio", &p.defaults.odometry_check_ratio},
+           {"filter.motion_scale_sd", &filter.motion.scale_sd},
+           {"filter.motion_scale_walk_sd", &filter.motion.scale_walk_sd},
            {"filter.recovery_local_sd_m", &filter.recovery_local_sd_m},
            {"filter.recovery_local_growth", &filter.recovery_local_growth},
            {"filter.recovery_fraction", &filter.recovery_fraction},
@@ -76,6 +79,7 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
            {"filter.innovation_object_radius_m", &filter.innovation_object_radius_m},
            {"observation.lambda", &obs.lambda},
            {"observation.esdf_clamp_m", &obs.esdf_clamp_m},
+           {"observation.esdf_road_cap_m", &obs.esdf_road_cap_m},
            {"observation.match_max_probability", &obs.match_max_probability},
            {"observation.match_logit_center", &obs.match_logit_center},
            {"observation.match_logit_slope", &obs.match_logit_slope},
@@ -88,6 +92,8 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
     ALTPILOT_ASSIGN_OR_RETURN(*field, c.GetDouble(key, *field));
   }
   ALTPILOT_ASSIGN_OR_RETURN(obs.mixture_landmarks, c.GetBool("observation.mixture_landmarks", obs.mixture_landmarks));
+  ALTPILOT_ASSIGN_OR_RETURN(obs.scale_free_visibility,
+                            c.GetBool("observation.scale_free_visibility", obs.scale_free_visibility));
   ALTPILOT_ASSIGN_OR_RETURN(filter.sequential_innovation,
                             c.GetBool("filter.sequential_innovation", filter.sequential_innovation));
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("filter.lost_after_updates", filter.lost_after_updates));

@@ -1,5 +1,6 @@
 #include "services/localization/server/session.h"
 
+#include <cmath>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -78,6 +79,10 @@ v1::PoseEstimate Session::MakeEstimate(double time_s, double update_ms) {
 absl::StatusOr<v1::PoseEstimate> Session::Update(const v1::UpdateRequest& req) {
   const auto& o = req.odometry_delta();
   const geo::Pose2 odometry(o.x(), o.y(), o.theta());
+  if (req.has_wheel_speed_m_s() && !std::isfinite(req.wheel_speed_m_s())) {
+    return absl::InvalidArgumentError("wheel_speed_m_s is NaN or infinite");
+  }
+  if (!std::isfinite(req.time_s())) return absl::InvalidArgumentError("time_s is NaN or infinite");
   std::optional<FrameObservation> frame;
   if (req.has_perception()) {
     auto f = FromProto(req.perception());
@@ -94,8 +99,20 @@ absl::StatusOr<v1::PoseEstimate> Session::Update(const v1::UpdateRequest& req) {
       landmark_revision_ = latest.revision;
     }
   }
+  // The wheels' distance over the interval since the previous update (trapezoid of the two
+  // readings); none across a gap of more than a second.
+  std::optional<double> wheel;
+  if (req.has_wheel_speed_m_s() && last_wheel_.has_value()) {
+    const double dt = req.time_s() - last_wheel_->first;
+    if (dt > 0 && dt <= 1.0) wheel = 0.5 * (std::abs(req.wheel_speed_m_s()) + std::abs(last_wheel_->second)) * dt;
+  }
   const auto t0 = std::chrono::steady_clock::now();
-  if (auto s = localizer_->Update(odometry, frame ? &*frame : nullptr); !s.ok()) return s;
+  if (auto s = localizer_->Update(odometry, frame ? &*frame : nullptr, wheel); !s.ok()) return s;
+  if (req.has_wheel_speed_m_s()) {
+    last_wheel_ = std::make_pair(req.time_s(), req.wheel_speed_m_s());
+  } else {
+    last_wheel_.reset();
+  }
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   current_ = MakeEstimate(req.time_s(), ms);
   Publish(current_);

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <functional>
 #include <map>
+#include <utility>
+#include <optional>
 #include <memory>
 #include <string>
 
@@ -67,6 +69,8 @@ class Session {
   std::map<int, std::pair<Listener, std::function<void()>>> listeners_ ABSL_GUARDED_BY(mu_);
   int next_token_ ABSL_GUARDED_BY(mu_) = 1;
   bool closed_ ABSL_GUARDED_BY(mu_) = false;
+  // (time_s, wheel speed) of the last update that carried a wheel speed, for the next one's check.
+  std::optional<std::pair<double, double>> last_wheel_ ABSL_GUARDED_BY(mu_);
   std::chrono::steady_clock::time_point last_used_ ABSL_GUARDED_BY(mu_);
 };
 

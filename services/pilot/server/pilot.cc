@@ -306,6 +306,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     *up.mutable_odometry_delta() = frame.odometry_delta();
     if (have_perception) *up.mutable_perception() = perception;
     up.set_time_s(frame.time_s());
+    up.set_wheel_speed_m_s(frame.speed_m_s());
     bool have_estimate = false;
     {
       const auto t = Clock::now();
