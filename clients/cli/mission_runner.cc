@@ -27,7 +27,8 @@ std::vector<std::string> OracleWorldOverrides() {
   return {"localization.observation.agreement_min_similarity=0.7", "localization.observation.miss_penalty=0.1",
           "localization.filter.innovation_precision=0.9", "localization.filter.innovation_chance=0.05",
           "localization.observation.mixture_landmarks=false", "localization.observation.evidence_length_m=0",
-          "localization.filter.sequential_innovation=false", "localization.filter.recovery_global_after_m=0"};
+          "localization.filter.sequential_innovation=false", "localization.filter.recovery_global_after_m=0",
+          "localization.observation.esdf_road_cap_m=0", "localization.observation.scale_free_visibility=false"};
 }
 
 namespace {

@@ -51,10 +51,11 @@ struct MissionSpec {
 };
 
 // The localization settings of the oracle world (MissionSpec::oracle_world), as config overrides:
-// the filter as it was built for near-oracle camera features and a map that is the world:
-// their detection thresholds, Algorithm 1's landmark term with every frame counted, the
-// frame-streak innovation test and global recovery at once (the mixture, the evidence length,
-// the sequential test's rates and the local recovery model the realistic world;
+// the filter as it was built for near-oracle camera features and a map that is the world: their
+// detection thresholds, Algorithm 1's landmark term with every frame counted, the uncapped ESDF
+// and visibility in the particle's scaled frame, the frame-streak innovation test and global
+// recovery at once (the mixture, the evidence length, the ESDF cap, map-scale visibility, the
+// sequential test's rates and the local recovery model the realistic world;
 // docs/localization.md). The closed-loop plumbing tests drive on it.
 std::vector<std::string> OracleWorldOverrides();
 

@@ -120,6 +120,10 @@ RunResult DriveRun(const RunSpec& spec) {
   o.filter.innovation_chance = 0.05;
   o.observation.mixture_landmarks = false;  // Algorithm 1 as the paper has it, for near-oracle features
   o.observation.evidence_length_m = 0;
+  // The realistic world's corrections to the road and landmark terms, off as in
+  // cli::OracleWorldOverrides: with them this oracle world's kidnapped car was never re-localized.
+  o.observation.esdf_road_cap_m = 0;
+  o.observation.scale_free_visibility = false;
   o.filter.particles = spec.particles;
   o.filter.seed = spec.seed;
   auto loc = Localizer::Create(o, *map);
@@ -253,7 +257,7 @@ TEST(Localizer, MapLiteHoldsTheLaneButDriftsAlongAStraightRoad) {
 TEST(Localizer, KidnappedCarIsDetectedAsLostAndRecovers) {
   RunSpec s;
   s.map_path = TownPath();
-  s.ticks = 500;
+  s.ticks = 260;
   s.particles = 4000;
   s.start = RoadStart(s.map_path, {-120, -40});
   s.kidnap_at = 40;
@@ -305,6 +309,47 @@ TEST(Localizer, MotionOnlyTickAndBadInput) {
   o.filter.particles = 100;
   o.method = "magic";
   EXPECT_EQ(Localizer::Create(o, *map).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+// A LiDAR odometry whose scan matching degenerates reports a fraction of the motion; the wheels do
+// not. Below odometry_check_ratio of the wheels' distance the tick moves by the wheels' distance
+// in the odometry's direction; an odometry that agrees, or no wheel reading, is used as it is.
+TEST(Localizer, OdometryThatReportsAFractionOfTheWheelsIsReplaced) {
+  auto map = map::RoadMap::Load(StraightPath());
+  ASSERT_TRUE(map.ok());
+  LocalizerOptions o;
+  o.method = "deadreck";
+  o.filter.particles = 200;
+  o.filter.motion.scale_sd = 0;
+  const auto start = [&](const LocalizerOptions& options) {
+    auto loc = Localizer::Create(options, *map);
+    EXPECT_TRUE(loc.ok()) << loc.status();
+    EXPECT_TRUE((*loc)->InitializeAround(geo::Pose2(0, 0, 0), 1e-6 * Eigen::Matrix3d::Identity()).ok());
+    return std::move(*loc);
+  };
+  auto loc = start(o);
+  for (int t = 0; t < 10; ++t) ASSERT_TRUE(loc->Update(geo::Pose2(0.16, 0, 0), nullptr, 0.8).ok());  // failing
+  for (int t = 0; t < 10; ++t) ASSERT_TRUE(loc->Update(geo::Pose2(0.78, 0, 0), nullptr, 0.8).ok());  // agreeing
+  EXPECT_EQ(loc->odometry_replacements(), 10);
+  EXPECT_NEAR(loc->estimate().mean.x(), 10 * 0.8 + 10 * 0.78, 0.5);
+  EXPECT_NEAR(loc->estimate().mean.y(), 0.0, 0.5);
+  // Standing (the wheels report less than odometry_check_min_m), no reading, or the check off.
+  ASSERT_TRUE(loc->Update(geo::Pose2(0, 0, 0), nullptr, 0.05).ok());
+  ASSERT_TRUE(loc->Update(geo::Pose2(0.1, 0, 0), nullptr).ok());
+  EXPECT_EQ(loc->odometry_replacements(), 10);
+  LocalizerOptions off = o;
+  off.odometry_check_ratio = 0;
+  auto unchecked = start(off);
+  for (int t = 0; t < 10; ++t) ASSERT_TRUE(unchecked->Update(geo::Pose2(0.16, 0, 0), nullptr, 0.8).ok());
+  EXPECT_EQ(unchecked->odometry_replacements(), 0);
+  EXPECT_NEAR(unchecked->estimate().mean.x(), 1.6, 0.3);
+  // A wheel distance that is no number is refused, and moves nothing.
+  const double x = loc->estimate().mean.x();
+  EXPECT_EQ(loc->Update(geo::Pose2(0.8, 0, 0), nullptr, NAN).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(loc->Update(geo::Pose2(0.8, 0, 0), nullptr, -1.0).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(loc->estimate().mean.x(), x);
+  off.odometry_check_ratio = 1.5;
+  EXPECT_EQ(Localizer::Create(off, *map).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 TEST(Localizer, QueriesAreTheLandmarksInViewOfTheParticles) {

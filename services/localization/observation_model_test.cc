@@ -223,6 +223,36 @@ TEST_F(ObservationModelTest, EvidenceLengthCountsOverlappingFramesOnce) {
   }
 }
 
+// A particle's odometry scale places the landmarks it sees but does not decide which it sees: a
+// scale of 0.85 makes a map landmark 22 m ahead look 25.9 m away, and judged in that scaled frame
+// it fell outside the miss term's 25 m and beyond the camera's 40 m for one 36 m ahead, so a low
+// scale escaped the cost of landmarks nobody detects.
+TEST_F(ObservationModelTest, TheOdometryScaleDoesNotChooseWhichLandmarksAreInView) {
+  Observation o;
+  for (const Eigen::Vector2d& v : {Eigen::Vector2d(22, 3), Eigen::Vector2d(36, -3)}) {
+    LandmarkObservation l = Landmark(v);
+    l.similarity = 0.45f;                  // a confident match (π ≈ 0.48) ...
+    l.matched_point = Eigen::Vector2f(5, -30);  // ... of something else, far to the side
+    o.landmarks.push_back(l);
+  }
+  Particle low = At(0, 0, 0);
+  low.scale = 0.85;
+  const std::vector<Particle> ps = {At(0, 0, 0), low};
+  ObservationOptions scaled;
+  scaled.scale_free_visibility = false;
+  const std::vector<double> map_scale = Weights("altpilot-l", ps, o), particle_scale = Weights("altpilot-l", ps, o, scaled);
+  EXPECT_LT(map_scale[0], 0.0);  // both landmarks in view, neither explained: a cost
+  EXPECT_DOUBLE_EQ(map_scale[1], map_scale[0]);
+  EXPECT_DOUBLE_EQ(particle_scale[0], map_scale[0]);
+  EXPECT_GT(particle_scale[1], particle_scale[0] + 0.3);  // the low scale saw neither
+  // Where a landmark is seen still depends on the scale: matched where the truth puts it, the
+  // low-scale particle (which puts it 15 % farther) gains less.
+  Observation right = o;
+  for (LandmarkObservation& l : right.landmarks) l.matched_point = (truth_.inverse() * l.map_position).cast<float>();
+  const std::vector<double> lw = Weights("altpilot-l", ps, right);
+  EXPECT_GT(lw[0], lw[1] + 0.1);
+}
+
 TEST_F(ObservationModelTest, AnExpectedLandmarkPerceptionDoesNotSeeCountsAgainstThePose) {
   // The map has a landmark 15 m ahead of the truth and one 35 m ahead; perception's best point for
   // their query is a poor match far to the side (nothing of the kind in the frame).

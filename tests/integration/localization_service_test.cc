@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -304,6 +305,14 @@ TEST_F(LocalizationServiceTest, BadRequestsGetClearStatuses) {
   esdf->set_resolution_m(0.1);  // 100 cells, no data
   EXPECT_EQ(Update(up, &est).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   up.clear_perception();
+  up.set_wheel_speed_m_s(std::nan(""));
+  st = Update(up, &est);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("wheel_speed_m_s"), std::string::npos) << st.error_message();
+  up.set_wheel_speed_m_s(8.0);
+  up.set_time_s(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(Update(up, &est).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  up.set_time_s(0.1);
   v1::PoseEstimate after;
   ASSERT_TRUE(Update(up, &after).ok()) << "refused updates leave the session usable";
   EXPECT_EQ(after.updates(), 1u);
