@@ -173,20 +173,21 @@ absl::Status Localizer::Update(const geo::Pose2& reported_delta, const FrameObse
   }
   geo::Pose2 odometry_delta = reported_delta;
   const double reported = reported_delta.translation().norm();
-  if (wheel_distance_m.has_value() && options_.odometry_check_ratio > 0 &&
-      *wheel_distance_m >= options_.odometry_check_min_m && reported < options_.odometry_check_ratio * *wheel_distance_m) {
+  const bool replace = wheel_distance_m.has_value() && options_.odometry_check_ratio > 0 &&
+      *wheel_distance_m >= options_.odometry_check_min_m && reported < options_.odometry_check_ratio * *wheel_distance_m;
+  if (replace) {
     const Eigen::Vector2d direction = reported > 1e-6 ? Eigen::Vector2d(reported_delta.translation() / reported)
                                                       : Eigen::Vector2d(std::cos(0.5 * reported_delta.theta()),
                                                                         std::sin(0.5 * reported_delta.theta()));
     const Eigen::Vector2d t = direction * *wheel_distance_m;
     odometry_delta = geo::Pose2(t.x(), t.y(), reported_delta.theta());
-    ++odometry_replacements_;
   }
   const geo::Pose2 moved = pending_odometry_ * odometry_delta;
   if (moved.translation().norm() < options_.min_update_distance_m &&
       std::abs(moved.theta()) < options_.min_update_rotation_rad && filter_->estimate().updates > 0) {
     pending_odometry_ = moved;
     standing_ = true;
+    odometry_replacements_ += replace ? 1 : 0;
     return absl::OkStatus();
   }
   Observation obs;
@@ -222,6 +223,7 @@ absl::Status Localizer::Update(const geo::Pose2& reported_delta, const FrameObse
   pending_odometry_ = geo::Pose2();
   standing_ = false;
   unknown_matches_ = unknown;
+  odometry_replacements_ += replace ? 1 : 0;
   return absl::OkStatus();
 }
 
