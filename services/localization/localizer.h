@@ -57,9 +57,9 @@ struct LocalizerOptions {
   // × theirs, the odometry is taken as failed (a LiDAR odometry's scan matching degenerates in
   // featureless stretches and reports a fraction of the motion for a second or two) and its
   // translation is replaced by the wheels' distance, in its own direction (straight ahead when it
-  // has none); its rotation is kept. Unchecked, one such failure at 8 m/s put a tight set ~10 m
-  // behind the car, and nothing but a landmark brought it back. 0 disables; ratio in [0, 1],
-  // min in [0, 100] m.
+  // has none); its rotation is kept. One such failure at 8 m/s loses ~10 m in a jump the motion
+  // noise does not cover; with the check the median APE of the development drives fell from 3.9
+  // to 1.9 m (docs/localization.md). 0 disables; ratio in [0, 1], min in [0, 100] m.
   double odometry_check_ratio = 0.5;
   double odometry_check_min_m = 0.2;
 };
