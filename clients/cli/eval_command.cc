@@ -147,7 +147,8 @@ absl::Status Run(const EvalFlags& f) {
                 << " seed " << r.spec.seed << ": " << (r.error.empty() ? "" : "FAILED " + r.error)
                 << (r.ape_m ? absl::StrFormat("APE %.2f m", *r.ape_m) : "")
                 << (r.converge_m ? absl::StrFormat(", converged after %.1f m", *r.converge_m) : "")
-                << (r.reach_m ? absl::StrFormat(", %s %.2f m from the goal", r.state, *r.reach_m) : "") << " ("
+                << (r.reach_m ? absl::StrFormat(", %s %.2f m from the goal", r.state, *r.reach_m) : "")
+                << (r.state == "FAILED" && !r.reason.empty() ? " (" + r.reason + ")" : "") << " ("
                 << absl::StrFormat("%.1f", r.wall_s) << " s), ETA " << Duration(eta) << std::endl;
     }
   });

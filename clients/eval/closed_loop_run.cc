@@ -1,5 +1,7 @@
 #include "clients/eval/closed_loop_run.h"
 
+#include <cstdlib>
+#include <iostream>
 #include <sstream>
 
 #include "clients/cli/mission_runner.h"
@@ -36,8 +38,11 @@ absl::StatusOr<RunRecord> RunClosedLoop(const RunSpec& spec, const Scenario& sce
   m.on_status = [&metrics](const v1::MissionStatus& st) {
     metrics.Add(MakeTickSample(st.estimate(), st.truth_pose(), st.truth_distance_m()));
   };
-  std::ostringstream log;  // the mission's progress lines are not the evaluation's output
-  auto r = cli::RunMission(m, **stack, log);
+  // The mission's progress lines are not the evaluation's output; ALTPILOT_EVAL_TRACE=1 sends them
+  // (state changes with their reasons) to stderr, and ALTPILOT_DRIVE_TRACE=1 adds a line per tick.
+  std::ostringstream log;
+  const bool trace = std::getenv("ALTPILOT_EVAL_TRACE") != nullptr;
+  auto r = cli::RunMission(m, **stack, trace ? std::cerr : static_cast<std::ostream&>(log));
   (*stack)->Shutdown();
   if (!r.ok()) return r.status();
   RunRecord record;
@@ -49,6 +54,7 @@ absl::StatusOr<RunRecord> RunClosedLoop(const RunSpec& spec, const Scenario& sce
   record.distance_m = r->distance_m;
   record.reach_m = r->final_goal_error_m;
   record.state = r->state;
+  record.reason = r->reason;
   record.wall_s = r->wall_s;
   return record;
 }

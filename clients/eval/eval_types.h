@@ -74,6 +74,7 @@ struct RunRecord {
   std::optional<double> converge_m;
   std::optional<double> reach_m;               // closed loop: final truth position → goal
   std::string state;                           // closed loop: ARRIVED / FAILED / ...
+  std::string reason;                          // closed loop: why the mission ended (the pilot's words)
   std::string error;                           // the run could not be carried out (why)
   double wall_s = 0;
   std::vector<TracePoint> trace;               // kept for plots (may be subsampled)

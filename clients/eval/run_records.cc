@@ -69,6 +69,7 @@ json ToJson(const RunRecord& r) {
             {"distance_m", r.distance_m},
             {"went_lost", r.went_lost},
             {"state", r.state},
+            {"reason", r.reason},
             {"error", r.error},
             {"wall_s", r.wall_s}};
   for (const NamedMetric& m : kMetrics) PutOptional(j, m.key, r.*(m.field));
@@ -101,6 +102,7 @@ RunRecord FromJson(const json& j) {
   r.distance_m = j.at("distance_m").get<double>();
   r.went_lost = j.at("went_lost").get<bool>();
   r.state = j.at("state").get<std::string>();
+  r.reason = j.value("reason", std::string());  // absent in records written before it existed
   r.error = j.at("error").get<std::string>();
   r.wall_s = j.at("wall_s").get<double>();
   for (const NamedMetric& m : kMetrics) r.*(m.field) = GetOptional(j, m.key);

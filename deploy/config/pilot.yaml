@@ -9,3 +9,12 @@ localization: 127.0.0.1:50053
 planner: 127.0.0.1:50054
 stage_deadline_ms: 2000             # perception, localization, planner, per call; a miss = controlled stop
 vehicle_deadline_ms: 10000          # the vehicle's Step
+# Every mission's defaults (services/pilot/mission_machine.h; a mission's options override
+# arrival_radius_m, creep_speed_m_s and max_sim_s).
+mission:
+  arrival_radius_m: 0.5             # ARRIVED: standing with the estimate this close to the goal on the road ...
+  arrival_offset_m: 3.0             # ... or standing at the route's end with the estimate this close
+  max_drive_variance_m2: 50         # not LOCALIZED but spread below this: follow the route, slower
+  uncertain_speed_m_s: 4.0          # the speed cap while doing so
+  replan_retry_m: 20                # a re-plan with no legal route from the estimate: retry after this much driving
+  max_localizing_m: 400             # FAILED when (re)localizing has not succeeded within this much driving

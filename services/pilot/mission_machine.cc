@@ -40,6 +40,21 @@ absl::Status ValidateMissionConfig(const MissionConfig& c) {
   }
   if (!(c.max_localizing_m > 0)) return absl::InvalidArgumentError("max_localizing_m must be > 0");
   if (!(c.max_creep_standing_s > 0)) return absl::InvalidArgumentError("max_creep_standing_s must be > 0");
+  if (!(c.arrival_offset_m >= c.arrival_radius_m && c.arrival_offset_m <= 50)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("arrival_offset_m ", c.arrival_offset_m, " is not in [arrival_radius_m, 50]"));
+  }
+  if (!(c.max_drive_variance_m2 >= 0 && c.max_drive_variance_m2 <= 1e4)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_drive_variance_m2 ", c.max_drive_variance_m2, " is not in [0, 10000]"));
+  }
+  if (!(c.uncertain_speed_m_s > 0 && c.uncertain_speed_m_s <= 15)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("uncertain_speed_m_s ", c.uncertain_speed_m_s, " is not in (0, 15]"));
+  }
+  if (!(c.replan_retry_m >= 0 && c.replan_retry_m <= 1000)) {
+    return absl::InvalidArgumentError(absl::StrCat("replan_retry_m ", c.replan_retry_m, " is not in [0, 1000]"));
+  }
   if (!(c.max_sim_s > 0 && c.max_sim_s <= 86400)) {
     return absl::InvalidArgumentError(absl::StrCat("max_sim_s ", c.max_sim_s, " is not in (0, 86400]"));
   }
@@ -53,11 +68,20 @@ TickDecision MissionMachine::Step(const TickInput& in) {
     d.drive = DriveMode::kStop;
     return d;
   }
+  if (in.have_route) planned_ = true;
+  std::string replan_note;
   if (!in.route_error.empty()) {
-    state_ = MissionState::kFailed;
-    d.state = state_;
-    d.reason = in.route_error;
-    return d;
+    if (!planned_) {
+      // The first plan: the goal cannot be reached from where the car is.
+      state_ = MissionState::kFailed;
+      d.state = state_;
+      d.reason = in.route_error;
+      return d;
+    }
+    // A re-plan from a relocalized estimate: the relocalizing budget (max_localizing_m) bounds the
+    // retries.
+    plan_not_before_m_ = in.distance_m + config_.replan_retry_m;
+    replan_note = absl::StrCat(in.route_error, ": creeping on, re-planning after ", config_.replan_retry_m, " m");
   }
   if (in.time_s > config_.max_sim_s) {
     state_ = MissionState::kFailed;
@@ -84,19 +108,20 @@ TickDecision MissionMachine::Step(const TickInput& in) {
   if (state_ == MissionState::kLocalizing && in.distance_m - localizing_since_m_ > config_.max_localizing_m) {
     state_ = MissionState::kFailed;
     d.state = state_;
-    d.reason = absl::StrCat("could not localize within ", config_.max_localizing_m, " m of driving");
+    d.reason = absl::StrCat("could not localize within ", config_.max_localizing_m, " m of driving",
+                            replan_note.empty() ? "" : " (" + replan_note + ")");
     return d;
   }
   if (state_ == MissionState::kLocalizing) {
     d.state = state_;
-    if (in.health == localization::Health::kLocalized) {
-      if (!in.have_route) {
-        d.plan_route = true;
-        d.drive = DriveMode::kStop;
-        d.reason = "localized: planning the route";
-        return d;
-      }
+    const bool localized = in.health == localization::Health::kLocalized;
+    if (localized && in.have_route) {
       state_ = MissionState::kDriving;
+    } else if (localized && in.distance_m >= plan_not_before_m_) {
+      d.plan_route = true;
+      d.drive = DriveMode::kStop;
+      d.reason = "localized: planning the route";
+      return d;
     } else {
       // Creep only from (near) standstill or creep speed; slow down first otherwise.
       const bool slow = in.speed_m_s <= config_.creep_speed_m_s + 0.5;
@@ -114,16 +139,21 @@ TickDecision MissionMachine::Step(const TickInput& in) {
       } else {
         creep_standing_since_s_ = -1;
       }
-      if (d.reason.empty()) d.reason = "localizing";
+      if (!replan_note.empty()) d.reason = replan_note;
+      if (d.reason.empty()) {
+        d.reason = localized ? "localized: creeping on before re-planning" : "localizing";
+      }
       return d;
     }
   }
   // DRIVING.
   d.state = state_;
-  if (in.health != localization::Health::kLocalized) {
+  const bool localized = in.health == localization::Health::kLocalized;
+  if (!localized && !(in.position_variance_m2 < config_.max_drive_variance_m2)) {
     d.drive = DriveMode::kStop;
     d.safe_stop = true;
-    d.reason = "localization too uncertain to drive: holding until it is LOCALIZED";
+    d.reason = absl::StrCat("localization too uncertain to drive (spread ", std::round(in.position_variance_m2),
+                            " m²): stopping");
     if (standing) {
       // The filter only runs while the car moves: a car holding still would wait forever (demo
       // seed 6 held for 585 s at a spread of 18.6 m²). Relocalize by creeping, then re-plan.
@@ -136,14 +166,22 @@ TickDecision MissionMachine::Step(const TickInput& in) {
     return d;
   }
   const double to_goal = (in.estimate - in.goal_on_road).norm();
-  if (standing && to_goal <= config_.arrival_radius_m) {
+  const bool at_route_end = in.remaining_m >= 0 && in.remaining_m <= config_.arrival_radius_m;
+  if (standing && (to_goal <= config_.arrival_radius_m || (at_route_end && to_goal <= config_.arrival_offset_m))) {
     state_ = MissionState::kArrived;
     d.state = state_;
     d.drive = DriveMode::kStop;
-    d.reason = absl::StrCat("stopped ", std::round(to_goal * 100) / 100, " m from the goal (estimate)");
+    d.reason = absl::StrCat("stopped ", std::round(to_goal * 100) / 100, " m from the goal (estimate",
+                            localized ? "" : absl::StrCat(", spread ", std::round(in.position_variance_m2), " m²"),
+                            ")");
     return d;
   }
   d.drive = DriveMode::kFollowRoute;
+  if (!localized) {
+    d.max_speed_m_s = config_.uncertain_speed_m_s;
+    d.reason = absl::StrCat("localization uncertain (spread ", std::round(in.position_variance_m2),
+                            " m²): following the route at ≤ ", config_.uncertain_speed_m_s, " m/s");
+  }
   return d;
 }
 

@@ -12,12 +12,15 @@
 //
 //   IDLE → LOCALIZING ──(estimate LOCALIZED, route planned)──▶ DRIVING ──(stopped at the goal)──▶ ARRIVED
 //              ▲                                                  │
-//              └────────────(localization LOST: relocalize)───────┘          any → FAILED / CANCELLED
+//              └──(localization LOST, or too uncertain to drive)──┘          any → FAILED / CANCELLED
 //
-// Arrival is judged on the estimate, as a real car must: at a standstill with the estimate within
-// arrival_radius_m of the goal on the road. Fail-safe: a service that does not answer, or an
-// estimate that stops being LOCALIZED while driving, commands a controlled stop (and says why);
-// driving resumes by itself when the cause clears.
+// Arrival is judged on the estimate, as a real car must: at a standstill at the end of the route
+// (the planner's remaining distance) with the estimate near the goal on the road. An estimate whose
+// spread grows past the LOCALIZED bound while driving does not stop the car at once: the route
+// still holds (the planner keeps the car on the road the ESDF sees), so the car follows it slower
+// (uncertain_speed_m_s) while the spread stays below max_drive_variance_m2; beyond that, or LOST,
+// it stops and relocalizes. Fail-safe: a service that does not answer commands a controlled stop
+// (and says why); driving resumes by itself when the cause clears.
 namespace altpilot::pilot {
 
 enum class MissionState { kIdle, kLocalizing, kDriving, kArrived, kFailed, kCancelled };
@@ -25,7 +28,20 @@ const char* MissionStateName(MissionState state);
 bool IsTerminal(MissionState state);
 
 struct MissionConfig {
+  // ARRIVED: standing with the estimate this close to the goal on the road, or standing at the
+  // route's end (the planner's remaining distance ≤ arrival_radius_m) with the estimate within
+  // arrival_offset_m of the goal (the planner stops the car on the road the ESDF sees, which may lie
+  // beside the map's centerline by the estimate's lateral error).
   double arrival_radius_m = 0.5;
+  double arrival_offset_m = 3.0;
+  // Driving on with an estimate that is not LOCALIZED (not LOST either): up to this position
+  // variance (trace, m²) at most this speed. Above it the car stops and relocalizes.
+  double max_drive_variance_m2 = 50.0;
+  double uncertain_speed_m_s = 4.0;
+  // A re-plan that finds no legal route from a relocalized estimate (a one-way street entered
+  // against its direction by the creep, a wrong mode) is retried after this much driving (m); the
+  // first plan's failure ends the mission.
+  double replan_retry_m = 20.0;
   double stopped_speed_m_s = 0.1;  // below this the car counts as standing
   bool wait_while_localizing = false;
   double creep_speed_m_s = 2.0;
@@ -50,9 +66,11 @@ struct TickInput {
   bool have_estimate = false;
   localization::Health health = localization::Health::kLocalizing;
   Eigen::Vector2d estimate = Eigen::Vector2d::Zero();
+  double position_variance_m2 = 0;  // the estimate's spread (trace of the position covariance)
   bool have_route = false;
+  double remaining_m = -1;  // along the route to its end, from the planner's last answer (-1: none)
   Eigen::Vector2d goal_on_road = Eigen::Vector2d::Zero();
-  // PlanRoute failed for good (unreachable goal, goal off the map): the mission cannot be done.
+  // PlanRoute failed this tick (unreachable goal, goal off the map, no legal route from the pose).
   std::string route_error;
 };
 
@@ -69,6 +87,7 @@ struct TickDecision {
   bool plan_route = false;  // plan (or re-plan) the route from the estimate this tick
   bool drop_route = false;  // the route no longer applies (relocalizing)
   bool safe_stop = false;
+  double max_speed_m_s = 0;  // kFollowRoute: the planner's speed cap this tick (0: none)
   std::string reason;
 };
 
@@ -88,6 +107,8 @@ class MissionMachine {
   const MissionConfig config_;
   MissionState state_ = MissionState::kIdle;
   double localizing_since_m_ = 0;  // odometry distance when LOCALIZING began
+  bool planned_ = false;           // a route was planned once (later failures are re-plans)
+  double plan_not_before_m_ = 0;   // a failed re-plan: the next try after this distance
   double creep_standing_since_s_ = -1;  // mission time the creeping car stopped moving; -1: moving
 };
 

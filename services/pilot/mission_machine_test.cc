@@ -1,6 +1,7 @@
 #include "services/pilot/mission_machine.h"
 
 #include <array>
+#include <cmath>
 
 #include <gtest/gtest.h>
 
@@ -74,6 +75,7 @@ TEST(MissionMachine, FailSafeStopsAndResumes) {
   EXPECT_FALSE(d.safe_stop);
   EXPECT_EQ(d.drive, DriveMode::kFollowRoute);
   in.health = Health::kLocalizing;  // too uncertain: hold
+  in.position_variance_m2 = 80;
   d = m.Step(in);
   EXPECT_TRUE(d.safe_stop);
   EXPECT_EQ(d.state, MissionState::kDriving);
@@ -91,7 +93,8 @@ TEST(MissionMachine, AnUncertainEstimateAtAStandstillCreepsToRelocalize) {
   MissionMachine m({});
   TickInput in = StartDriving(m);
   ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
-  in.health = Health::kLocalizing;  // the spread grew past the LOCALIZED bound
+  in.health = Health::kLocalizing;  // the spread grew past the LOCALIZED bound, and past driving's
+  in.position_variance_m2 = 60;
   TickDecision d = m.Step(in);
   EXPECT_EQ(d.state, MissionState::kDriving) << "at speed: hold (stop) first";
   EXPECT_EQ(d.drive, DriveMode::kStop);
@@ -104,6 +107,85 @@ TEST(MissionMachine, AnUncertainEstimateAtAStandstillCreepsToRelocalize) {
   EXPECT_EQ(m.Step(in).drive, DriveMode::kCreep);
   in.health = Health::kLocalized;
   EXPECT_TRUE(m.Step(in).plan_route);
+}
+
+TEST(MissionMachine, AnUncertainButBoundedEstimateFollowsTheRouteSlower) {
+  MissionConfig c;
+  c.max_drive_variance_m2 = 40;
+  c.uncertain_speed_m_s = 3;
+  MissionMachine m(c);
+  TickInput in = StartDriving(m);
+  ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
+  EXPECT_EQ(m.Step(in).max_speed_m_s, 0) << "LOCALIZED: no cap";
+  in.health = Health::kLocalizing;
+  in.position_variance_m2 = 25;  // past LOCALIZED's bound, within driving's
+  TickDecision d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kDriving);
+  EXPECT_EQ(d.drive, DriveMode::kFollowRoute);
+  EXPECT_EQ(d.max_speed_m_s, 3);
+  EXPECT_FALSE(d.safe_stop);
+  EXPECT_NE(d.reason.find("uncertain"), std::string::npos) << d.reason;
+  in.position_variance_m2 = std::nan("");  // an unknown spread is no licence to drive
+  EXPECT_EQ(m.Step(in).drive, DriveMode::kStop);
+  in.position_variance_m2 = 41;
+  d = m.Step(in);
+  EXPECT_EQ(d.drive, DriveMode::kStop);
+  EXPECT_TRUE(d.safe_stop);
+  in.position_variance_m2 = 25;
+  in.health = Health::kLost;  // LOST is never driven on, however tight the set
+  d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kLocalizing);
+  EXPECT_TRUE(d.drop_route);
+}
+
+TEST(MissionMachine, ArrivesStandingAtTheRouteEndBesideTheCenterline) {
+  MissionMachine m({});
+  TickInput in = StartDriving(m);
+  ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.speed_m_s = 0;
+  in.estimate = {499.9, 1.2};  // the planner stopped the car on the road beside the centerline
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving) << "the route's end unknown: judged on the radius";
+  in.remaining_m = 2.0;
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving) << "short of the route's end";
+  in.remaining_m = 0.1;
+  in.estimate = {499.9, 3.5};
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving) << "too far beside the goal";
+  in.estimate = {499.9, 1.2};
+  in.speed_m_s = 0.3;
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving) << "still rolling";
+  in.speed_m_s = 0;
+  const TickDecision d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kArrived);
+  EXPECT_NE(d.reason.find("1.2 m from the goal"), std::string::npos) << d.reason;
+}
+
+TEST(MissionMachine, AFailedReplanIsRetriedFurtherOn) {
+  MissionConfig c;
+  c.replan_retry_m = 20;
+  MissionMachine m(c);
+  TickInput in = StartDriving(m);
+  in.distance_m = 100;
+  ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.health = Health::kLost;
+  ASSERT_TRUE(m.Step(in).drop_route);
+  in.have_route = false;
+  in.speed_m_s = 1;
+  in.health = Health::kLocalized;  // relocalized
+  ASSERT_TRUE(m.Step(in).plan_route);
+  in.route_error = "no route to the goal: no legal route from (1, 2) on OSM way 3 (driving against its direction)";
+  TickDecision d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kLocalizing) << "a re-plan's failure does not end the mission";
+  EXPECT_EQ(d.drive, DriveMode::kCreep);
+  EXPECT_NE(d.reason.find("re-planning after 20 m"), std::string::npos) << d.reason;
+  in.route_error.clear();
+  in.distance_m = 110;
+  d = m.Step(in);
+  EXPECT_FALSE(d.plan_route);
+  EXPECT_EQ(d.drive, DriveMode::kCreep);
+  in.distance_m = 121;
+  EXPECT_TRUE(m.Step(in).plan_route);
+  in.have_route = true;
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving);
 }
 
 TEST(MissionMachine, FailsForGoodOnRouteErrorsAndTimeouts) {
@@ -134,6 +216,16 @@ TEST(MissionMachine, FailsForGoodOnRouteErrorsAndTimeouts) {
   EXPECT_EQ(cancelled.Step(Tick(0, 0, Health::kLocalizing)).state, MissionState::kCancelled);
   c.arrival_radius_m = -1;
   EXPECT_FALSE(ValidateMissionConfig(c).ok());
+  MissionConfig bad;
+  bad.arrival_offset_m = 0.1;  // below the radius
+  EXPECT_FALSE(ValidateMissionConfig(bad).ok());
+  bad = {};
+  bad.max_drive_variance_m2 = std::nan("");
+  EXPECT_FALSE(ValidateMissionConfig(bad).ok());
+  bad = {};
+  bad.uncertain_speed_m_s = 0;
+  EXPECT_FALSE(ValidateMissionConfig(bad).ok());
+  EXPECT_TRUE(ValidateMissionConfig({}).ok());
 }
 
 // A BEV ESDF like perception's (30 m x 15 m, car at the origin facing +x) whose cells hold the

@@ -243,10 +243,13 @@ absl::StatusOr<FrenetPlanner::Sampling> FrenetPlanner::Sample(const Route& route
     return absl::InvalidArgumentError("route for the Frenet planner has no points or mismatched stations");
   }
   if (!input.pose.IsFinite() || !std::isfinite(input.speed_m_s) || !std::isfinite(input.accel_m_s2) ||
-      !std::isfinite(input.route_station_m)) {
+      !std::isfinite(input.route_station_m) || !std::isfinite(input.speed_cap_m_s)) {
     return absl::InvalidArgumentError("planning input has NaN/Inf");
   }
   if (input.speed_m_s < 0) return absl::InvalidArgumentError(absl::StrCat("speed ", input.speed_m_s, " is negative"));
+  if (input.speed_cap_m_s < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("speed cap ", input.speed_cap_m_s, " is negative (0 = none)"));
+  }
 
   // Reference line on a grid aligned to the route, so consecutive plans see the same geometry.
   const double length = route.stations.back();
@@ -267,10 +270,10 @@ absl::StatusOr<FrenetPlanner::Sampling> FrenetPlanner::Sample(const Route& route
   out.emergency = internal::BrakingTrajectory(line, start, o.limits.max_brake_m_s2, o.dt_s);
   const double s_goal = line.FromRouteStation(length);
   out.remaining_m = length - station;
-  const auto profile =
-      internal::SpeedProfile::Build(line, start.s, s_goal,
-                                    {std::min(o.cruise_speed_m_s, o.limits.max_speed_m_s), o.comfort_lateral_accel_m_s2,
-                                     o.comfort_decel_m_s2, o.reference_spacing_m});
+  double cruise = std::min(o.cruise_speed_m_s, o.limits.max_speed_m_s);
+  if (input.speed_cap_m_s > 0) cruise = std::min(cruise, input.speed_cap_m_s);
+  const auto profile = internal::SpeedProfile::Build(
+      line, start.s, s_goal, {cruise, o.comfort_lateral_accel_m_s2, o.comfort_decel_m_s2, o.reference_spacing_m});
   out.desired_speed_m_s = profile.At(start.s);
   const double v0 = std::max(0.0, start.s_d);
   const double to_goal = std::max(0.0, s_goal - start.s);

@@ -152,6 +152,7 @@ struct PlanningInput {
   double speed_m_s = 0.0;
   double accel_m_s2 = 0.0;
   double route_station_m = 0.0;
+  double speed_cap_m_s = 0.0;  // the desired speed's cap this tick, below cruise (0: none)
 };
 
 // Immutable after creation; Plan is const and thread-safe (if `clearance` is).

@@ -115,7 +115,7 @@ absl::StatusOr<v1::MissionStatus> Pilot::Start(const v1::StartMissionRequest& re
   if (g.has_latlon() && !(std::abs(g.latlon().lat()) <= 90 && std::abs(g.latlon().lon()) <= 180)) {
     return absl::InvalidArgumentError("goal.latlon is not a WGS84 position");
   }
-  MissionConfig mc;
+  MissionConfig mc = config_.mission;
   auto options = Normalize(req.options(), &mc);
   if (!options.ok()) return options.status();
   absl::MutexLock start_lock(&start_mu_);
@@ -192,7 +192,7 @@ void Pilot::Publish(const v1::MissionStatus& status) {
 
 void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   const v1::MissionOptions& o = req.options();
-  MissionConfig mc;
+  MissionConfig mc = config_.mission;
   (void)Normalize(o, &mc);  // validated by Start
   MissionMachine machine(mc);
   machine.Start();
@@ -234,6 +234,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   v1::ControlCommand command;
   command.set_brake(1.0);
   std::string route_id, route_error;
+  double remaining_m = -1;  // the planner's last remaining distance on the current route
   v1::Point2 goal_on_road;
   double distance = 0, t0 = -1;
   int vehicle_failures = 0;
@@ -332,9 +333,12 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     in.have_estimate = have_estimate;
     in.health = FromProto(estimate.health());
     in.estimate = {estimate.pose().pose().x(), estimate.pose().pose().y()};
+    in.position_variance_m2 = estimate.position_variance_m2();
     in.have_route = !route_id.empty();
+    in.remaining_m = route_id.empty() ? -1 : remaining_m;
     in.goal_on_road = {goal_on_road.x(), goal_on_road.y()};
     in.route_error = route_error;
+    route_error.clear();  // judged once: a failed re-plan is retried when the machine asks again
     const TickDecision d = machine.Step(in);
     if (d.drop_route && !route_id.empty()) {
       v1::DropRouteRequest drop;
@@ -343,6 +347,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       auto ctx = rpc::MakeClientContext(config_.stage_deadline);
       (void)clients_->planner->DropRoute(ctx.get(), drop, &dropped);
       route_id.clear();
+      remaining_m = -1;
       status.clear_route();
     }
     if (status.localized_after_m() < 0 && in.health == localization::Health::kLocalized) {
@@ -366,6 +371,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       latency.set_planner_ms(MsSince(t));
       if (st.ok()) {
         route_id = route.route_id();
+        remaining_m = -1;
         goal_on_road = route.goal_on_road();
         *status.mutable_route() = route.polyline();
         status.set_route_length_m(route.length_m());
@@ -389,6 +395,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       plan.set_speed_m_s(frame.speed_m_s());
       if (have_perception) *plan.mutable_esdf() = perception.esdf();
       plan.set_dt_s(first_plan ? 0.0 : o.dt_s());
+      plan.set_max_speed_m_s(d.max_speed_m_s);
       v1::PlanResponse planned;
       const auto t = Clock::now();
       auto ctx = rpc::MakeClientContext(config_.stage_deadline);
@@ -398,8 +405,12 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
         next = planned.command();
         *status.mutable_waypoints() = planned.waypoints();
         status.set_remaining_m(planned.remaining_m());
+        remaining_m = planned.remaining_m();
         first_plan = false;
-        if (planned.fallback()) reason = "no Frenet trajectory: creeping along the route centerline";
+        if (planned.fallback()) {
+          reason = reason.empty() ? "no Frenet trajectory: creeping along the route centerline"
+                                  : reason + "; no Frenet trajectory: creeping along the route centerline";
+        }
         if (planned.emergency_stop()) {
           reason = "no feasible trajectory (rejected:";
           for (const auto& [why, n] : planned.rejections()) absl::StrAppend(&reason, " ", why, " ", n);

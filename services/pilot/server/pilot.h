@@ -15,6 +15,7 @@
 #include "altpilot/v1/pilot.pb.h"
 #include "altpilot/v1/planner.grpc.pb.h"
 #include "altpilot/v1/sim.grpc.pb.h"
+#include "services/pilot/mission_machine.h"
 
 namespace altpilot::pilot::server {
 
@@ -29,6 +30,8 @@ struct PilotConfig {
   std::chrono::milliseconds initialize_deadline{30000};
   // Consecutive ticks without a frame from the vehicle before the mission fails.
   int max_vehicle_failures = 50;
+  // Every mission's defaults (MissionOptions overrides some of them per mission).
+  MissionConfig mission;
 };
 
 // The per-vehicle executive: one mission at a time, run by a tick loop on its own thread:

@@ -111,6 +111,17 @@ absl::StatusOr<PilotServerConfig> PilotServerConfigFrom(const Config& c) {
   ALTPILOT_ASSIGN_OR_RETURN(ms, c.GetInt("vehicle_deadline_ms", p.pilot.vehicle_deadline.count()));
   if (ms < 10 || ms > 600000) return absl::InvalidArgumentError("vehicle_deadline_ms must be in [10, 600000]");
   p.pilot.vehicle_deadline = std::chrono::milliseconds(ms);
+  MissionConfig& m = p.pilot.mission;
+  ALTPILOT_ASSIGN_OR_RETURN(m.arrival_radius_m, c.GetDouble("mission.arrival_radius_m", m.arrival_radius_m));
+  ALTPILOT_ASSIGN_OR_RETURN(m.arrival_offset_m, c.GetDouble("mission.arrival_offset_m", m.arrival_offset_m));
+  ALTPILOT_ASSIGN_OR_RETURN(m.max_drive_variance_m2,
+                            c.GetDouble("mission.max_drive_variance_m2", m.max_drive_variance_m2));
+  ALTPILOT_ASSIGN_OR_RETURN(m.uncertain_speed_m_s, c.GetDouble("mission.uncertain_speed_m_s", m.uncertain_speed_m_s));
+  ALTPILOT_ASSIGN_OR_RETURN(m.replan_retry_m, c.GetDouble("mission.replan_retry_m", m.replan_retry_m));
+  ALTPILOT_ASSIGN_OR_RETURN(m.max_localizing_m, c.GetDouble("mission.max_localizing_m", m.max_localizing_m));
+  if (auto s = ValidateMissionConfig(m); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("mission: ", s.message()));
+  }
   return p;
 }
 

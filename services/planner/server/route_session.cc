@@ -78,7 +78,7 @@ absl::StatusOr<v1::PlanResponse> RouteSession::Plan(const PlanTick& tick, const 
   if (has_last_speed_ && tick.dt_s > 0 && tick.speed_m_s > 0.5) {
     accel = std::clamp((tick.speed_m_s - last_speed_m_s_) / tick.dt_s, -kStartAccelLimitMS2, kStartAccelLimitMS2);
   }
-  const PlanningInput input{tick.pose, tick.speed_m_s, accel, progress->station_m};
+  const PlanningInput input{tick.pose, tick.speed_m_s, accel, progress->station_m, tick.max_speed_m_s};
   auto plan = frenet.Plan(tracker_.route(), input, clearance, has_previous_ ? &previous_ : nullptr);
   if (!plan.ok()) return plan.status();
   bool creeping = false;

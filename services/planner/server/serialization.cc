@@ -67,6 +67,11 @@ absl::StatusOr<PlanTick> FromProto(const v1::PlanRequest& r) {
     return absl::InvalidArgumentError(absl::StrCat("dt_s = ", r.dt_s(), " must be finite and >= 0 (0 = first tick)"));
   }
   t.dt_s = r.dt_s();
+  if (!std::isfinite(r.max_speed_m_s()) || r.max_speed_m_s() < 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_speed_m_s = ", r.max_speed_m_s(), " must be finite and >= 0 (0 = no cap)"));
+  }
+  t.max_speed_m_s = r.max_speed_m_s();
   const v1::Grid2& g = r.esdf();
   if (r.has_esdf() && !(g.rows() == 0 && g.cols() == 0 && g.data_size() == 0)) {
     auto esdf = EsdfFromProto(g, "esdf");

@@ -40,6 +40,7 @@ struct PlanTick {
   geo::Pose2 pose;  // rear axle, map frame
   double speed_m_s = 0.0;
   double dt_s = 0.0;
+  double max_speed_m_s = 0.0;  // a cap below the cruise speed this tick; 0 = none
   std::shared_ptr<const EsdfGrid> esdf;  // null: no clearance checks
 };
 
