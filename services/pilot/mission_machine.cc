@@ -152,7 +152,7 @@ TickDecision MissionMachine::Step(const TickInput& in) {
   if (!localized && !(in.position_variance_m2 < config_.max_drive_variance_m2)) {
     d.drive = DriveMode::kStop;
     d.safe_stop = true;
-    d.reason = absl::StrCat("localization too uncertain to drive (spread ", std::round(in.position_variance_m2),
+    d.reason = absl::StrCat("localization too uncertain to drive (spread above ", config_.max_drive_variance_m2,
                             " m²): stopping");
     if (standing) {
       // The filter only runs while the car moves: a car holding still would wait forever (demo
@@ -179,8 +179,8 @@ TickDecision MissionMachine::Step(const TickInput& in) {
   d.drive = DriveMode::kFollowRoute;
   if (!localized) {
     d.max_speed_m_s = config_.uncertain_speed_m_s;
-    d.reason = absl::StrCat("localization uncertain (spread ", std::round(in.position_variance_m2),
-                            " m²): following the route at ≤ ", config_.uncertain_speed_m_s, " m/s");
+    // No number in a per-tick reason: a status line is logged per new reason.
+    d.reason = absl::StrCat("localization uncertain: following the route at ≤ ", config_.uncertain_speed_m_s, " m/s");
   }
   return d;
 }

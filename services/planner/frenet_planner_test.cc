@@ -170,6 +170,21 @@ TEST(PlannerFrenet, StopsAtTheRouteEnd) {
   EXPECT_NEAR(near_end->desired_speed_m_s, std::sqrt(2 * 1.5 * 15.0), 0.1);
 }
 
+TEST(PlannerFrenet, ASpeedCapLowersTheDesiredSpeedAndEveryCandidatesEndSpeed) {
+  const FrenetPlanner planner = Planner();
+  const Route route = StraightRoute(200);
+  auto capped = planner.Plan(route, {geo::Pose2(0, 0, 0), 3.0, 0.0, 0.0, 4.0}, Corridor(4.0));
+  ASSERT_TRUE(capped.ok()) << capped.status();
+  EXPECT_NEAR(capped->desired_speed_m_s, 4.0, 1e-9);
+  EXPECT_FALSE(capped->emergency_stop);
+  EXPECT_LE(capped->trajectory.points.back().speed_m_s, 4.0 + 1.0 + 1e-9);  // the sampled offsets around it
+  auto above_cruise = planner.Plan(route, {geo::Pose2(0, 0, 0), 3.0, 0.0, 0.0, 20.0}, Corridor(4.0));
+  ASSERT_TRUE(above_cruise.ok());
+  EXPECT_NEAR(above_cruise->desired_speed_m_s, 8.0, 1e-9) << "a cap above cruise changes nothing";
+  EXPECT_TRUE(absl::IsInvalidArgument(planner.Plan(route, {geo::Pose2(0, 0, 0), 3, 0, 0, -1}, nullptr).status()));
+  EXPECT_TRUE(absl::IsInvalidArgument(planner.Plan(route, {geo::Pose2(0, 0, 0), 3, 0, 0, NAN}, nullptr).status()));
+}
+
 TEST(PlannerFrenet, AllCandidatesRejectedGivesAnEmergencyStop) {
   const FrenetPlanner planner = Planner();
   auto wall = [](const Eigen::Vector2d& p) { return p.x() > 8.0 ? -1.0 : 4.0; };

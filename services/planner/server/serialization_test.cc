@@ -67,6 +67,9 @@ TEST(PlannerSerialization, ValidPlanRequestConverts) {
   EXPECT_EQ(t->pose.x(), 3.0);
   EXPECT_EQ(t->speed_m_s, 2.0);
   EXPECT_EQ(t->dt_s, 0.1);
+  EXPECT_EQ(t->max_speed_m_s, 0.0);
+  r.set_max_speed_m_s(4.0);
+  EXPECT_EQ(FromProto(r)->max_speed_m_s, 4.0);
   ASSERT_NE(t->esdf, nullptr);
   EXPECT_EQ(t->esdf->data.size(), 12u);
   r.mutable_esdf()->Clear();  // present but without cells: no clearance checks
@@ -100,6 +103,11 @@ TEST(PlannerSerialization, BadPlanInputsNameTheirField) {
   ExpectInvalid(r, "dt_s");
   r.set_dt_s(nan);
   ExpectInvalid(r, "dt_s");
+  r = ValidRequest();
+  r.set_max_speed_m_s(-1.0);
+  ExpectInvalid(r, "max_speed_m_s");
+  r.set_max_speed_m_s(nan);
+  ExpectInvalid(r, "max_speed_m_s");
 
   r = ValidRequest();
   *r.mutable_esdf() = NumberedGrid();
