@@ -149,11 +149,13 @@ TickDecision MissionMachine::Step(const TickInput& in) {
   // DRIVING.
   d.state = state_;
   const bool localized = in.health == localization::Health::kLocalized;
-  if (!localized && !(in.position_variance_m2 < config_.max_drive_variance_m2)) {
+  const bool too_spread = !(in.position_variance_m2 < config_.max_drive_variance_m2);
+  if (!localized && (too_spread || in.planner_fallback)) {
     d.drive = DriveMode::kStop;
     d.safe_stop = true;
-    d.reason = absl::StrCat("localization too uncertain to drive (spread above ", config_.max_drive_variance_m2,
-                            " m²): stopping");
+    d.reason = too_spread ? absl::StrCat("localization too uncertain to drive (spread above ",
+                                         config_.max_drive_variance_m2, " m²): stopping")
+                          : "localization uncertain and no trajectory on the perceived road: stopping";
     if (standing) {
       // The filter only runs while the car moves: a car holding still would wait forever (demo
       // seed 6 held for 585 s at a spread of 18.6 m²). Relocalize by creeping, then re-plan.
