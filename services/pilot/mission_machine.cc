@@ -149,13 +149,11 @@ TickDecision MissionMachine::Step(const TickInput& in) {
   // DRIVING.
   d.state = state_;
   const bool localized = in.health == localization::Health::kLocalized;
-  const bool too_spread = !(in.position_variance_m2 < config_.max_drive_variance_m2);
-  if (!localized && (too_spread || in.planner_fallback)) {
+  if (!localized && !(in.position_variance_m2 < config_.max_drive_variance_m2)) {
     d.drive = DriveMode::kStop;
     d.safe_stop = true;
-    d.reason = too_spread ? absl::StrCat("localization too uncertain to drive (spread above ",
-                                         config_.max_drive_variance_m2, " m²): stopping")
-                          : "localization uncertain and no trajectory on the perceived road: stopping";
+    d.reason = absl::StrCat("localization too uncertain to drive (spread above ", config_.max_drive_variance_m2,
+                            " m²): stopping");
     if (standing) {
       // The filter only runs while the car moves: a car holding still would wait forever (demo
       // seed 6 held for 585 s at a spread of 18.6 m²). Relocalize by creeping, then re-plan.

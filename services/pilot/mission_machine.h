@@ -18,9 +18,8 @@
 // (the planner's remaining distance) with the estimate near the goal on the road. An estimate whose
 // spread grows past the LOCALIZED bound while driving does not stop the car at once: the route
 // still holds (the planner keeps the car on the road the ESDF sees), so the car follows it slower
-// (uncertain_speed_m_s) while the spread stays below max_drive_variance_m2 and the planner finds a
-// trajectory on the perceived road; beyond that, or LOST, it stops and relocalizes (the planner's
-// centerline creep follows the map in the estimate's frame, off the road when the estimate is off). Fail-safe: a service that does not answer commands a controlled stop
+// (uncertain_speed_m_s) while the spread stays below max_drive_variance_m2; beyond that, or LOST,
+// it stops and relocalizes. Fail-safe: a service that does not answer commands a controlled stop
 // (and says why); driving resumes by itself when the cause clears.
 namespace altpilot::pilot {
 
@@ -70,9 +69,6 @@ struct TickInput {
   double position_variance_m2 = 0;  // the estimate's spread (trace of the position covariance)
   bool have_route = false;
   double remaining_m = -1;  // along the route to its end, from the planner's last answer (-1: none)
-  // The planner's last answer had no Frenet trajectory on the perceived road (its centerline creep,
-  // which the ESDF does not gate, or an emergency stop).
-  bool planner_fallback = false;
   Eigen::Vector2d goal_on_road = Eigen::Vector2d::Zero();
   // PlanRoute failed this tick (unreachable goal, goal off the map, no legal route from the pose).
   std::string route_error;

@@ -132,25 +132,8 @@ TEST(MissionMachine, AnUncertainButBoundedEstimateFollowsTheRouteSlower) {
   EXPECT_EQ(d.drive, DriveMode::kStop);
   EXPECT_TRUE(d.safe_stop);
   in.position_variance_m2 = 25;
-  in.planner_fallback = true;  // no trajectory on the perceived road: the estimate may be the cause
-  d = m.Step(in);
-  EXPECT_EQ(d.drive, DriveMode::kStop);
-  EXPECT_NE(d.reason.find("no trajectory on the perceived road"), std::string::npos) << d.reason;
-  in.speed_m_s = 0;
-  EXPECT_TRUE(m.Step(in).drop_route) << "standing: relocalize";
-  {
-    MissionMachine localized(c);
-    TickInput l = StartDriving(localized);
-    ASSERT_EQ(localized.Step(l).state, MissionState::kDriving);
-    l.planner_fallback = true;
-    EXPECT_EQ(localized.Step(l).drive, DriveMode::kFollowRoute) << "LOCALIZED: the planner's creep is its call";
-  }
-  MissionMachine again(c);
-  in = StartDriving(again);
-  ASSERT_EQ(again.Step(in).state, MissionState::kDriving);
-  in.position_variance_m2 = 25;
   in.health = Health::kLost;  // LOST is never driven on, however tight the set
-  d = again.Step(in);
+  d = m.Step(in);
   EXPECT_EQ(d.state, MissionState::kLocalizing);
   EXPECT_TRUE(d.drop_route);
 }

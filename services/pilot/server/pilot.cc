@@ -235,7 +235,6 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   command.set_brake(1.0);
   std::string route_id, route_error;
   double remaining_m = -1;  // the planner's last remaining distance on the current route
-  bool planner_fallback = false;  // the planner's last answer: centerline creep or emergency stop
   v1::Point2 goal_on_road;
   double distance = 0, t0 = -1;
   int vehicle_failures = 0;
@@ -337,7 +336,6 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     in.position_variance_m2 = estimate.position_variance_m2();
     in.have_route = !route_id.empty();
     in.remaining_m = route_id.empty() ? -1 : remaining_m;
-    in.planner_fallback = !route_id.empty() && planner_fallback;
     in.goal_on_road = {goal_on_road.x(), goal_on_road.y()};
     in.route_error = route_error;
     route_error.clear();  // judged once: a failed re-plan is retried when the machine asks again
@@ -350,7 +348,6 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       (void)clients_->planner->DropRoute(ctx.get(), drop, &dropped);
       route_id.clear();
       remaining_m = -1;
-      planner_fallback = false;
       status.clear_route();
     }
     if (status.localized_after_m() < 0 && in.health == localization::Health::kLocalized) {
@@ -375,7 +372,6 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       if (st.ok()) {
         route_id = route.route_id();
         remaining_m = -1;
-        planner_fallback = false;
         goal_on_road = route.goal_on_road();
         *status.mutable_route() = route.polyline();
         status.set_route_length_m(route.length_m());
@@ -410,7 +406,6 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
         *status.mutable_waypoints() = planned.waypoints();
         status.set_remaining_m(planned.remaining_m());
         remaining_m = planned.remaining_m();
-        planner_fallback = planned.fallback() || planned.emergency_stop();
         first_plan = false;
         if (planned.fallback()) {
           reason = reason.empty() ? "no Frenet trajectory: creeping along the route centerline"
