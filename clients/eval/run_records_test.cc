@@ -26,7 +26,8 @@ RunRecord Record(int index, double ape) {
 }
 
 TEST(RunRecords, ReadBackBitIdentical) {
-  const std::vector<RunRecord> records = {Record(0, 1.1), Record(1, 2.0 / 7.0)};
+  std::vector<RunRecord> records = {Record(0, 1.1), Record(1, 2.0 / 7.0)};
+  records[0].reason = "stopped 0.3 m from the goal (estimate)";
   const ShardInfo info{1, 1, 2, "0123456789abcdef"};
   const std::string text = RunRecordsJsonl(info, records);
   auto back = ParseRunRecords(text);
@@ -35,6 +36,15 @@ TEST(RunRecords, ReadBackBitIdentical) {
   ASSERT_EQ(back->records.size(), 2u);
   EXPECT_EQ(RunRecordsJsonl(back->info, back->records), text);
   EXPECT_EQ(*back->records[1].ape_median_m, *records[1].ape_median_m);
+  EXPECT_EQ(back->records[0].reason, records[0].reason);
+  // Records written before the mission's reason was kept read back with an empty one.
+  std::string old = text;
+  const std::string key = "\"reason\":\"\",";
+  ASSERT_NE(old.find(key), std::string::npos);
+  old.erase(old.find(key), key.size());
+  auto old_back = ParseRunRecords(old);
+  ASSERT_TRUE(old_back.ok()) << old_back.status();
+  EXPECT_EQ(old_back->records[1].reason, "");
   EXPECT_EQ(TablesMarkdown(back->records), TablesMarkdown(records));
   EXPECT_EQ(ReportHtml(back->records), ReportHtml(records));
   EXPECT_FALSE(ParseRunRecords("{\"x\": 1}\n").ok());
