@@ -111,10 +111,18 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
     metrics.Add(MakeTickSample(estimate, truth.pose_given(), truth.distance_m()));
     if (trace) {
       const auto& g = truth.pose_given();
-      std::fprintf(stderr, "trace %s %s s=%d d=%.1f err=%.2f var=%.2f scale=%.3f health=%s rec=%d\n",
+      // The posterior mass near the truth (within 5 m and 0.5 rad), from the displayed subsample.
+      int near = 0;
+      for (const auto& p : estimate.particles()) {
+        near += std::hypot(p.x() - g.x(), p.y() - g.y()) < 5.0 &&
+                std::abs(std::remainder(p.theta() - g.theta(), 2 * M_PI)) < 0.5;
+      }
+      const double near_share = estimate.particles().empty() ? 0.0 : static_cast<double>(near) / estimate.particles().size();
+      std::fprintf(stderr, "trace %s %s s=%d d=%.1f err=%.2f var=%.2f scale=%.3f health=%s rec=%d near=%.3f n=%u\n",
                    spec.method.c_str(), spec.map.c_str(), spec.scenario, truth.distance_m(),
                    std::hypot(estimate.pose().pose().x() - g.x(), estimate.pose().pose().y() - g.y()), estimate.position_variance_m2(),
-                   estimate.odometry_scale(), v1::LocalizationHealth_Name(estimate.health()).c_str(), estimate.recovering() ? 1 : 0);
+                   estimate.odometry_scale(), v1::LocalizationHealth_Name(estimate.health()).c_str(), estimate.recovering() ? 1 : 0,
+                   near_share, estimate.particle_count());
     }
   }
   metrics.Fill(spec.mode == kModeGlobal, &record);

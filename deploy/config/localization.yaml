@@ -11,7 +11,7 @@ max_sessions: 64                    # one per vehicle; idle sessions are closed 
 idle_timeout_s: 600
 # Session defaults (each Initialize may override them in its SessionConfig):
 method: altpilot                    # altpilot | altpilot-l | maplite | deadreck (ablations: altpilot-noscale | altpilot-noneg | altpilot-plain)
-particles: 2000                     # N while tracking; a global start uses 40000 for its first update
+particles: 2000                     # N while tracking (a global start: filter.global_particles_per_m)
 observation:                        # thresholds on perception's match score (docs/localization.md)
   agreement_min_similarity: 0.35    # a detection counts (innovation test, miss penalty); 0.7 for near-oracle features
   miss_penalty: 0.07                # w per expected landmark not detected within 25 m; 0.1 for near-oracle features
@@ -28,6 +28,11 @@ observation:                        # thresholds on perception's match score (do
   esdf_road_cap_m: 3.5              # bound of its positive side: deeper inside the road says no more (m; 0: none)
   scale_free_visibility: true       # which landmarks a particle has in view, judged at map scale (false: scaled)
 filter:                             # services/localization/particle_filter.h
+  global_particles_per_m: 20        # a global start: this many particles per meter of road (both directions) ...
+  global_particles: 200000          # ... at most this many
+  adaptive_global_count: true       # until a pose is confirmed, resampling keeps as many as the set's spread asks (KLD bound)
+  confirm_tight_m: 50               # a hypothesis tight over this far of driving is confirmed without a landmark (0: landmarks only)
+  confirm_mode_mass: 0.99           # ... when it holds at least this share of the posterior
   motion_scale_sd: 0.1              # prior sd of each particle's odometry-to-map scale ([0, 0.3]; covers ±30 %)
   motion_scale_walk_sd: 0.002       # its random walk per √m driven
   sequential_innovation: true       # LOST by a sequential test over distinct objects (false: frames in a row)

@@ -33,10 +33,15 @@ struct LandmarkEntry {
 
 struct LocalizerOptions {
   std::string method = "altpilot";  // an observation model name (MakeObservationModel)
-  // A session's filter: global initialization with 40k particles (see FilterOptions).
+  // A session's filter: a global initialization with 20 particles per meter of road (at most
+  // 200,000), shrinking only as the set concentrates; a set tight over 50 m of driving confirms
+  // itself without a landmark explained (see FilterOptions).
   FilterOptions filter = [] {
     FilterOptions f;
-    f.global_particles = 40000;
+    f.global_particles = 200000;
+    f.global_particles_per_m = 20;
+    f.adaptive_global_count = true;
+    f.confirm_tight_m = 50;
     return f;
   }();
   ObservationOptions observation;

@@ -43,10 +43,13 @@ absl::Status ValidateFilterOptions(const FilterOptions& o) {
   if (o.global_particles < 0 || o.global_particles > kMaxParticles) {
     return OutOfRange("global_particles", o.global_particles, "in [0, 1000000]");
   }
+  if (!(o.global_particles_per_m >= 0 && o.global_particles_per_m <= 1000)) {
+    return OutOfRange("global_particles_per_m", o.global_particles_per_m, "in [0, 1000]");
+  }
   if (!(o.resample_ess_fraction >= 0 && o.resample_ess_fraction <= 1)) {
     return OutOfRange("resample_ess_fraction", o.resample_ess_fraction, "in [0, 1]");
   }
-  if (o.kld_sampling) {
+  if (o.kld_sampling || o.adaptive_global_count) {
     if (o.kld_min < 1 || o.kld_min > kMaxParticles) return OutOfRange("kld_min", o.kld_min, "in [1, 1000000]");
     if (o.kld_max < o.kld_min || o.kld_max > kMaxParticles) {
       return OutOfRange("kld_max", o.kld_max, "in [kld_min, 1000000]");
@@ -65,6 +68,12 @@ absl::Status ValidateFilterOptions(const FilterOptions& o) {
   }
   if (o.lost_after_updates < 1) return OutOfRange("lost_after_updates", o.lost_after_updates, ">= 1");
   if (o.confirm_agreements < 1) return OutOfRange("confirm_agreements", o.confirm_agreements, ">= 1");
+  if (!(o.confirm_tight_m >= 0 && o.confirm_tight_m <= 100000)) {
+    return OutOfRange("confirm_tight_m", o.confirm_tight_m, "in [0, 100000] m");
+  }
+  if (!(o.confirm_mode_mass > 0 && o.confirm_mode_mass <= 1)) {
+    return OutOfRange("confirm_mode_mass", o.confirm_mode_mass, "in (0, 1]");
+  }
   if (o.confirm_landmarks < 1) return OutOfRange("confirm_landmarks", o.confirm_landmarks, ">= 1");
   if (!(o.confirm_landmark_separation_m > 0) || !std::isfinite(o.confirm_landmark_separation_m)) {
     return OutOfRange("confirm_landmark_separation_m", o.confirm_landmark_separation_m, "> 0");
@@ -170,14 +179,24 @@ void ParticleFilter::ResetAfterInit() {
   seen_objects_.clear();
   recovering_ = motion_only_ = false;
   confirmed_ = true;  // InitializeAround: the caller's pose is the confirmation; Global clears it
+  tight_confirmable_ = false;
+  tight_since_m_ = -1;
   global_start_ = false;
   UpdateHealth();
 }
 
 absl::Status ParticleFilter::InitializeGlobal() {
+  int count = options_.global_particles > 0 ? options_.global_particles : options_.particles;
+  if (options_.global_particles_per_m > 0) {
+    const double per_road = options_.global_particles_per_m * map_->stats().road_km * 1000.0;
+    count = static_cast<int>(std::clamp<double>(std::round(per_road), options_.particles,
+                                                std::max(count, options_.particles)));
+  }
+  global_count_ = count;
+  const bool covered = options_.global_particles_per_m <= 0 ||
+                       count >= std::round(options_.global_particles_per_m * map_->stats().road_km * 1000.0);
   const std::vector<geo::Pose2> poses =
-      map_->SamplePoses(options_.global_particles > 0 ? options_.global_particles : options_.particles,
-                        random::SplitMix64(options_.seed ^ 0x676c6f62616cULL), true);
+      map_->SamplePoses(count, random::SplitMix64(options_.seed ^ 0x676c6f62616cULL), true);
   if (poses.empty()) return absl::FailedPreconditionError("particle filter: the map has no road surface to sample");
   particles_.clear();
   particles_.reserve(poses.size());
@@ -187,6 +206,7 @@ absl::Status ParticleFilter::InitializeGlobal() {
   ResetAfterInit();
   confirmed_ = false;  // nothing is known yet
   global_start_ = true;
+  tight_confirmable_ = covered;
   agreeing_streak_ = 0;
   streak_landmarks_.clear();
   UpdateHealth();
@@ -326,12 +346,30 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   }
   lost_ = sequential ? lost_log_odds_ >= options_.lost_log_odds : unlikely_streak_ >= options_.lost_after_updates;
   const bool lost = lost_;
+  std::vector<Particle> confirmed_mode;  // the hypothesis a tight-mode confirmation keeps
+  if (model_->judges_by_agreement() && !confirmed_ && !lost && tight_confirmable_ && options_.confirm_tight_m > 0 &&
+      std::isfinite(log_avg)) {
+    std::vector<Particle> mode = HeaviestHypothesis();
+    const internal::Moments m = internal::ComputeMoments(mode);
+    const bool tight = !mode.empty() && m.position_variance_m2 < options_.localized_variance_m2 &&
+                       m.heading_sd_rad < options_.localized_heading_sd_rad;
+    if (!tight) {
+      tight_since_m_ = -1;
+    } else if (tight_since_m_ < 0) {
+      tight_since_m_ = driven_m_;
+    }
+    if (tight && driven_m_ - tight_since_m_ >= options_.confirm_tight_m) {
+      confirmed_ = true;
+      confirmed_mode = std::move(mode);
+    }
+  }
   // A pose just confirmed: commit to it. The other hypotheses the mixture kept hold only their
   // small masses but many particles, so ESS would not trigger a resampling that drops them, and
   // road geometry alone then grew one 168 m off past the confirmed pose (demo seed 6).
   const bool commit = was_unconfirmed && confirmed_;
   if (confirmed_) global_start_ = false;
 
+  if (commit && !confirmed_mode.empty()) particles_ = std::move(confirmed_mode);  // resampled to N below
   ess_ = internal::EffectiveSampleSize(particles_);
   if (lost || commit || ess_ < options_.resample_ess_fraction * static_cast<double>(particles_.size())) Resample();
   if (lost && model_->supports_relocalization()) {
@@ -356,6 +394,28 @@ void ParticleFilter::NoteExplained(const std::vector<Eigen::Vector2d>& landmarks
   }
 }
 
+std::vector<Particle> ParticleFilter::HeaviestHypothesis() const {
+  const std::vector<internal::Cluster> clusters =
+      internal::ClusterParticles(particles_, {options_.hypothesis_cell_m, options_.hypothesis_heading_bins});
+  std::vector<Particle> mode;
+  if (clusters.empty() || !(clusters[0].mass >= options_.confirm_mode_mass)) return mode;
+  mode.reserve(clusters[0].members.size());
+  for (int i : clusters[0].members) {
+    mode.push_back(particles_[i]);
+    mode.back().weight /= clusters[0].mass;
+  }
+  return mode;
+}
+
+int ParticleFilter::ResampleCount() {
+  if (!(options_.adaptive_global_count && Unconfirmed())) return options_.particles;
+  internal::KldOptions k;
+  k.min_count = options_.particles, k.max_count = std::max(options_.particles, global_count_);
+  k.bin_m = options_.kld_bin_m, k.bin_rad = options_.kld_bin_rad;
+  k.epsilon = options_.kld_epsilon, k.z = options_.kld_z;
+  return internal::KldCount(particles_, static_cast<int>(particles_.size()), k, rng_);
+}
+
 void ParticleFilter::Resample() {
   if (options_.kld_sampling) {
     internal::KldOptions k;
@@ -374,12 +434,13 @@ void ParticleFilter::Resample() {
       ++protect;
     }
     if (protect >= 2) {
-      const int floor_count = static_cast<int>(std::floor(options_.hypothesis_min_share * options_.particles));
-      particles_ = internal::MixtureResample(particles_, clusters, protect, floor_count, options_.particles, rng_);
+      const int count = ResampleCount();
+      const int floor_count = static_cast<int>(std::floor(options_.hypothesis_min_share * count));
+      particles_ = internal::MixtureResample(particles_, clusters, protect, floor_count, count, rng_);
       return;
     }
   }
-  particles_ = internal::LowVarianceResample(particles_, options_.particles, rng_);
+  particles_ = internal::LowVarianceResample(particles_, ResampleCount(), rng_);
 }
 
 // Replaces a random `fraction` of the (just resampled) set with global poses of weight 1/N.
@@ -398,6 +459,7 @@ absl::Status ParticleFilter::Inject(double fraction) {
   for (const Particle& p : particles_) total += p.weight;
   for (Particle& p : particles_) p.weight /= total;
   recovering_ = !poses.empty();
+  tight_confirmable_ = false;  // a tight set among poses from the whole map is not evidence enough
   return absl::OkStatus();
 }
 
@@ -454,6 +516,10 @@ void ParticleFilter::SequentialTest(const AgreementResult& result) {
 void ParticleFilter::UpdateHealth() {
   if (health_ != Health::kLost || !lost_) lost_m_ = 0;
   if (lost_) {
+    if (health_ != Health::kLost) {  // a new LOST spell
+      tight_confirmable_ = true;
+      tight_since_m_ = -1;
+    }
     health_ = Health::kLost;
     confirmed_ = false;
     agreeing_streak_ = 0;

@@ -25,9 +25,19 @@ namespace altpilot::localization {
 struct FilterOptions {
   int particles = 2000;                // N, particles after initialization; 1..1,000,000
   // Particles of a global initialization (0: N). Uniform over a whole town needs far more than
-  // tracking does (a few within meters of the truth, in both directions of every road); the first
-  // resampling returns the set to N (or to KLD's count), keeping the best of them. 0..1,000,000.
+  // tracking does (a few within meters of the truth, in both directions of every road). With
+  // global_particles_per_m > 0 the count is that many per meter of the map's road (MapStats::
+  // road_km), at least N and at most global_particles. 0..1,000,000.
   int global_particles = 0;
+  double global_particles_per_m = 0;  // [0, 1000]
+  // How many particles a resampling keeps while a global start is unconfirmed (see Unconfirmed()):
+  // true: as many as Fox's KLD bound asks for the set's spread (kld_bin_m, kld_bin_rad,
+  // kld_epsilon, kld_z), between N and the global count, so the set shrinks only as fast as the
+  // posterior concentrates; false: N at the first resampling. Returning to N at once starved the
+  // right place: with 2,000 particles over carla-town02's 1.4 km (both directions) the truth
+  // held 0.5 % of the mass after the first updates and none after 50 m, while with 20,000 it won
+  // (dev drives, seed 7: converged in 5 of 18 global runs with N, 11 of 18 with 20,000).
+  bool adaptive_global_count = false;
   double resample_ess_fraction = 0.5;  // resample when ESS < fraction·(current count); [0, 1]
   bool kld_sampling = false;           // adapt the count at resampling time (Fox 2003)
   int kld_min = 500, kld_max = 20000;  // bounds of the adaptive count
@@ -54,6 +64,22 @@ struct FilterOptions {
   // three frames of one look-alike on the demo town, seed 4). ≥ 1.
   int confirm_landmarks = 2;
   double confirm_landmark_separation_m = 3.0;  // distinct: farther apart than this (m); > 0
+  // ... or, for the same models, by the road geometry alone: a set that stays tight (the
+  // LOCALIZED limits above) over confirm_tight_m of driving without the innovation test calling
+  // it LOST is confirmed with no landmark explained. Under realistic vision-language features a
+  // right pose explains about 1 in 60 confident detections, so the landmark route alone left
+  // every global start of the development drives LOCALIZING (dev drives, seed 7, 18 global runs:
+  // 0 LOCALIZED). A tight set is only as good as the sampling that found it: this route is open
+  // after a global start only when the set covered the map at global_particles_per_m (the
+  // global_particles cap did not bind), and after LOST only until poses from the whole map were
+  // injected. 0 disables. [0, 100000] m. "Tight" here is judged on the heaviest hypothesis
+  // (connected cells as in the mixture below) when it holds at least confirm_mode_mass of the
+  // posterior: the mixture keeps look-alikes alive with their small masses, and 0.5 % of the
+  // mass 200 m away makes the whole set's variance 200 m² (demo seed 1: the right pose held the
+  // rest within 3 m for 100 m while the set's variance stayed above 200 m²). The update that
+  // confirms this way keeps only that hypothesis. (0, 1].
+  double confirm_tight_m = 0;
+  double confirm_mode_mass = 0.99;
   // A detected object the map has no landmark of its kind for in view is evidence against the
   // pose only after this far (m) without any explained detection: a landmark missing from the map
   // must not make a localized car LOST, a kidnapped car must still find out.
@@ -195,6 +221,10 @@ class ParticleFilter {
   ParticleFilter(FilterOptions options, std::unique_ptr<ObservationModel> model,
                  std::shared_ptr<const map::RoadMap> map);
   void ResetAfterInit();
+  int ResampleCount();  // N, or the adaptive count of a global start (adaptive_global_count)
+  // The heaviest hypothesis's particles, weights normalized within it; empty when it holds less
+  // than confirm_mode_mass of the posterior.
+  std::vector<Particle> HeaviestHypothesis() const;
   // A model with an innovation test whose pose is not yet confirmed after a global start: the
   // set's hypotheses are kept and the likelihood tempered. After LOST the recovery stays plain
   // augmented MCL: the heaviest hypothesis is then the wrong pose, and keeping it (and tempering
@@ -220,6 +250,9 @@ class ParticleFilter {
   bool initialized_ = false;
   uint64_t updates_ = 0;
   uint64_t injections_ = 0;
+  int global_count_ = 0;  // particles of the last global initialization
+  bool tight_confirmable_ = false;  // confirm_tight_m may confirm (see there)
+  double tight_since_m_ = -1;       // driven_m_ when the set last became tight (-1: not tight)
   double ess_ = 0;
   bool have_averages_ = false;
   double log_w_slow_ = 0, log_w_fast_ = 0;  // Table 8.3's averages, in log form

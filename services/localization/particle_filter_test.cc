@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <optional>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -380,6 +381,92 @@ TEST(ParticleFilter, ConfirmationNeedsDistinctLandmarks) {
     seen->front() = Eigen::Vector2d(50, 0);  // a second landmark, 50 m from the first
     for (int i = 0; i < 3; ++i) drive.Step(**f);
     EXPECT_EQ((*f)->estimate().health, Health::kLocalized) << needed;
+  }
+}
+
+// GaussianModel with ALT-Pilot's kind of health test but no landmark evidence ever (as under
+// realistic features, where a right pose explains about one confident detection in 60); with
+// `road_only`, only the distance from the measured pose's road line (y) counts, so every pose
+// along that road, both headings, stays likely.
+class SilentModel : public GaussianModel {
+ public:
+  SilentModel(std::shared_ptr<Measured> m, std::shared_ptr<bool> road_only)
+      : GaussianModel(m), m_(std::move(m)), road_only_(std::move(road_only)) {}
+  absl::Status LogWeights(const std::vector<Particle>& particles, const Observation& obs,
+                          std::vector<double>* out) const override {
+    if (!*road_only_) return GaussianModel::LogWeights(particles, obs, out);
+    out->resize(particles.size());
+    for (size_t i = 0; i < particles.size(); ++i) {
+      const double dy = particles[i].y - m_->pose.y();
+      (*out)[i] = -dy * dy / (2 * 2.0 * 2.0);
+    }
+    return absl::OkStatus();
+  }
+  bool judges_by_agreement() const override { return true; }
+
+ private:
+  std::shared_ptr<Measured> m_;
+  std::shared_ptr<bool> road_only_;
+};
+
+TEST(ParticleFilter, AGlobalStartKeepsItsParticlesUntilTheSetConcentrates) {
+  for (bool adaptive : {true, false}) {
+    Drive drive(Ladder(), {100, 0});
+    auto road_only = std::make_shared<bool>(true);
+    FilterOptions o;
+    o.particles = 1000;
+    o.global_particles = 100000;
+    o.global_particles_per_m = 10;
+    o.adaptive_global_count = adaptive;
+    auto f = ParticleFilter::Create(o, std::make_unique<SilentModel>(drive.measured(), road_only), Ladder());
+    ASSERT_TRUE(f.ok()) << f.status();
+    ASSERT_TRUE((*f)->InitializeGlobal().ok());
+    const int global = (*f)->estimate().particle_count;
+    EXPECT_NEAR(global, 10 * Ladder()->stats().road_km * 1000, 1.0);
+    // The south road, both ways, is all the evidence says: hundreds of meters of likely poses.
+    for (int i = 0; i < 5; ++i) drive.Step(**f);
+    const int spread = (*f)->estimate().particle_count;
+    *road_only = false;  // now the pose itself
+    for (int i = 0; i < 25; ++i) drive.Step(**f);
+    const int tight = (*f)->estimate().particle_count;
+    std::printf("adaptive %d: %d particles at the start, %d along one road, %d converged\n", adaptive, global, spread,
+                tight);
+    EXPECT_TRUE(Converged(drive, **f)) << adaptive;
+    if (adaptive) {
+      EXPECT_GT(spread, 10 * o.particles) << "a set spread along a road is kept large";
+      EXPECT_LT(tight, 2 * o.particles) << "and shrinks once it has concentrated";
+    } else {
+      EXPECT_EQ(spread, o.particles);
+    }
+  }
+}
+
+TEST(ParticleFilter, WithoutLandmarksATightSetIsConfirmedAfterConfirmTightM) {
+  // {confirm_tight_m, global_particles cap, expected LOCALIZED at the end}: off; on; on but the
+  // cap left the map sampled thinner than global_particles_per_m asks (no such confirmation).
+  for (const auto& [tight_m, cap, localized] :
+       std::initializer_list<std::tuple<double, int, bool>>{{0, 40000, false}, {20, 40000, true}, {20, 5000, false}}) {
+    Drive drive(Ladder(), {100, 0});
+    FilterOptions o;
+    o.global_particles = cap;
+    o.global_particles_per_m = 10;
+    o.confirm_tight_m = tight_m;
+    auto f = ParticleFilter::Create(o, std::make_unique<SilentModel>(drive.measured(), std::make_shared<bool>(false)),
+                                    Ladder());
+    ASSERT_TRUE(f.ok()) << f.status();
+    ASSERT_TRUE((*f)->InitializeGlobal().ok());
+    double tight_at = -1;
+    for (int i = 0; i < 40; ++i) {
+      drive.Step(**f);
+      const Estimate e = (*f)->estimate();
+      if (tight_at < 0 && e.position_variance_m2 < o.localized_variance_m2) tight_at = 2.0 * (i + 1);
+      if (e.health == Health::kLocalized && tight_m > 0) {
+        EXPECT_GE(2.0 * (i + 1) - tight_at, tight_m) << "confirmed before it had been tight for confirm_tight_m";
+      }
+    }
+    ASSERT_GT(tight_at, 0);
+    ASSERT_TRUE(Converged(drive, **f));
+    EXPECT_EQ((*f)->estimate().health == Health::kLocalized, localized) << tight_m << " " << cap;
   }
 }
 

@@ -272,6 +272,17 @@ TEST_F(LocalizationServiceTest, BadRequestsGetClearStatuses) {
   EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(st.error_message().find("landmark_sigma_m"), std::string::npos) << st.error_message();
 
+  // The global start's settings: a per-meter density out of range, a mode mass of 0.
+  for (int bad = 0; bad < 2; ++bad) {
+    v1::InitializeRequest global = AroundRequest(StartPose(), 1);
+    if (bad == 0) global.mutable_config()->mutable_filter()->set_global_particles_per_m(5000);
+    if (bad == 1) global.mutable_config()->mutable_filter()->set_confirm_mode_mass(0);
+    st = Initialize(global, &est);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << bad;
+    EXPECT_NE(st.error_message().find(bad == 0 ? "global_particles_per_m" : "confirm_mode_mass"), std::string::npos)
+        << st.error_message();
+  }
+
   v1::InitializeRequest method = AroundRequest(StartPose(), 1);
   method.mutable_config()->set_method("teleport");
   EXPECT_EQ(Initialize(method, &est).error_code(), grpc::StatusCode::INVALID_ARGUMENT);

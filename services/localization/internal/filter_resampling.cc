@@ -66,6 +66,23 @@ uint64_t BinKey(const Particle& p, const KldOptions& o) {
 
 }  // namespace
 
+int KldCount(const std::vector<Particle>& particles, int draws, const KldOptions& o, std::mt19937_64& rng) {
+  if (particles.empty() || draws <= 0) return o.min_count;
+  std::unordered_set<uint64_t> bins;
+  bins.reserve(static_cast<size_t>(std::min<int>(draws, 1 << 20)));
+  const double step = 1.0 / draws;
+  const double r = random::Uniform01(rng) * step;
+  double c = particles[0].weight;
+  size_t i = 0;
+  for (int m = 0; m < draws; ++m) {
+    const double u = r + m * step;
+    while (u > c && i + 1 < particles.size()) c += particles[++i].weight;
+    bins.insert(BinKey(particles[i], o));
+  }
+  const double bound = std::ceil(KldBound(static_cast<int>(bins.size()), o.epsilon, o.z));
+  return static_cast<int>(std::clamp<double>(bound, o.min_count, o.max_count));
+}
+
 std::vector<Particle> KldResample(const std::vector<Particle>& particles, const KldOptions& o, std::mt19937_64& rng) {
   std::vector<double> cumulative(particles.size());
   double c = 0;

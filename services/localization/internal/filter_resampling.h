@@ -39,6 +39,11 @@ std::vector<Particle> KldResample(const std::vector<Particle>& particles, const 
 // Fox's bound M_χ for k non-empty bins (0 for k ≤ 1).
 double KldBound(int k, double epsilon, double z);
 
+// The particle count Fox's KLD-sampling settles at for this weighted set, without resampling it:
+// M_χ for the (x, y, θ) bins of options.bin_m / bin_rad that a systematic draw of `draws`
+// particles by weight occupies, clamped to [min_count, max_count]. One uniform draw from `rng`.
+int KldCount(const std::vector<Particle>& particles, int draws, const KldOptions& options, std::mt19937_64& rng);
+
 }  // namespace altpilot::localization::internal
 
 #endif  // ALTPILOT_SERVICES_LOCALIZATION_INTERNAL_FILTER_RESAMPLING_H_

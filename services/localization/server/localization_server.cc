@@ -69,6 +69,9 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
            {"filter.recovery_local_sd_m", &filter.recovery_local_sd_m},
            {"filter.recovery_local_growth", &filter.recovery_local_growth},
            {"filter.recovery_fraction", &filter.recovery_fraction},
+           {"filter.global_particles_per_m", &filter.global_particles_per_m},
+           {"filter.confirm_tight_m", &filter.confirm_tight_m},
+           {"filter.confirm_mode_mass", &filter.confirm_mode_mass},
            {"filter.unconfirmed_tempering", &filter.unconfirmed_tempering},
            {"filter.lost_agreement_threshold", &filter.lost_agreement_threshold},
            {"filter.unmapped_evidence_after_m", &filter.unmapped_evidence_after_m},
@@ -96,6 +99,11 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
                             c.GetBool("observation.scale_free_visibility", obs.scale_free_visibility));
   ALTPILOT_ASSIGN_OR_RETURN(filter.sequential_innovation,
                             c.GetBool("filter.sequential_innovation", filter.sequential_innovation));
+  ALTPILOT_ASSIGN_OR_RETURN(filter.adaptive_global_count,
+                            c.GetBool("filter.adaptive_global_count", filter.adaptive_global_count));
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("filter.global_particles", filter.global_particles));
+  if (auto s = InRange("filter.global_particles", v, 0, 1000000); !s.ok()) return s;
+  filter.global_particles = static_cast<int>(v);
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("filter.lost_after_updates", filter.lost_after_updates));
   if (auto s = InRange("filter.lost_after_updates", v, 1, 1000000); !s.ok()) return s;
   filter.lost_after_updates = static_cast<int>(v);

@@ -113,6 +113,10 @@ absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& c, const Loc
       f.has_display_subsample(), f.display_subsample(), "filter.display_subsample", "[0, 100000]",
       [](double v) { return v <= 1e5; }, &fo.display_subsample));
   if (f.has_seed()) fo.seed = f.seed();
+  chain(Set(
+      f.has_global_particles(), f.global_particles(), "filter.global_particles", "[0, 1000000]",
+      [](double v) { return v <= 1e6; }, &fo.global_particles));
+  if (f.has_adaptive_global_count()) fo.adaptive_global_count = f.adaptive_global_count();
   MotionOptions& m = fo.motion;
   chain(Set(f.has_motion_alpha1(), f.motion_alpha1(), "filter.motion_alpha1", ">= 0", kNonNegative, &m.alpha1));
   chain(Set(f.has_motion_alpha2(), f.motion_alpha2(), "filter.motion_alpha2", ">= 0", kNonNegative, &m.alpha2));
@@ -174,6 +178,10 @@ absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& c, const Loc
             &fo.recovery_local_sd_m},
            {f.has_recovery_local_growth(), f.recovery_local_growth(), "filter.recovery_local_growth",
             &fo.recovery_local_growth},
+           {f.has_global_particles_per_m(), f.global_particles_per_m(), "filter.global_particles_per_m",
+            &fo.global_particles_per_m},
+           {f.has_confirm_tight_m(), f.confirm_tight_m(), "filter.confirm_tight_m", &fo.confirm_tight_m},
+           {f.has_confirm_mode_mass(), f.confirm_mode_mass(), "filter.confirm_mode_mass", &fo.confirm_mode_mass},
        }) {
     // Ranges are checked by ValidateLocalizerOptions below, which names the field.
     chain(Set(has, value, name, "finite", [](double x) { return std::isfinite(x); }, field));
