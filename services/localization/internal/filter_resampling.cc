@@ -33,9 +33,12 @@ double ReweightLogSumExp(const std::vector<double>& log_likelihood, std::vector<
   return log_total;
 }
 
-std::vector<Particle> LowVarianceResample(const std::vector<Particle>& particles, int count, std::mt19937_64& rng) {
-  std::vector<Particle> out;
-  out.reserve(count);
+namespace {
+
+// Table 4.4's systematic draw: calls pick(i) for each of `count` particles drawn by weight, with
+// one uniform draw from `rng`.
+template <typename F>
+void SystematicDraw(const std::vector<Particle>& particles, int count, std::mt19937_64& rng, F&& pick) {
   const double step = 1.0 / count;
   const double r = random::Uniform01(rng) * step;
   double c = particles[0].weight;
@@ -43,9 +46,19 @@ std::vector<Particle> LowVarianceResample(const std::vector<Particle>& particles
   for (int m = 0; m < count; ++m) {
     const double u = r + m * step;
     while (u > c && i + 1 < particles.size()) c += particles[++i].weight;
-    out.push_back(particles[i]);
-    out.back().weight = step;
+    pick(i);
   }
+}
+
+}  // namespace
+
+std::vector<Particle> LowVarianceResample(const std::vector<Particle>& particles, int count, std::mt19937_64& rng) {
+  std::vector<Particle> out;
+  out.reserve(count);
+  SystematicDraw(particles, count, rng, [&](size_t i) {
+    out.push_back(particles[i]);
+    out.back().weight = 1.0 / count;
+  });
   return out;
 }
 
@@ -70,15 +83,7 @@ int KldCount(const std::vector<Particle>& particles, int draws, const KldOptions
   if (particles.empty() || draws <= 0) return o.min_count;
   std::unordered_set<uint64_t> bins;
   bins.reserve(static_cast<size_t>(std::min<int>(draws, 1 << 20)));
-  const double step = 1.0 / draws;
-  const double r = random::Uniform01(rng) * step;
-  double c = particles[0].weight;
-  size_t i = 0;
-  for (int m = 0; m < draws; ++m) {
-    const double u = r + m * step;
-    while (u > c && i + 1 < particles.size()) c += particles[++i].weight;
-    bins.insert(BinKey(particles[i], o));
-  }
+  SystematicDraw(particles, draws, rng, [&](size_t i) { bins.insert(BinKey(particles[i], o)); });
   const double bound = std::ceil(KldBound(static_cast<int>(bins.size()), o.epsilon, o.z));
   return static_cast<int>(std::clamp<double>(bound, o.min_count, o.max_count));
 }
