@@ -117,7 +117,8 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
         near += std::hypot(p.x() - g.x(), p.y() - g.y()) < 5.0 &&
                 std::abs(std::remainder(p.theta() - g.theta(), 2 * M_PI)) < 0.5;
       }
-      const double near_share = estimate.particles().empty() ? 0.0 : static_cast<double>(near) / estimate.particles().size();
+      const double near_share =
+          estimate.particles().empty() ? 0.0 : static_cast<double>(near) / estimate.particles().size();
       std::fprintf(stderr, "trace %s %s s=%d d=%.1f err=%.2f var=%.2f scale=%.3f health=%s rec=%d near=%.3f n=%u\n",
                    spec.method.c_str(), spec.map.c_str(), spec.scenario, truth.distance_m(),
                    std::hypot(estimate.pose().pose().x() - g.x(), estimate.pose().pose().y() - g.y()), estimate.position_variance_m2(),

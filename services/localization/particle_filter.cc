@@ -187,14 +187,13 @@ void ParticleFilter::ResetAfterInit() {
 
 absl::Status ParticleFilter::InitializeGlobal() {
   int count = options_.global_particles > 0 ? options_.global_particles : options_.particles;
+  bool covered = true;  // the map sampled at global_particles_per_m (the cap did not bind)
   if (options_.global_particles_per_m > 0) {
-    const double per_road = options_.global_particles_per_m * map_->stats().road_km * 1000.0;
-    count = static_cast<int>(std::clamp<double>(std::round(per_road), options_.particles,
-                                                std::max(count, options_.particles)));
+    const double per_road = std::round(options_.global_particles_per_m * map_->stats().road_km * 1000.0);
+    count = static_cast<int>(std::clamp<double>(per_road, options_.particles, std::max(count, options_.particles)));
+    covered = count >= per_road;
   }
   global_count_ = count;
-  const bool covered = options_.global_particles_per_m <= 0 ||
-                       count >= std::round(options_.global_particles_per_m * map_->stats().road_km * 1000.0);
   const std::vector<geo::Pose2> poses =
       map_->SamplePoses(count, random::SplitMix64(options_.seed ^ 0x676c6f62616cULL), true);
   if (poses.empty()) return absl::FailedPreconditionError("particle filter: the map has no road surface to sample");

@@ -67,9 +67,9 @@ struct FilterOptions {
   // ... or, for the same models, by the road geometry alone: a set that stays tight (the
   // LOCALIZED limits above) over confirm_tight_m of driving without the innovation test calling
   // it LOST is confirmed with no landmark explained. Under realistic vision-language features a
-  // right pose explains about 1 in 60 confident detections, so the landmark route alone left
-  // every global start of the development drives LOCALIZING (dev drives, seed 7, 18 global runs:
-  // 0 LOCALIZED). A tight set is only as good as the sampling that found it: this route is open
+  // right pose explains about 1 in 60 confident detections, so the landmark route alone left a
+  // global start LOCALIZING with the set within 1.5 m of the truth at 2–4 m² for 150 m (a
+  // carla-town02 development drive, seed 7). A tight set is only as good as the sampling that found it: this route is open
   // after a global start only when the set covered the map at global_particles_per_m (the
   // global_particles cap did not bind), and after LOST only until poses from the whole map were
   // injected. 0 disables. [0, 100000] m. "Tight" here is judged on the heaviest hypothesis
