@@ -44,106 +44,75 @@ absl::StatusOr<std::unique_ptr<Stack>> Stack::Start(const StackOptions& options)
   std::unique_ptr<Stack> s(new Stack());
   s->options_ = options;
   const Config& c = options.config;
-  const auto runs = [&options](const char* name) { return options.services.count(name) > 0; };
 
   auto mc = map::server::MapServerConfigFrom(c.Section("map"));
   if (!mc.ok()) return mc.status();
-  if (!options.map_osm.empty()) mc->osm_path = options.map_osm;
-  mc->import_landmarks = options.import_landmarks;
-  if (!options.store_path.empty()) mc->store_path = options.store_path;
-  if (options.free_ports) Free(&mc->server);
-  s->map_address_ = mc->server.address;
-  if (runs("map")) {
-    auto m = map::server::MapServer::Start(*mc);
-    if (!m.ok()) return m.status();
-    s->map_ = std::move(*m);
-    s->map_address_ = s->map_->address();
-    s->describe_.push_back(Line("map", *s->map_));
-  }
-
+  s->map_config_ = std::move(*mc);
+  if (!options.map_osm.empty()) s->map_config_.osm_path = options.map_osm;
+  s->map_config_.import_landmarks = options.import_landmarks;
+  if (!options.store_path.empty()) s->map_config_.store_path = options.store_path;
   auto so = sim::server::SimServerOptionsFrom(c.Section("sim"));
   if (!so.ok()) return so.status();
-  if (options.free_ports) Free(&*so);
-  s->sim_address_ = so->address;
-  if (runs("sim")) {
-    auto m = sim::server::SimServer::Start(*so);
-    if (!m.ok()) return m.status();
-    s->sim_ = std::move(*m);
-    s->sim_address_ = s->sim_->address();
-    s->describe_.push_back(Line("sim", *s->sim_));
-  }
-
+  s->sim_config_ = std::move(*so);
   auto pc = perception::server::PerceptionServerConfigFrom(c.Section("perception"));
   if (!pc.ok()) return pc.status();
-  if (options.free_ports) Free(&pc->server);
-  s->perception_address_ = pc->server.address;
-  if (runs("perception")) {
-    if (auto st = s->StartPerceptionOn(pc->server.address); !st.ok()) return st;
-    s->describe_.push_back(Line("perception", *s->perception_));
-  }
-
+  s->perception_config_ = std::move(*pc);
   auto lc = localization::server::LocalizationServerConfigFrom(c.Section("localization"));
   if (!lc.ok()) return lc.status();
-  if (options.free_ports) Free(&lc->server);
-  lc->source.map_service = s->map_address_;
-  s->localization_address_ = lc->server.address;
-  if (runs("localization")) {
-    auto m = localization::server::LocalizationServer::Start(*lc);
-    if (!m.ok()) return m.status();
-    s->localization_ = std::move(*m);
-    s->localization_address_ = s->localization_->address();
-    s->describe_.push_back(Line("localization", *s->localization_));
-  }
-
+  s->localization_config_ = std::move(*lc);
   auto plc = planner::server::PlannerServerConfigFrom(c.Section("planner"));
   if (!plc.ok()) return plc.status();
-  if (options.free_ports) Free(&plc->server);
-  plc->source.map_service = s->map_address_;
-  s->planner_address_ = plc->server.address;
-  if (runs("planner")) {
-    auto m = planner::server::PlannerServer::Start(*plc);
-    if (!m.ok()) return m.status();
-    s->planner_ = std::move(*m);
-    s->planner_address_ = s->planner_->address();
-    s->describe_.push_back(Line("planner", *s->planner_));
-  }
-
+  s->planner_config_ = std::move(*plc);
   auto pic = pilot::server::PilotServerConfigFrom(c.Section("pilot"));
   if (!pic.ok()) return pic.status();
-  if (options.free_ports) Free(&pic->server);
-  pic->pilot.sim = s->sim_address_;
-  pic->pilot.perception = s->perception_address_;
-  pic->pilot.localization = s->localization_address_;
-  pic->pilot.planner = s->planner_address_;
-  s->pilot_address_ = pic->server.address;
-  if (runs("pilot")) {
-    auto m = pilot::server::PilotServer::Start(*pic);
-    if (!m.ok()) return m.status();
-    s->pilot_ = std::move(*m);
-    s->pilot_address_ = s->pilot_->address();
-    s->describe_.push_back(Line("pilot", *s->pilot_));
-  }
-
+  s->pilot_config_ = std::move(*pic);
   auto gc = goal_gateway::server::GoalGatewayServerConfigFrom(c.Section("goal_gateway"));
   if (!gc.ok()) return gc.status();
+  s->gateway_config_ = std::move(*gc);
   if (options.free_ports) {
-    Free(&gc->server);
-    gc->rest.address = "127.0.0.1:0";
-    gc->gateway.store_path = ":memory:";
+    for (rpc::ServerOptions* o : {&s->map_config_.server, &s->sim_config_, &s->perception_config_.server,
+                                  &s->localization_config_.server, &s->planner_config_.server,
+                                  &s->pilot_config_.server, &s->gateway_config_.server}) {
+      Free(o);
+    }
+    s->gateway_config_.rest.address = "127.0.0.1:0";
+    s->gateway_config_.gateway.store_path = ":memory:";
   }
-  if (!options.goals_store_path.empty()) gc->gateway.store_path = options.goals_store_path;
-  gc->gateway.map_service = s->map_address_;
-  if (!c.Has("goal_gateway.vehicles")) {
-    gc->gateway.vehicles = {{gc->gateway.default_vehicle, s->pilot_address_}};
+  if (!options.goals_store_path.empty()) s->gateway_config_.gateway.store_path = options.goals_store_path;
+
+  // In dependency order: each service learns the addresses of those it calls (the ports they got).
+  for (const char* name : {"map", "sim", "perception", "localization", "planner", "pilot", "goal_gateway"}) {
+    const std::string service = name;
+    if (service == "localization") s->localization_config_.source.map_service = s->map_config_.server.address;
+    if (service == "planner") s->planner_config_.source.map_service = s->map_config_.server.address;
+    if (service == "pilot") {
+      pilot::server::PilotConfig& p = s->pilot_config_.pilot;
+      p.sim = s->sim_config_.address;
+      p.perception = s->perception_config_.server.address;
+      p.localization = s->localization_config_.server.address;
+      p.planner = s->planner_config_.server.address;
+    }
+    if (service == "goal_gateway") {
+      s->gateway_config_.gateway.map_service = s->map_config_.server.address;
+      if (!c.Has("goal_gateway.vehicles")) {
+        s->gateway_config_.gateway.vehicles = {
+            {s->gateway_config_.gateway.default_vehicle, s->pilot_config_.server.address}};
+      }
+    }
+    if (options.services.count(service) > 0) {
+      if (auto st = s->Launch(service); !st.ok()) return st;
+      s->describe_.push_back(s->DescribeService(service));
+    }
   }
-  s->goal_gateway_address_ = gc->server.address;
-  if (runs("goal_gateway")) {
-    auto m = goal_gateway::server::GoalGatewayServer::Start(*gc);
-    if (!m.ok()) return m.status();
-    s->goal_gateway_ = std::move(*m);
-    s->goal_gateway_address_ = s->goal_gateway_->address();
+  s->map_address_ = s->map_config_.server.address;
+  s->sim_address_ = s->sim_config_.address;
+  s->perception_address_ = s->perception_config_.server.address;
+  s->localization_address_ = s->localization_config_.server.address;
+  s->planner_address_ = s->planner_config_.server.address;
+  s->pilot_address_ = s->pilot_config_.server.address;
+  s->goal_gateway_address_ = s->gateway_config_.server.address;
+  if (s->goal_gateway_) {
     s->rest_url_ = s->goal_gateway_->rest_url();
-    s->describe_.push_back(Line("goal_gateway", *s->goal_gateway_));
     if (!s->rest_url_.empty()) s->describe_.push_back("rest: " + s->rest_url_);
     s->dashboard_url_ = s->goal_gateway_->dashboard_url();
     if (!s->dashboard_url_.empty()) s->describe_.push_back("dashboard: " + s->dashboard_url_);
@@ -155,23 +124,88 @@ absl::StatusOr<std::unique_ptr<Stack>> Stack::Start(const StackOptions& options)
   return s;
 }
 
-absl::Status Stack::StartPerceptionOn(const std::string& address) {
-  auto pc = perception::server::PerceptionServerConfigFrom(options_.config.Section("perception"));
-  if (!pc.ok()) return pc.status();
-  pc->server.address = address;
-  if (options_.free_ports) pc->server.metrics_address = "";
-  auto m = perception::server::PerceptionServer::Start(*pc);
+namespace {
+
+// "host:port" with the port replaced.
+std::string WithPort(const std::string& address, int port) {
+  return absl::StrCat(address.substr(0, address.rfind(':')), ":", port);
+}
+
+// Starts a server and pins its options to the ports it got (port 0 resolved), so a restart binds
+// the same ones and its callers find it again.
+template <typename Server, typename ConfigT>
+absl::Status StartInto(const ConfigT& config, rpc::ServerOptions* options, std::unique_ptr<Server>* out) {
+  auto m = Server::Start(config);
   if (!m.ok()) return m.status();
-  perception_ = std::move(*m);
-  perception_address_ = perception_->address();
+  *out = std::move(*m);
+  options->address = (*out)->address();
+  if (!options->metrics_address.empty() && (*out)->metrics_port() != 0) {
+    options->metrics_address = WithPort(options->metrics_address, (*out)->metrics_port());
+  }
   return absl::OkStatus();
 }
 
-void Stack::StopPerception() { perception_.reset(); }
+}  // namespace
 
-absl::Status Stack::RestartPerception() {
-  if (perception_) return absl::OkStatus();
-  return StartPerceptionOn(perception_address_);
+absl::Status Stack::Launch(const std::string& service) {
+  if (service == "map") return StartInto(map_config_, &map_config_.server, &map_);
+  if (service == "sim") return StartInto(sim_config_, &sim_config_, &sim_);
+  if (service == "perception") return StartInto(perception_config_, &perception_config_.server, &perception_);
+  if (service == "localization") {
+    return StartInto(localization_config_, &localization_config_.server, &localization_);
+  }
+  if (service == "planner") return StartInto(planner_config_, &planner_config_.server, &planner_);
+  if (service == "pilot") return StartInto(pilot_config_, &pilot_config_.server, &pilot_);
+  if (service == "goal_gateway") {
+    auto st = StartInto(gateway_config_, &gateway_config_.server, &goal_gateway_);
+    if (st.ok() && goal_gateway_->rest_port() != 0) {
+      gateway_config_.rest.address = WithPort(gateway_config_.rest.address, goal_gateway_->rest_port());
+    }
+    return st;
+  }
+  return absl::InvalidArgumentError(absl::StrCat("unknown service '", service, "'"));
+}
+
+std::string Stack::DescribeService(const std::string& service) const {
+  if (service == "map") return Line("map", *map_);
+  if (service == "sim") return Line("sim", *sim_);
+  if (service == "perception") return Line("perception", *perception_);
+  if (service == "localization") return Line("localization", *localization_);
+  if (service == "planner") return Line("planner", *planner_);
+  if (service == "pilot") return Line("pilot", *pilot_);
+  return Line("goal_gateway", *goal_gateway_);
+}
+
+bool Stack::Running(const std::string& service) const {
+  if (service == "map") return map_ != nullptr;
+  if (service == "sim") return sim_ != nullptr;
+  if (service == "perception") return perception_ != nullptr;
+  if (service == "localization") return localization_ != nullptr;
+  if (service == "planner") return planner_ != nullptr;
+  if (service == "pilot") return pilot_ != nullptr;
+  return goal_gateway_ != nullptr;
+}
+
+absl::Status Stack::Stop(const std::string& service) {
+  if (options_.services.count(service) == 0) {
+    return absl::InvalidArgumentError(absl::StrCat("service '", service, "' does not run in this stack"));
+  }
+  if (service == "map") map_.reset();
+  if (service == "sim") sim_.reset();
+  if (service == "perception") perception_.reset();
+  if (service == "localization") localization_.reset();
+  if (service == "planner") planner_.reset();
+  if (service == "pilot") pilot_.reset();
+  if (service == "goal_gateway") goal_gateway_.reset();
+  return absl::OkStatus();
+}
+
+absl::Status Stack::Restart(const std::string& service) {
+  if (options_.services.count(service) == 0) {
+    return absl::InvalidArgumentError(absl::StrCat("service '", service, "' does not run in this stack"));
+  }
+  if (Running(service)) return absl::OkStatus();
+  return Launch(service);
 }
 
 std::vector<std::string> Stack::Describe() const { return describe_; }

@@ -71,18 +71,34 @@ class Stack {
   // "name: host:port" lines (and metrics), in start order.
   std::vector<std::string> Describe() const;
 
-  // Stops perception (its port goes dark) and starts it again on the same port: fault injection
-  // for the service-level tests and `demo --kill-perception`.
-  void StopPerception();
-  absl::Status RestartPerception();
+  // Fault injection for the service-level tests: Stop shuts one service down (its port goes dark;
+  // "map", "perception", "localization", "planner", "pilot" or "goal_gateway"), Restart starts it
+  // again with the same config on the same ports. A restarted service keeps nothing in memory from
+  // before (sessions, routes, the gateway's run tokens and an in-memory store are new).
+  // INVALID_ARGUMENT for another name or a service that does not run here.
+  absl::Status Stop(const std::string& service);
+  absl::Status Restart(const std::string& service);
+  void StopPerception() { (void)Stop("perception"); }
+  absl::Status RestartPerception() { return Restart("perception"); }
 
   void Shutdown();
 
  private:
   Stack() = default;
-  absl::Status StartPerceptionOn(const std::string& address);
+  // Starts one service from its config below, then pins that config to the ports it got.
+  absl::Status Launch(const std::string& service);
+  std::string DescribeService(const std::string& service) const;
+  bool Running(const std::string& service) const;
 
   StackOptions options_;
+  // Each service's config, with the addresses of the services it calls filled in.
+  map::server::MapServerConfig map_config_;
+  rpc::ServerOptions sim_config_;
+  perception::server::PerceptionServerConfig perception_config_;
+  localization::server::LocalizationServerConfig localization_config_;
+  planner::server::PlannerServerConfig planner_config_;
+  pilot::server::PilotServerConfig pilot_config_;
+  goal_gateway::server::GoalGatewayServerConfig gateway_config_;
   std::string map_address_, sim_address_, perception_address_, localization_address_, planner_address_,
       pilot_address_, goal_gateway_address_, rest_url_, dashboard_url_;
   std::vector<std::string> describe_;

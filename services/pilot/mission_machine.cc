@@ -165,6 +165,21 @@ TickDecision MissionMachine::Step(const TickInput& in) {
     }
     return d;
   }
+  if (!in.have_route) {
+    // The planner lost the route (it restarted): stop and plan again from the estimate; after a
+    // failed re-plan, creep on and retry as after relocalizing.
+    d.drive = DriveMode::kStop;
+    if (in.distance_m >= plan_not_before_m_) {
+      d.plan_route = true;
+      d.reason = "the route was lost: re-planning";
+    } else {
+      state_ = MissionState::kLocalizing;
+      localizing_since_m_ = in.distance_m;
+      d.state = state_;
+      d.reason = replan_note;
+    }
+    return d;
+  }
   const double to_goal = (in.estimate - in.goal_on_road).norm();
   const bool at_route_end = in.remaining_m >= 0 && in.remaining_m <= config_.arrival_radius_m;
   if (standing && (to_goal <= config_.arrival_radius_m || (at_route_end && to_goal <= config_.arrival_offset_m))) {

@@ -188,6 +188,31 @@ TEST(MissionMachine, AFailedReplanIsRetriedFurtherOn) {
   EXPECT_EQ(m.Step(in).state, MissionState::kDriving);
 }
 
+TEST(MissionMachine, ARouteThePlannerLostIsPlannedAgainFromTheEstimate) {
+  MissionConfig c;
+  c.replan_retry_m = 20;
+  MissionMachine m(c);
+  TickInput in = StartDriving(m);
+  in.distance_m = 50;
+  ASSERT_EQ(m.Step(in).drive, DriveMode::kFollowRoute);
+  in.have_route = false;  // a restarted planner answered "unknown route"
+  TickDecision d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kDriving) << "still localized: no relocalizing";
+  EXPECT_EQ(d.drive, DriveMode::kStop);
+  EXPECT_TRUE(d.plan_route);
+  EXPECT_NE(d.reason.find("re-planning"), std::string::npos) << d.reason;
+  in.route_error = "no route to the goal: unreachable";  // the re-plan failed: creep on and retry
+  d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kLocalizing);
+  EXPECT_FALSE(d.plan_route);
+  in.route_error.clear();
+  in.distance_m = 71;
+  in.speed_m_s = 1;
+  EXPECT_TRUE(m.Step(in).plan_route);
+  in.have_route = true;
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving);
+}
+
 TEST(MissionMachine, FailsForGoodOnRouteErrorsAndTimeouts) {
   MissionMachine m({});
   m.Start();

@@ -1,10 +1,14 @@
 // The service-level test: every service on its own port over real gRPC, a mission driven by the
-// pilot on a generated town in simulation; the car must arrive near the goal (truth), and when the
-// perception service dies mid-mission the car must stop and then resume when it is back.
+// pilot on a generated town in simulation; the car must arrive near the goal (truth). Each service
+// in turn is killed mid-mission and started again: without one the car needs to drive, it must
+// stop within a second of sim time, then resume and arrive when the service is back; without the
+// others it drives on.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -83,9 +87,38 @@ TEST_F(PilotServiceTest, DrivesAMissionToTheGoalOverGrpc) {
   EXPECT_LT(r->ape_mean_m, 3.0);
 }
 
-TEST_F(PilotServiceTest, StopsWhenPerceptionDiesAndResumesWhenItIsBack) {
-  // Start a long mission and watch it.
+// One service killed mid-mission and started again (same ports, nothing kept in memory).
+struct Fault {
+  const char* service;
+  // The car cannot drive without it: a stop must start within 1 s of sim time. Without the others
+  // (the map service, whose data the services hold; the gateway, which only relays) it drives on.
+  bool needed_to_drive;
+};
+
+class ServiceFaultTest : public PilotServiceTest, public ::testing::WithParamInterface<Fault> {
+ protected:
+  void SetUp() override {
+    // A store on disk, and the map loaded at start: what a restarted map service comes back with.
+    store_ = map::testing::TempPath(std::string("fault_landmarks_") + GetParam().service + ".db");
+    std::remove(store_.c_str());
+    cli::StackOptions so;
+    so.store_path = store_;
+    so.map_osm = *town_;
+    auto s = cli::Stack::Start(so);
+    ASSERT_TRUE(s.ok()) << s.status();
+    stack_ = std::move(*s);
+  }
+  void TearDown() override {
+    stack_.reset();
+    for (const char* suffix : {"", "-wal", "-shm"}) std::remove((store_ + suffix).c_str());
+  }
+  std::string store_;
+};
+
+TEST_P(ServiceFaultTest, TheMissionSurvivesAServiceKilledAndRestarted) {
+  const Fault fault = GetParam();
   cli::MissionSpec spec = Spec(250);
+  spec.max_sim_s = 300;
   auto pilot = v1::PilotService::NewStub(rpc::MakeChannel(stack_->pilot()));
   std::ostringstream log;
   // RunMission blocks until the end, so drive it on a thread and inject the fault from here.
@@ -97,49 +130,71 @@ TEST_F(PilotServiceTest, StopsWhenPerceptionDiesAndResumesWhenItIsBack) {
   auto reader = pilot->Watch(&ctx, v1::WatchMissionRequest());
   v1::MissionStatus st;
   double killed_at = -1, stopped_at = -1, safe_at = -1, resumed_at = -1, restart_at = -1;
-  std::string stop_reason;
+  double max_speed_down = 0;  // while the service was down
+  std::string stop_reason, final_state;
   while (reader->Read(&st)) {
     if (st.state() == v1::MISSION_STATE_ARRIVED || st.state() == v1::MISSION_STATE_FAILED ||
         st.state() == v1::MISSION_STATE_CANCELLED) {
-      if (killed_at >= 0 || st.tick() > 0) break;
-      continue;  // the previous mission's final status
+      if (killed_at < 0 && st.tick() == 0) continue;  // the previous mission's final status
+      final_state = v1::MissionState_Name(st.state());
+      break;
     }
-    if (killed_at < 0 && st.state() == v1::MISSION_STATE_DRIVING && st.speed_m_s() > 4.0) {
-      stack_->StopPerception();
-      killed_at = st.time_s();
+    if (killed_at < 0) {
+      if (st.state() == v1::MISSION_STATE_DRIVING && st.speed_m_s() > 4.0) {
+        ASSERT_TRUE(stack_->Stop(fault.service).ok());
+        killed_at = st.time_s();
+      }
       continue;
     }
-    if (killed_at >= 0 && safe_at < 0 && st.safe_stop()) {
+    if (restart_at < 0) max_speed_down = std::max(max_speed_down, st.speed_m_s());
+    if (safe_at < 0 && st.safe_stop()) {
       safe_at = st.time_s();
       stop_reason = st.reason();
     }
     if (safe_at >= 0 && stopped_at < 0 && st.speed_m_s() < 0.1) stopped_at = st.time_s();
-    if (stopped_at >= 0 && restart_at < 0 && st.time_s() > stopped_at + 1.0) {
-      ASSERT_TRUE(stack_->RestartPerception().ok());
+    // Restart 1 s after the standstill, or after 5 s of driving on without the service.
+    const double restart_after = fault.needed_to_drive ? (stopped_at < 0 ? 1e9 : stopped_at + 1.0) : killed_at + 5.0;
+    if (restart_at < 0 && st.time_s() > restart_after) {
+      ASSERT_TRUE(stack_->Restart(fault.service).ok());
       restart_at = st.time_s();
     }
-    if (restart_at >= 0 && !st.safe_stop() && st.speed_m_s() > 1.0) {
-      resumed_at = st.time_s();
-      ctx.TryCancel();
-      break;
-    }
+    if (restart_at >= 0 && resumed_at < 0 && !st.safe_stop() && st.speed_m_s() > 1.0) resumed_at = st.time_s();
+    if (killed_at >= 0 && restart_at < 0 && st.time_s() > killed_at + 60) break;  // never stopped
   }
+  ctx.TryCancel();
   (void)reader->Finish();
-  v1::CancelMissionRequest cancel;
-  v1::MissionStatus cancelled;
-  auto cctx = rpc::MakeClientContext(milliseconds(5000));
-  (void)pilot->CancelMission(cctx.get(), cancel, &cancelled);
+  if (final_state.empty()) {
+    v1::CancelMissionRequest cancel;
+    v1::MissionStatus cancelled;
+    auto cctx = rpc::MakeClientContext(milliseconds(5000));
+    (void)pilot->CancelMission(cctx.get(), cancel, &cancelled);
+  }
   runner.join();
-  std::printf("perception killed at %.1f s: safe stop at %.1f s, standstill at %.1f s; restarted at %.1f s, moving again at %.1f s\n",
-              killed_at, safe_at, stopped_at, restart_at, resumed_at);
+  std::printf("%s killed at %.1f s (sim): safe stop at %.1f s, standstill at %.1f s, top speed while down %.1f m/s; "
+              "restarted at %.1f s, moving again at %.1f s; mission %s\n",
+              fault.service, killed_at, safe_at, stopped_at, max_speed_down, restart_at, resumed_at,
+              final_state.c_str());
   ASSERT_GE(killed_at, 0) << "the car never drove faster than 4 m/s\n" << log.str();
-  ASSERT_GE(safe_at, 0) << "no safe stop after perception died";
-  EXPECT_LE(safe_at - killed_at, 1.0) << "the stop must start within a second of sim time";
-  ASSERT_GE(stopped_at, 0) << "the car did not come to a standstill";
-  EXPECT_LE(stopped_at - killed_at, 3.0) << "from ≤ 8 m/s a controlled stop takes ≤ 2 s";
-  ASSERT_GE(resumed_at, 0) << "the car did not resume after perception came back";
-  EXPECT_NE(stop_reason.find("perception"), std::string::npos) << stop_reason;
+  if (fault.needed_to_drive) {
+    ASSERT_GE(safe_at, 0) << "no safe stop after " << fault.service << " died";
+    EXPECT_LE(safe_at - killed_at, 1.0) << "the stop must start within a second of sim time";
+    ASSERT_GE(stopped_at, 0) << "the car did not come to a standstill";
+    EXPECT_LE(stopped_at - killed_at, 3.0) << "from ≤ 8 m/s a controlled stop takes ≤ 2 s";
+    EXPECT_NE(stop_reason.find(fault.service), std::string::npos) << stop_reason;
+  } else {
+    EXPECT_LT(safe_at, 0) << "stopped without " << fault.service << ": " << stop_reason;
+  }
+  ASSERT_GE(restart_at, 0) << "the service was never restarted\n" << log.str();
+  ASSERT_TRUE(result.ok()) << result.status() << "\n" << log.str();
+  EXPECT_EQ(result->state, "ARRIVED") << result->reason << "\n" << log.str();
+  EXPECT_LT(result->final_goal_error_m, 3.0);
 }
+
+INSTANTIATE_TEST_SUITE_P(EveryService, ServiceFaultTest,
+                         ::testing::Values(Fault{"perception", true}, Fault{"localization", true},
+                                           Fault{"planner", true}, Fault{"map", false},
+                                           Fault{"goal_gateway", false}),
+                         [](const ::testing::TestParamInfo<Fault>& p) { return std::string(p.param.service); });
 
 }  // namespace
 }  // namespace altpilot

@@ -41,6 +41,7 @@ class GoalGatewayServer {
   std::string address() const { return runner_->address(); }
   int metrics_port() const { return runner_->metrics_port(); }
   std::string rest_url() const { return rest_ ? rest_->base_url() : ""; }
+  int rest_port() const { return rest_ ? rest_->port() : 0; }
   std::string dashboard_url() const { return rest_ ? rest_->dashboard_url() : ""; }
   GoalGateway& gateway() { return *gateway_; }
   void Shutdown();

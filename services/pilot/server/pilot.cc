@@ -49,6 +49,43 @@ localization::Health FromProto(v1::LocalizationHealth h) {
 
 bool Finite(double v) { return std::isfinite(v); }
 
+// a ⊕ b: the pose b (in a's frame) composed onto a; odometry increments compose this way.
+v1::Pose2 Compose(const v1::Pose2& a, const v1::Pose2& b) {
+  const double c = std::cos(a.theta()), s = std::sin(a.theta());
+  v1::Pose2 out;
+  out.set_x(a.x() + c * b.x() - s * b.y());
+  out.set_y(a.y() + s * b.x() + c * b.y());
+  out.set_theta(std::remainder(a.theta() + b.theta(), 2 * M_PI));
+  return out;
+}
+
+// A new session for a localization service that no longer knows the mission's (it restarted):
+// about the last estimate moved on by the odometry it missed, its spread widened by what dead
+// reckoning over that distance may have drifted; from a global start again when the estimate was
+// LOST, or not yet localized after a global start.
+v1::InitializeRequest Resume(const v1::InitializeRequest& first, const v1::PoseEstimate& last,
+                             const v1::Pose2& missed_odometry) {
+  v1::InitializeRequest init = first;
+  if (last.updates() == 0) return init;  // nothing learned since the first start
+  if (last.health() == v1::LOST || (first.global() && last.health() != v1::LOCALIZED)) {
+    init.set_global(true);
+    return init;
+  }
+  v1::PoseWithCovariance* around = init.mutable_around();
+  *around = last.pose();
+  *around->mutable_pose() = Compose(last.pose().pose(), missed_odometry);
+  const double d = std::hypot(missed_odometry.x(), missed_odometry.y());
+  const double drift_m = 0.5 + 0.05 * d, drift_rad = 0.05 + 0.01 * d;
+  if (around->covariance_size() != 9) {
+    around->clear_covariance();
+    for (int i = 0; i < 9; ++i) around->add_covariance(0.0);
+  }
+  around->set_covariance(0, around->covariance(0) + drift_m * drift_m);
+  around->set_covariance(4, around->covariance(4) + drift_m * drift_m);
+  around->set_covariance(8, around->covariance(8) + drift_rad * drift_rad);
+  return init;
+}
+
 std::string Failure(const char* service, const std::string& address, const grpc::Status& st) {
   return absl::StrCat(service, " at ", address, " did not answer: ", st.error_message(), " (",
                       rpc::FromGrpcStatus(st).code() == absl::StatusCode::kDeadlineExceeded ? "deadline" : "error", ")");
@@ -231,6 +268,8 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     }
   }
 
+  // Odometry the localization service has not received (its updates failed), sent with the next.
+  v1::Pose2 missed_odometry;
   v1::ControlCommand command;
   command.set_brake(1.0);
   std::string route_id, route_error;
@@ -304,7 +343,8 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     // 3. Localization: motion-only when perception did not answer.
     v1::UpdateRequest up;
     up.set_session_id(id);
-    *up.mutable_odometry_delta() = frame.odometry_delta();
+    missed_odometry = Compose(missed_odometry, frame.odometry_delta());
+    *up.mutable_odometry_delta() = missed_odometry;
     if (have_perception) *up.mutable_perception() = perception;
     up.set_time_s(frame.time_s());
     up.set_wheel_speed_m_s(frame.speed_m_s());
@@ -322,6 +362,24 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
         have_estimate = true;
       } else if (failure.empty()) {
         failure = Failure("localization", config_.localization, st);
+      }
+      // An update that timed out may still have been applied: its odometry is not sent again.
+      if (st.ok() || st.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) missed_odometry = v1::Pose2();
+      if (st.error_code() == grpc::StatusCode::NOT_FOUND) {
+        // The service restarted without the session: open it again where the car is.
+        const v1::InitializeRequest again = Resume(init, estimate, missed_odometry);
+        auto ictx = rpc::MakeClientContext(config_.initialize_deadline);
+        v1::PoseEstimate resumed;
+        const grpc::Status ist = clients_->localization->Initialize(ictx.get(), again, &resumed);
+        if (ist.ok()) {
+          ALTPILOT_LOG(INFO) << "pilot: " << id << ": localization lost the session; resumed "
+                             << (again.global() ? "from a global start" : "about the last estimate");
+          estimate = std::move(resumed);
+          missed_odometry = v1::Pose2();
+          failure = "localization restarted: resuming the session";
+        } else {
+          failure = Failure("localization", config_.localization, ist);
+        }
       }
     }
     // 4. The mission's decision.
@@ -416,6 +474,13 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
           for (const auto& [why, n] : planned.rejections()) absl::StrAppend(&reason, " ", why, " ", n);
           absl::StrAppend(&reason, "): braking");
         }
+      } else if (st.error_code() == grpc::StatusCode::NOT_FOUND) {
+        // The planner restarted without the route: the machine plans it again next tick.
+        reason = "the planner lost the route: stopping to re-plan";
+        safe_stop = true;
+        route_id.clear();
+        remaining_m = -1;
+        status.clear_route();
       } else {
         reason = Failure("planner", config_.planner, st);
         safe_stop = true;

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Builds the suite with sanitizers in its own build directory and runs it there.
+#   scripts/sanitize.sh address   ASan + UBSan (build-asan/): the unit and integration tests
+#   scripts/sanitize.sh thread    TSan (build-tsan/): the tests of the threaded servers
+#                                 (rpc, pilot, localization service, map service, gateway)
+# Extra arguments go to ctest (e.g. -R Pilot). A report fails the test it came from: ASan and
+# UBSan abort on the first error (-fno-sanitize-recover), TSan exits non-zero (halt_on_error).
+# Logs: /tmp/altpilot-sanitize-KIND.log. Takes about an hour per kind on 2 cores.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+KIND=${1:?usage: scripts/sanitize.sh address|thread [ctest args…]}
+shift
+case "$KIND" in
+  address) DIR=build-asan; SAN=address,undefined
+           TESTS=(-L "unit|integration") ;;
+  thread)  DIR=build-tsan; SAN=thread
+           TESTS=(-L "unit|integration" -R "Rpc|Pilot|LocalizationService|MapService|GoalGateway|Landmark|ElasticTaskQueue") ;;
+  *) echo "unknown sanitizer kind: $KIND (address or thread)" >&2; exit 2 ;;
+esac
+LOG=/tmp/altpilot-sanitize-$KIND.log
+# -O1 keeps the instrumented tests fast enough; the frame pointers keep the reports readable.
+cmake -S . -B "$DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DALTPILOT_SANITIZE="$SAN" -DALTPILOT_BUILD_BENCHMARKS=OFF -DALTPILOT_WERROR=ON > "$LOG"
+cmake --build "$DIR" -j"${JOBS:-2}" >> "$LOG" 2>&1 || { tail -40 "$LOG"; exit 1; }
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
+cd "$DIR"
+ctest -j"${JOBS:-2}" --timeout 1800 --output-on-failure "${TESTS[@]}" "$@" 2>&1 | tee -a "$LOG" | tail -60
