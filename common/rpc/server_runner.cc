@@ -70,6 +70,8 @@ absl::StatusOr<std::unique_ptr<ServerRunner>> ServerRunner::Start(const ServerOp
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, 30000);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 10000);
   for (grpc::Service* s : services) builder.RegisterService(s);
+  runner->reflection_v1_ = std::make_unique<ReflectionV1Relay>();
+  builder.RegisterCallbackGenericService(runner->reflection_v1_.get());
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
   interceptors.push_back(std::make_unique<MetricsInterceptorFactory>(runner->metrics_.get()));
   builder.experimental().SetInterceptorCreators(std::move(interceptors));
@@ -79,6 +81,7 @@ absl::StatusOr<std::unique_ptr<ServerRunner>> ServerRunner::Start(const ServerOp
     return absl::UnavailableError(absl::StrCat("cannot listen on ", options.address,
                                                " (address in use, or not an address of this machine?)"));
   }
+  runner->reflection_v1_->SetChannel(runner->server_->InProcessChannel(grpc::ChannelArguments()));
   if (auto* health = runner->server_->GetHealthCheckService()) {
     health->SetServingStatus(true);
     for (const std::string& name : options.health_names) health->SetServingStatus(name, true);
@@ -92,6 +95,7 @@ absl::StatusOr<std::unique_ptr<ServerRunner>> ServerRunner::Start(const ServerOp
 ServerRunner::~ServerRunner() {
   Shutdown(std::chrono::milliseconds(500));
   Wait();
+  if (reflection_v1_) reflection_v1_->SetChannel(nullptr);  // the in-process channel before the server
   StopExposer();
 }
 

@@ -12,6 +12,7 @@
 
 #include "absl/status/statusor.h"
 #include "common/rpc/metrics.h"
+#include "common/rpc/reflection_v1.h"
 
 namespace altpilot::rpc {
 
@@ -30,7 +31,8 @@ struct ServerOptions {
 };
 
 // Starts a gRPC server for a set of services with what every altpilot service has: gRPC health
-// checking (each service marked SERVING), server reflection, per-RPC Prometheus metrics and a
+// checking (each service marked SERVING), server reflection (v1alpha, and v1 through
+// ReflectionV1Relay), per-RPC Prometheus metrics and a
 // /metrics endpoint. Lifecycle: Start → (serve) → Shutdown → Wait. Services must outlive the runner.
 class ServerRunner {
  public:
@@ -59,6 +61,8 @@ class ServerRunner {
   std::shared_ptr<prometheus::Registry> registry_;
   std::unique_ptr<RpcMetrics> metrics_;
   std::unique_ptr<prometheus::Exposer> exposer_;
+  // Before server_: destroyed after it.
+  std::unique_ptr<ReflectionV1Relay> reflection_v1_;
   std::unique_ptr<grpc::Server> server_;
   std::vector<std::string> service_names_;
   int port_ = 0;

@@ -54,12 +54,12 @@ int HealthCheck(const std::shared_ptr<grpc::Channel>& channel, const std::string
   return bytes.size() >= 2 && bytes[0] == 0x08 ? bytes[1] : 0;
 }
 
-std::string ReflectionListServices(const std::shared_ptr<grpc::Channel>& channel) {
+std::string ReflectionListServices(const std::shared_ptr<grpc::Channel>& channel, const std::string& version) {
   grpc::GenericStub stub(channel);
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
   grpc::CompletionQueue cq;
-  auto call = stub.PrepareCall(&ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  auto call = stub.PrepareCall(&ctx, "/grpc.reflection." + version + ".ServerReflection/ServerReflectionInfo", &cq);
   void* tag = nullptr;
   bool ok = false;
   auto step = [&](void* t) { return cq.Next(&tag, &ok) && tag == t && ok; };
@@ -79,7 +79,7 @@ std::string ReflectionListServices(const std::shared_ptr<grpc::Channel>& channel
   cq.Shutdown();
   while (cq.Next(&tag, &ok)) {
   }
-  return ToString(response);
+  return status.ok() ? ToString(response) : std::string();
 }
 
 std::string HttpGet(int port, const std::string& path) {

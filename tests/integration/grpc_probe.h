@@ -15,9 +15,10 @@ namespace altpilot::testing {
 // ServingStatus number (1 = SERVING, 2 = NOT_SERVING) or -1 on an RPC error.
 int HealthCheck(const std::shared_ptr<grpc::Channel>& channel, const std::string& service);
 
-// grpc.reflection.v1alpha.ServerReflection list_services: the raw response bytes (service names
-// appear in them as strings), or empty on failure.
-std::string ReflectionListServices(const std::shared_ptr<grpc::Channel>& channel);
+// grpc.reflection.<version>.ServerReflection list_services ("v1alpha" or "v1"): the raw response
+// bytes (service names appear in them as strings), or empty on failure.
+std::string ReflectionListServices(const std::shared_ptr<grpc::Channel>& channel,
+                                   const std::string& version = "v1alpha");
 
 // HTTP GET http://127.0.0.1:port/path; empty on failure.
 std::string HttpGet(int port, const std::string& path);

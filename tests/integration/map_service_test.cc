@@ -410,6 +410,17 @@ TEST_F(MapServiceTest, HealthReflectionAndMetrics) {
   EXPECT_EQ(testing::HealthCheck(channel_, "altpilot.v1.MapService"), 1);  // SERVING, by its own name too
   const std::string services = testing::ReflectionListServices(channel_);
   EXPECT_NE(services.find("altpilot.v1.MapService"), std::string::npos);
+  // v1 (what current tools ask first) answers the same, relayed to v1alpha; a few streams at once.
+  std::vector<std::thread> askers;
+  std::atomic<int> answered{0};
+  for (int i = 0; i < 4; ++i) {
+    askers.emplace_back([&] {
+      const std::string v1 = testing::ReflectionListServices(channel_, "v1");
+      if (v1.find("altpilot.v1.MapService") != std::string::npos) ++answered;
+    });
+  }
+  for (auto& t : askers) t.join();
+  EXPECT_EQ(answered.load(), 4);
   ASSERT_TRUE(Load(osm_).ok());
   v1::GetLandmarkRequest greq;
   greq.set_id("nope");
