@@ -89,6 +89,23 @@ absl::StatusOr<LandmarkChange> LandmarkCatalog::Add(const Landmark& landmark) {
   return change;
 }
 
+absl::StatusOr<LandmarkChange> LandmarkCatalog::AddOnce(const Landmark& landmark) {
+  absl::MutexLock wl(&write_mu_);
+  auto last = store_->LastChange(landmark.id);
+  if (!last.ok()) return last.status();
+  if (last->has_value() && (*last)->kind == LandmarkChange::Kind::kDeleted) {
+    return absl::FailedPreconditionError(absl::StrCat("landmark '", landmark.id, "' was created by this request and ",
+                                                      "deleted since (revision ", (*last)->revision,
+                                                      "): a new request_id creates another"));
+  }
+  auto change = store_->Create(landmark);
+  if (!change.ok()) return change;
+  FeatureBatch features;
+  ApplyLocked(*change, &features);
+  CacheFeatures(features);
+  return change;
+}
+
 absl::StatusOr<LandmarkChange> LandmarkCatalog::Update(const Landmark& landmark) {
   absl::MutexLock wl(&write_mu_);
   auto change = store_->Update(landmark);

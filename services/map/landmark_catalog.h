@@ -43,6 +43,9 @@ class LandmarkCatalog {
                                                                  std::shared_ptr<const text::TextEncoder> encoder);
 
   absl::StatusOr<LandmarkChange> Add(const Landmark& landmark);
+  // Add for a landmark whose id stands for one client request, so that no retry makes it twice:
+  // ALREADY_EXISTS while it exists (as Add), FAILED_PRECONDITION once it was deleted.
+  absl::StatusOr<LandmarkChange> AddOnce(const Landmark& landmark);
   absl::StatusOr<LandmarkChange> Update(const Landmark& landmark);
   absl::StatusOr<LandmarkChange> Remove(const std::string& id);
   // Upsert semantics of LandmarkStore::Upsert (idempotent import).

@@ -38,6 +38,9 @@ class LandmarkStore {
   // first), at most `limit` (0 = no limit). Replaying them onto a mirror at `after` gives the
   // store as of the last one.
   virtual absl::StatusOr<std::vector<LandmarkChange>> ChangesSince(uint64_t after, size_t limit) const = 0;
+  // The latest change of landmark `id` (the log keeps one per landmark ever stored: for a deleted
+  // one, its deletion), or nullopt when no landmark ever had this id.
+  virtual absl::StatusOr<std::optional<LandmarkChange>> LastChange(const std::string& id) const = 0;
   virtual uint64_t Revision() const = 0;
   virtual absl::StatusOr<size_t> Count() const = 0;
 

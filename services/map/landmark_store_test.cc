@@ -175,6 +175,24 @@ TEST_P(LandmarkStoreTest, TheChangeLogKeepsOneEntryPerLandmark) {
   EXPECT_EQ(c->revision, 304u);
 }
 
+TEST_P(LandmarkStoreTest, TheLastChangeOfALandmarkOutlivesItsDeletion) {
+  auto a = store_->Create(Make("bench"));
+  ASSERT_TRUE(a.ok());
+  auto last = store_->LastChange(a->landmark.id);
+  ASSERT_TRUE(last.ok()) << last.status();
+  ASSERT_TRUE(last->has_value());
+  EXPECT_EQ((*last)->kind, LandmarkChange::Kind::kCreated);
+  ASSERT_TRUE(store_->Delete(a->landmark.id).ok());
+  last = store_->LastChange(a->landmark.id);
+  ASSERT_TRUE(last.ok() && last->has_value());
+  EXPECT_EQ((*last)->kind, LandmarkChange::Kind::kDeleted);
+  EXPECT_EQ((*last)->revision, 2u);
+  EXPECT_EQ((*last)->landmark.tag, "bench");
+  last = store_->LastChange("lm_never");
+  ASSERT_TRUE(last.ok());
+  EXPECT_FALSE(last->has_value());
+}
+
 TEST_P(LandmarkStoreTest, InvalidInputIsRejectedAndChangesNothing) {
   for (const std::string& tag : std::vector<std::string>{"", "   ", "one two three four", std::string(65, 'a'), "bad\x01tag", "\xff\xfe"}) {
     auto c = store_->Create(Make(tag));

@@ -376,6 +376,30 @@ absl::StatusOr<std::vector<LandmarkChange>> PostgresLandmarkStore::ChangesSince(
   return out;
 }
 
+absl::StatusOr<std::optional<LandmarkChange>> PostgresLandmarkStore::LastChange(const std::string& id) const {
+  PgParams params;
+  params.Text(id);
+  absl::MutexLock lock(&mu_);
+  std::optional<LandmarkChange> out;
+  auto s = db_->Read([&]() -> absl::Status {
+    ALTPILOT_ASSIGN_OR_RETURN(PgResult r, PgQuery(db_->get(),
+                                                  "SELECT " ALTPILOT_LANDMARK_COLUMNS ", kind, time_ms FROM changes "
+                                                  "WHERE id = $1 ORDER BY revision DESC LIMIT 1",
+                                                  params));
+    out.reset();
+    if (PQntuples(r.get()) == 0) return absl::OkStatus();
+    LandmarkChange c;
+    c.landmark = RowToLandmark(r.get(), 0);
+    c.revision = c.landmark.revision;
+    c.kind = static_cast<LandmarkChange::Kind>(PgNum<int>(r.get(), 0, 9));
+    c.time_ms = PgNum<int64_t>(r.get(), 0, 10);
+    out = std::move(c);
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
 uint64_t PostgresLandmarkStore::Revision() const {
   absl::MutexLock lock(&mu_);
   uint64_t revision = 0;

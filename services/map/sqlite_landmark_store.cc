@@ -411,6 +411,24 @@ absl::StatusOr<std::vector<LandmarkChange>> SqliteLandmarkStore::ChangesSince(ui
   return out;
 }
 
+absl::StatusOr<std::optional<LandmarkChange>> SqliteLandmarkStore::LastChange(const std::string& id) const {
+  absl::MutexLock lock(&mu_);
+  Stmt s(db_,
+         "SELECT id, lat, lon, tag, source, osm_ref, created_ms, updated_ms, revision, kind, time_ms FROM changes "
+         "WHERE id = ?1 ORDER BY revision DESC LIMIT 1");
+  if (auto st = s.ok(); !st.ok()) return st;
+  s.Bind(1, id);
+  const int rc = s.Step();
+  if (rc == SQLITE_DONE) return std::optional<LandmarkChange>();
+  if (rc != SQLITE_ROW) return s.Error(rc);
+  LandmarkChange c;
+  c.landmark = RowToLandmark(s);
+  c.revision = c.landmark.revision;
+  c.kind = static_cast<LandmarkChange::Kind>(s.Int(9));
+  c.time_ms = s.Int(10);
+  return std::optional<LandmarkChange>(std::move(c));
+}
+
 uint64_t SqliteLandmarkStore::Revision() const {
   absl::MutexLock lock(&mu_);
   Stmt s(db_, "SELECT COALESCE(MAX(revision), 0) FROM changes");

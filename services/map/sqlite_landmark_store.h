@@ -28,6 +28,7 @@ class SqliteLandmarkStore : public LandmarkStore {
   absl::StatusOr<std::vector<Landmark>> List(const std::optional<LatLonBox>& box, size_t limit) const override;
   absl::StatusOr<std::vector<LandmarkChange>> Upsert(const std::vector<Landmark>& landmarks) override;
   absl::StatusOr<std::vector<LandmarkChange>> ChangesSince(uint64_t after, size_t limit) const override;
+  absl::StatusOr<std::optional<LandmarkChange>> LastChange(const std::string& id) const override;
   uint64_t Revision() const override;
   absl::StatusOr<size_t> Count() const override;
   absl::Status PutFeatures(const std::string& encoder_key,

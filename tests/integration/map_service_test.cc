@@ -281,6 +281,16 @@ TEST_F(MapServiceTest, CreateWithARequestIdIsIdempotent) {
   v1::Landmark bad;
   EXPECT_EQ(create(std::string(65, 'r'), "fountain", &bad).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(create(std::string("a\nb"), "fountain", &bad).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  // Deleted in the meantime: a late retry does not bring it back.
+  v1::DeleteLandmarkRequest del;
+  del.set_id(first.id());
+  v1::DeleteLandmarkResponse deleted;
+  auto dctx = rpc::MakeClientContext(milliseconds(5000));
+  ASSERT_TRUE(stub_->DeleteLandmark(dctx.get(), del, &deleted).ok());
+  const grpc::Status late = create("3f1c9a52-retry-me", "fountain", &bad);
+  EXPECT_EQ(late.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(late.error_message().find("deleted since"), std::string::npos) << late.error_message();
+  EXPECT_EQ(fountains(), before + 1);
 }
 
 // LoadMap opens files on the server: with map.load_dirs only under those directories, and never

@@ -345,7 +345,7 @@ grpc::ServerUnaryReactor* MapGrpcService::CreateLandmark(grpc::CallbackServerCon
   }
   if (auto s = ValidateLandmark(lm); !s.ok()) return rpc::FinishNow(ctx, s);
   return Offload(ctx, [this, lm, resp]() -> absl::Status {
-    auto c = state_->catalog().Add(lm);
+    auto c = lm.id.empty() ? state_->catalog().Add(lm) : state_->catalog().AddOnce(lm);
     if (!c.ok() && absl::IsAlreadyExists(c.status()) && !lm.id.empty()) {
       // A retry of a create that went through: the first call's landmark (as it is now).
       auto first = state_->catalog().Get(lm.id);
