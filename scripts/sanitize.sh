@@ -18,9 +18,10 @@ case "$KIND" in
   *) echo "unknown sanitizer kind: $KIND (address or thread)" >&2; exit 2 ;;
 esac
 LOG=/tmp/altpilot-sanitize-$KIND.log
-# -O1 keeps the instrumented tests fast enough; the frame pointers keep the reports readable.
+# -O1 keeps the instrumented tests fast enough. Warnings are the normal build's to judge: with the
+# sanitizers GCC 12 warns falsely (maybe-uninitialized inside std::regex and std::function).
 cmake -S . -B "$DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-  -DALTPILOT_SANITIZE="$SAN" -DALTPILOT_BUILD_BENCHMARKS=OFF -DALTPILOT_WERROR=ON > "$LOG"
+  -DALTPILOT_SANITIZE="$SAN" -DALTPILOT_BUILD_BENCHMARKS=OFF -DALTPILOT_WERROR=OFF > "$LOG"
 cmake --build "$DIR" -j"${JOBS:-2}" >> "$LOG" 2>&1 || { tail -40 "$LOG"; exit 1; }
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -360,6 +360,34 @@ TEST_F(GoalGatewayTest, IdleSocketsAndOpenStreamsCannotStarveIt) {
   EXPECT_NE(too_large.find("100000000 bytes"), std::string::npos) << too_large;
 }
 
+// Shutdown closes every open connection: a client that trickles its request a byte at a time
+// never lets a read time out, and once held the gateway's shutdown for as long as it trickled.
+TEST_F(GoalGatewayTest, ShutdownCutsOffSlowAndIdleConnections) {
+  std::vector<std::unique_ptr<testing::RawSocket>> idle;
+  for (int i = 0; i < 4; ++i) idle.push_back(std::make_unique<testing::RawSocket>(port_));
+  testing::RawSocket slow(port_);
+  ASSERT_TRUE(slow.Send("GET /v1/healthz HTTP/1.1\r\nHost: x\r\nX-Slow: "));
+  std::atomic<bool> cut_off{false};
+  std::atomic<int> sent{0};
+  std::thread trickler([&] {
+    for (int i = 0; i < 300; ++i) {  // 30 s at most
+      if (!slow.Send("a")) {
+        cut_off = true;
+        return;
+      }
+      ++sent;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  });
+  while (sent.load() < 3) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(stack_->Stop("goal_gateway").ok());
+  const int sent_at_stop = sent.load();
+  trickler.join();
+  EXPECT_TRUE(cut_off.load()) << "the slow client sent all " << sent.load() << " bytes: Shutdown waited for it";
+  EXPECT_LT(sent.load(), sent_at_stop + 3) << "the server kept reading after Shutdown returned";
+  for (auto& s : idle) EXPECT_EQ(s->Receive("HTTP"), "") << "an idle connection got an answer instead of a close";
+}
+
 TEST_F(GoalGatewayTest, AnswersCarrySecurityHeadersAndTheMediaTypeIsCheckedExactly) {
   auto health = Get("/v1/healthz", nullptr);
   ASSERT_TRUE(health);

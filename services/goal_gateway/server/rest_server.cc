@@ -1,5 +1,7 @@
 #include "services/goal_gateway/server/rest_server.h"
 
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -272,10 +274,45 @@ std::string RestServer::dashboard_url() const {
   return dashboard_ ? absl::StrCat(scheme_, "://", host_, ":", port_, "/") : "";
 }
 
+namespace {
+
+// Shuts down (both directions) every connection this process accepted on local `port`: the
+// sockets httplib's workers are blocked reading from or writing to. Their reads return at once,
+// so the workers close them and finish; without this a client trickling a request a byte at a
+// time held Shutdown for as long as it kept trickling (every read succeeds, so no read timeout).
+// httplib does not hand out its accepted sockets; on Linux each is an fd of this process whose
+// local port is the server's and that does not listen.
+void ShutdownAcceptedConnections(int port) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd", ec)) {
+    int fd = -1;
+    if (!absl::SimpleAtoi(entry.path().filename().string(), &fd) || fd < 0) continue;
+    sockaddr_storage local{};
+    socklen_t len = sizeof(local);
+    if (getsockname(fd, reinterpret_cast<sockaddr*>(&local), &len) != 0) continue;  // not a socket
+    int local_port = -1;
+    if (local.ss_family == AF_INET) local_port = ntohs(reinterpret_cast<const sockaddr_in&>(local).sin_port);
+    if (local.ss_family == AF_INET6) local_port = ntohs(reinterpret_cast<const sockaddr_in6&>(local).sin6_port);
+    if (local_port != port) continue;
+    int listening = 0;
+    socklen_t optlen = sizeof(listening);
+    if (getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &optlen) != 0 || listening) continue;
+    ::shutdown(fd, SHUT_RDWR);
+  }
+}
+
+}  // namespace
+
 void RestServer::Shutdown() {
   stopping_->store(true);
-  if (http_) http_->stop();
-  if (thread_.joinable()) thread_.join();
+  if (!http_) return;
+  http_->stop();  // the listening socket is closed: nothing more is accepted
+  // The listener's thread returns once every connection's worker has finished: a worker between
+  // two ticks of an event stream sees `stopping_` within a second, the others are cut off here.
+  if (thread_.joinable()) {
+    ShutdownAcceptedConnections(port_);
+    thread_.join();
+  }
 }
 
 RestServer::~RestServer() { Shutdown(); }
