@@ -22,8 +22,9 @@ PACKAGES=(
 # Only for the test suite: the browser the dashboard's end-to-end test drives, and Debian's
 # docker-compose to validate docker-compose.yml (no Docker engine is needed for that), and the
 # PostgreSQL server the landmark store tests start (as the `postgres` user when run as root), and
-# iproute2 for the split car/edge run in network namespaces.
-TEST_PACKAGES=(chromium docker-compose python3-yaml postgresql iproute2)
+# iproute2 (with tc) and nftables for the split car/edge runs in network namespaces, one of them
+# over a degraded link.
+TEST_PACKAGES=(chromium docker-compose python3-yaml postgresql iproute2 nftables)
 
 deps() {
   local missing=() wanted=("${PACKAGES[@]}")

@@ -6,8 +6,10 @@
 // link comes back and the landmark must reach the car's localization. Bytes per tick and per-RPC
 // latency across the link are measured and written to tests/artifacts/split_deployment.json.
 //
-// The REST API on the edge is HTTPS (rest.tls). Needs root and `ip netns` (iproute2). Where namespaces cannot be made the test says why and is
-// skipped, never passed.
+// A sibling runs a shorter mission over a slow, lossy, narrow link (tc, nftables).
+//
+// The REST API on the edge is HTTPS (rest.tls). Needs root and `ip netns` (iproute2). Where
+// namespaces cannot be made the test says why and is skipped, never passed.
 #include <fcntl.h>
 #include <sched.h>
 #include <unistd.h>
@@ -122,6 +124,39 @@ class SplitNetwork {
     }
     return total;
   }
+  // Degrades the link in both directions (each end's egress): `delay_ms` ± `jitter_ms`, `loss_pct`
+  // of the packets dropped at random, at most `rate_kbit`. With sch_netem (the kernel may not
+  // have it) all of it is netem's; else the loss is nftables' and the rate tc's token bucket, and
+  // no delay is added. Returns what was applied, or empty with `*why` on failure.
+  std::string Degrade(int delay_ms, int jitter_ms, int loss_pct, int rate_kbit, std::string* why) {
+    std::string applied;
+    for (const auto& [ns, dev] : {std::pair{edge_, edge_if_}, std::pair{car_, car_if_}}) {
+      const std::string in = "ip netns exec " + ns + " ";
+      const std::string netem = absl::StrCat(in, "tc qdisc add dev ", dev, " root netem delay ", delay_ms, "ms ",
+                                             jitter_ms, "ms loss ", loss_pct, "% rate ", rate_kbit, "kbit");
+      if (Shell(netem) == 0) {
+        applied = absl::StrCat("netem: delay ", delay_ms, " ms ± ", jitter_ms, " ms, loss ", loss_pct, " %, rate ",
+                               rate_kbit, " kbit/s");
+        continue;
+      }
+      const std::vector<std::string> steps = {
+          absl::StrCat(in, "tc qdisc add dev ", dev, " root tbf rate ", rate_kbit, "kbit burst 32kbit latency 400ms"),
+          in + "nft add table inet altpilot_faults",
+          in + "nft add chain inet altpilot_faults out '{ type filter hook output priority 0; }'",
+          absl::StrCat(in, "nft add rule inet altpilot_faults out oifname ", dev, " numgen random mod 100 '<' ",
+                       loss_pct, " drop"),
+      };
+      for (const std::string& step : steps) {
+        if (Shell(step) != 0) {
+          *why = "`" + step + "` failed";
+          return "";
+        }
+      }
+      applied = absl::StrCat("no sch_netem in this kernel, so no delay; loss ", loss_pct,
+                             " % (nftables), rate ", rate_kbit, " kbit/s (tc tbf)");
+    }
+    return applied;
+  }
   const std::string& edge() const { return edge_; }
   const std::string& car() const { return car_; }
 
@@ -153,7 +188,94 @@ class SplitDeploymentTest : public ::testing::Test {
     std::error_code ec;
     std::filesystem::remove_all(dir_, ec);
   }
-  std::string dir_;
+
+  // This run's certificates, operator token and town (of `size_m`).
+  void Prepare(int size_m) {
+    certs_ = dir_ + "/certs";
+    ASSERT_EQ(Shell(source_ + "/scripts/make-test-certs.sh " + certs_), 0);
+    std::ofstream(dir_ + "/tokens.yaml") << "tokens:\n  - {token: " << kOperatorToken
+                                         << ", role: operator, name: split-test}\n";
+    town_ = dir_ + "/town.osm";
+    ASSERT_EQ(Shell(absl::StrCat(bin_, " town --out ", town_, " --seed 3 --size ", size_m)), 0);
+  }
+  std::vector<std::string> Tls(const std::string& node) const {
+    return {"--set", "tls.ca=" + certs_ + "/ca.pem", "--set", "tls.cert=" + certs_ + "/" + node + ".pem",
+            "--set", "tls.key=" + certs_ + "/" + node + ".key"};
+  }
+  // The edge: the deploy config as shipped, with this run's files.
+  std::vector<std::string> EdgeArgv(const SplitNetwork& net) const {
+    std::vector<std::string> argv = {IpPath(),   "netns", "exec", net.edge(), bin_, "up", "--config",
+                                     source_ + "/deploy/car-edge/edge.yaml",
+                                     "--set", "map.landmarks.store=" + dir_ + "/edge/landmarks.db",
+                                     "--set", "goal_gateway.goals.store=" + dir_ + "/edge/goals.db",
+                                     "--set", "goal_gateway.auth.tokens_file=" + dir_ + "/tokens.yaml",
+                                     // The car's simulator writes the given map here (one filesystem).
+                                     "--set", "map.map.load_dirs=[" + dir_ + "/work]"};
+    for (const std::string& a : Tls("edge")) argv.push_back(a);
+    for (const std::string& a :
+         {"goal_gateway.rest.tls.cert=" + certs_ + "/edge.pem", "goal_gateway.rest.tls.key=" + certs_ + "/edge.key"}) {
+      argv.push_back("--set");
+      argv.push_back(a);
+    }
+    return argv;
+  }
+  // The car: its services and one mission of at least `min_route_m`, the map and landmarks from
+  // the edge.
+  std::vector<std::string> CarArgv(const SplitNetwork& net, int min_route_m) const {
+    const std::string given = dir_ + "/work/given.osm";
+    std::vector<std::string> argv = {IpPath(), "netns", "exec", net.car(), bin_, "drive", "--config",
+                                     source_ + "/deploy/car-edge/car.yaml",
+                                     "--set", "localization.map_path=" + given,
+                                     "--set", "planner.map_path=" + given,
+                                     "--set", "localization.landmarks_cache=" + dir_ + "/work/landmarks-cache.json",
+                                     "--map", town_, "--goal-xy", "0,0", "--min-route", std::to_string(min_route_m),
+                                     "--seed", "1", "--work-dir", dir_ + "/work", "--oracle-world",
+                                     // The detection thresholds of near-oracle features.
+                                     "--set", "localization.observation.agreement_min_similarity=0.7",
+                                     "--set", "localization.observation.miss_penalty=0.1"};
+    for (const std::string& a : Tls("car")) argv.push_back(a);
+    return argv;
+  }
+  // The test as a client on the car, over the same mutual TLS.
+  void ConnectAsCar() {
+    auto tls_config = Config::FromYaml(absl::StrCat("tls: {ca: ", certs_, "/ca.pem, cert: ", certs_,
+                                                    "/car.pem, key: ", certs_, "/car.key}"));
+    ASSERT_TRUE(tls_config.ok()) << tls_config.status();
+    auto car_tls = rpc::TlsConfigFrom(*tls_config);
+    ASSERT_TRUE(car_tls.ok()) << car_tls.status();
+    rpc::SetProcessTls(*car_tls);
+  }
+  // An operator on the edge adds a landmark (REST over HTTPS, as the dashboard does): its revision,
+  // or 0 with `*why`. httplib makes its socket on the calling thread: a thread in the edge's namespace.
+  uint64_t AddLandmarkOnTheEdge(const SplitNetwork& net, const std::string& tag, std::string* why) const {
+    int status = 0;
+    std::string body;
+    std::thread desk([&] {
+      if (!SplitNetwork::Enter(net.edge())) return;
+      httplib::SSLClient cli(kEdgeAddress, 8080);
+      cli.set_ca_cert_path((certs_ + "/ca.pem").c_str());
+      cli.enable_server_certificate_verification(true);
+      cli.set_connection_timeout(5);
+      cli.set_read_timeout(10);
+      httplib::Headers headers = {{"Authorization", std::string("Bearer ") + kOperatorToken}};
+      auto res = cli.Post("/v1/landmarks", headers,
+                          R"({"positionMap": {"x": 5, "y": 5}, "tag": ")" + tag + R"("})", "application/json");
+      if (!res) return;
+      status = res->status;
+      body = res->body;
+    });
+    desk.join();
+    const auto added = nlohmann::json::parse(body, nullptr, false);
+    if (status != 200 || !added.is_object() || !added.contains("revision")) {
+      *why = absl::StrCat("HTTP ", status, ": ", body);
+      return 0;
+    }
+    return std::stoull(added["revision"].get<std::string>());
+  }
+
+  std::string dir_, certs_, town_;
+  const std::string bin_ = testing::BinDir() + "/altpilot";
+  const std::string source_ = ALTPILOT_SOURCE_DIR;
 };
 
 // Waits until `pred(status)` holds for the latest status, the mission ends, or `timeout` passes.
@@ -171,6 +293,43 @@ bool WaitFor(Observed& seen, Pred pred, std::chrono::milliseconds timeout) {
   return false;
 }
 
+// The pilot's Watch stream read into `seen` on a thread of its own, until the mission ends or the
+// watch is destroyed.
+class PilotWatch {
+ public:
+  PilotWatch(const std::string& pilot_address, Observed* seen)
+      : stub_(v1::PilotService::NewStub(rpc::MakeChannel(pilot_address))) {
+    ctx_.set_deadline(std::chrono::system_clock::now() + std::chrono::minutes(10));
+    thread_ = std::thread([this, seen] {
+      auto reader = stub_->Watch(&ctx_, v1::WatchMissionRequest());
+      v1::MissionStatus st;
+      while (reader->Read(&st)) {
+        absl::MutexLock l(&seen->mu);
+        seen->latest = st;
+        ++seen->statuses;
+        if (st.state() == v1::MISSION_STATE_ARRIVED || st.state() == v1::MISSION_STATE_FAILED ||
+            st.state() == v1::MISSION_STATE_CANCELLED) {
+          seen->ended = true;
+          break;
+        }
+      }
+      const grpc::Status finished = reader->Finish();
+      absl::MutexLock l(&seen->mu);
+      seen->ended = true;
+      seen->end = finished.ok() ? "ok" : finished.error_message();
+    });
+  }
+  ~PilotWatch() {
+    ctx_.TryCancel();
+    thread_.join();
+  }
+
+ private:
+  std::unique_ptr<v1::PilotService::Stub> stub_;
+  grpc::ClientContext ctx_;
+  std::thread thread_;
+};
+
 TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp) {
   SplitNetwork net;
   if (const std::string why = net.Create(); !why.empty()) GTEST_SKIP() << "no split network: " << why;
@@ -178,92 +337,16 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
   // thread or socket yet, so all of them are made in the car's namespace.
   ASSERT_TRUE(SplitNetwork::Enter(net.car())) << "setns into " << net.car();
 
-  const std::string bin = testing::BinDir() + "/altpilot";
-  const std::string source = ALTPILOT_SOURCE_DIR;
-  const std::string certs = dir_ + "/certs";
-  ASSERT_EQ(Shell(source + "/scripts/make-test-certs.sh " + certs), 0);
-  {
-    std::ofstream tokens(dir_ + "/tokens.yaml");
-    tokens << "tokens:\n  - {token: " << kOperatorToken << ", role: operator, name: split-test}\n";
-  }
-  const std::string town = dir_ + "/town.osm";
-  ASSERT_EQ(Shell(bin + " town --out " + town + " --seed 3 --size 700"), 0);
-  const auto tls = [&](const std::string& node) {
-    return std::vector<std::string>{"--set", "tls.ca=" + certs + "/ca.pem", "--set",
-                                    "tls.cert=" + certs + "/" + node + ".pem", "--set",
-                                    "tls.key=" + certs + "/" + node + ".key"};
-  };
-
-  // The edge: the deploy config as shipped, with this run's files.
-  std::vector<std::string> edge_argv = {IpPath(),   "netns", "exec", net.edge(), bin, "up", "--config",
-                                        source + "/deploy/car-edge/edge.yaml",
-                                        "--set", "map.landmarks.store=" + dir_ + "/edge/landmarks.db",
-                                        "--set", "goal_gateway.goals.store=" + dir_ + "/edge/goals.db",
-                                        "--set", "goal_gateway.auth.tokens_file=" + dir_ + "/tokens.yaml",
-                                        // The car's simulator writes the given map here (one filesystem).
-                                        "--set", "map.map.load_dirs=[" + dir_ + "/work]"};
-  for (const std::string& a : tls("edge")) edge_argv.push_back(a);
-  for (const std::string& a : {"goal_gateway.rest.tls.cert=" + certs + "/edge.pem", "goal_gateway.rest.tls.key=" + certs + "/edge.key"}) {
-    edge_argv.push_back("--set");
-    edge_argv.push_back(a);
-  }
-  testing::ChildProcess edge(edge_argv);
+  Prepare(700);
+  testing::ChildProcess edge(EdgeArgv(net));
   ASSERT_FALSE(edge.WaitForLine("ready:", seconds(60)).empty()) << "the edge did not come up";
-
-  // The car: its services and one mission, the map and landmarks from the edge.
-  const std::string given = dir_ + "/work/given.osm";
-  std::vector<std::string> car_argv = {IpPath(), "netns", "exec", net.car(), bin, "drive", "--config",
-                                       source + "/deploy/car-edge/car.yaml",
-                                       "--set", "localization.map_path=" + given,
-                                       "--set", "planner.map_path=" + given,
-                                       "--set", "localization.landmarks_cache=" + dir_ + "/work/landmarks-cache.json",
-                                       "--map", town, "--goal-xy", "0,0", "--min-route", "600", "--seed", "1",
-                                       "--work-dir", dir_ + "/work", "--oracle-world",
-                                       // The detection thresholds of near-oracle features.
-                                       "--set", "localization.observation.agreement_min_similarity=0.7",
-                                       "--set", "localization.observation.miss_penalty=0.1"};
-  for (const std::string& a : tls("car")) car_argv.push_back(a);
-  testing::ChildProcess car(car_argv);
+  testing::ChildProcess car(CarArgv(net, 600));
   ASSERT_FALSE(car.WaitForLine("mission  ", seconds(180)).empty()) << "the mission did not start on the car";
-
-  // The test as a client on the car, over the same mutual TLS.
-  auto tls_config = Config::FromYaml(absl::StrCat("tls: {ca: ", certs, "/ca.pem, cert: ", certs, "/car.pem, key: ",
-                                                  certs, "/car.key}"));
-  ASSERT_TRUE(tls_config.ok()) << tls_config.status();
-  auto car_tls = rpc::TlsConfigFrom(*tls_config);
-  ASSERT_TRUE(car_tls.ok()) << car_tls.status();
-  rpc::SetProcessTls(*car_tls);
+  ConnectAsCar();
+  const std::string& certs = certs_;
 
   Observed seen;
-  auto pilot = v1::PilotService::NewStub(rpc::MakeChannel(absl::StrCat(kCarAddress, ":50057")));
-  grpc::ClientContext watch_ctx;
-  watch_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::minutes(10));
-  std::thread watcher([&] {
-    auto reader = pilot->Watch(&watch_ctx, v1::WatchMissionRequest());
-    v1::MissionStatus st;
-    while (reader->Read(&st)) {
-      absl::MutexLock l(&seen.mu);
-      seen.latest = st;
-      ++seen.statuses;
-      if (st.state() == v1::MISSION_STATE_ARRIVED || st.state() == v1::MISSION_STATE_FAILED ||
-          st.state() == v1::MISSION_STATE_CANCELLED) {
-        seen.ended = true;
-        break;
-      }
-    }
-    const grpc::Status finished = reader->Finish();
-    absl::MutexLock l(&seen.mu);
-    seen.ended = true;
-    seen.end = finished.ok() ? "ok" : finished.error_message();
-  });
-  struct JoinWatcher {
-    grpc::ClientContext& ctx;
-    std::thread& t;
-    ~JoinWatcher() {
-      ctx.TryCancel();
-      if (t.joinable()) t.join();
-    }
-  } join_watcher{watch_ctx, watcher};
+  PilotWatch watch(absl::StrCat(kCarAddress, ":50057"), &seen);
 
   const auto driving_past = [](double d) {
     return [d](const v1::MissionStatus& s) {
@@ -447,6 +530,88 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
   std::filesystem::create_directories(artifacts);
   std::ofstream(artifacts + "/split_deployment.json") << numbers.dump(2) << "\n";
   std::cout << "split deployment: " << numbers.dump() << std::endl;
+  edge.Kill(SIGTERM);
+  EXPECT_EQ(edge.Wait(seconds(30)), 0);
+}
+
+// The same split over a link that is slow, lossy and narrow (what a car on a cellular uplink
+// gets): the mission must go on without stopping for the edge, and a landmark an operator adds
+// must still reach the car. What was applied and measured goes to
+// tests/artifacts/split_degraded_link.json.
+TEST_F(SplitDeploymentTest, OverASlowLossyLinkTheCarDrivesOnAndLandmarksStillArrive) {
+  SplitNetwork net;
+  if (const std::string why = net.Create(); !why.empty()) GTEST_SKIP() << "no split network: " << why;
+  ASSERT_TRUE(SplitNetwork::Enter(net.car())) << "setns into " << net.car();
+  Prepare(500);
+  testing::ChildProcess edge(EdgeArgv(net));
+  ASSERT_FALSE(edge.WaitForLine("ready:", seconds(60)).empty()) << "the edge did not come up";
+  testing::ChildProcess car(CarArgv(net, 350));
+  ASSERT_FALSE(car.WaitForLine("mission  ", seconds(180)).empty()) << "the mission did not start on the car";
+  ConnectAsCar();
+  Observed seen;
+  PilotWatch watch(absl::StrCat(kCarAddress, ":50057"), &seen);
+  const auto driving = [](const v1::MissionStatus& s) { return s.state() == v1::MISSION_STATE_DRIVING; };
+  ASSERT_TRUE(WaitFor(seen, driving, seconds(120))) << seen.Latest().ShortDebugString().substr(0, 400);
+
+  std::string why;
+  const std::string applied = net.Degrade(150, 50, 5, 1000, &why);
+  ASSERT_FALSE(applied.empty()) << why;
+  const v1::MissionStatus at_degrade = seen.Latest();
+
+  // Per-RPC latency from the car to the edge's map service over the degraded link.
+  auto map_rpc = v1::MapService::NewStub(rpc::MakeChannel(absl::StrCat(kEdgeAddress, ":50051")));
+  std::vector<double> info_ms;
+  int failed = 0;
+  for (int i = 0; i < 30; ++i) {
+    v1::MapInfo info;
+    auto ctx = rpc::MakeClientContext(milliseconds(5000));
+    const auto t0 = Clock::now();
+    if (map_rpc->GetMapInfo(ctx.get(), v1::GetMapInfoRequest(), &info).ok()) {
+      info_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    } else {
+      ++failed;
+    }
+  }
+  EXPECT_LE(failed, 3) << "of 30 GetMapInfo calls with a 5 s deadline";
+
+  // An operator adds a landmark on the edge; the car's localization must get it over this link.
+  const uint64_t added = AddLandmarkOnTheEdge(net, "degraded link fountain", &why);
+  ASSERT_GT(added, 0u) << why;
+  const auto added_at = Clock::now();
+  bool stopped_for_link = false;
+  const bool arrived_on_car = WaitFor(
+      seen,
+      [&](const v1::MissionStatus& s) {
+        stopped_for_link |= s.safe_stop() && s.reason().find("did not answer") != std::string::npos;
+        return s.estimate().landmark_revision() >= added;
+      },
+      seconds(120));
+  const double propagation_s = std::chrono::duration<double>(Clock::now() - added_at).count();
+  EXPECT_TRUE(arrived_on_car) << "the landmark (revision " << added << ") did not reach the car in 120 s; it is at "
+                              << seen.Latest().estimate().landmark_revision();
+
+  const std::string result = car.WaitForLine("result   ", std::chrono::minutes(5));
+  ASSERT_FALSE(result.empty()) << "the car's mission did not end";
+  (void)car.Wait(seconds(60));
+  {
+    absl::MutexLock l(&seen.mu);
+    stopped_for_link |= seen.latest.safe_stop() && seen.latest.reason().find("did not answer") != std::string::npos;
+  }
+  EXPECT_FALSE(stopped_for_link) << "the car held a safe stop because a service across the link did not answer";
+  EXPECT_EQ(result.find("did not answer"), std::string::npos) << result;
+
+  nlohmann::json numbers = {
+      {"link", applied},
+      {"degraded_at_m", at_degrade.truth_distance_m()},
+      {"get_map_info_ms", {{"p50", Percentile(info_ms, 0.5)}, {"p90", Percentile(info_ms, 0.9)}, {"failed", failed}}},
+      {"landmark_propagation_s", arrived_on_car ? propagation_s : -1.0},
+      {"stopped_for_link", stopped_for_link},
+      {"result", result},
+  };
+  const std::string artifacts = std::string(ALTPILOT_BINARY_DIR) + "/tests/artifacts";
+  std::filesystem::create_directories(artifacts);
+  std::ofstream(artifacts + "/split_degraded_link.json") << numbers.dump(2) << "\n";
+  std::cout << "split deployment, degraded link: " << numbers.dump() << std::endl;
   edge.Kill(SIGTERM);
   EXPECT_EQ(edge.Wait(seconds(30)), 0);
 }
