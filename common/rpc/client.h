@@ -20,6 +20,10 @@ struct ChannelOptions {
   std::chrono::milliseconds keepalive{10000}, keepalive_timeout{5000};
   // Longest wait between reconnection attempts once the peer is unreachable.
   std::chrono::milliseconds max_reconnect_backoff{4000};
+  // The least time one connection attempt (TCP, TLS, HTTP/2 SETTINGS) is given. Over a cellular
+  // link (300 ms round trips, a lost SYN retried after 1 s) that takes seconds: at 500 ms a car
+  // never connected to the edge.
+  std::chrono::milliseconds min_connect_timeout{5000};
 };
 
 // A channel to `address` ("host:port"), plaintext or mutual TLS as the process is configured

@@ -37,7 +37,7 @@ altpilot_test(tls_test SRCS tls_test.cc
 if(TARGET tls_test)
   target_compile_definitions(tls_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
-altpilot_test(split_deployment_test SRCS split_deployment_test.cc
+altpilot_test(split_deployment_test SRCS split_deployment_test.cc delay_relay.cc
   DEPS altpilot_test_probes altpilot_rpc altpilot_config altpilot_map_proto altpilot_pilot_proto PkgConfig::HTTPLIB
        nlohmann_json::nlohmann_json absl::synchronization
   LABELS integration)

@@ -24,6 +24,7 @@
 #include <sstream>
 #include <string_view>
 #include <thread>
+#include <tuple>
 
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
@@ -39,6 +40,7 @@
 #include "httplib.h"
 #include "nlohmann/json.hpp"
 #include "tests/integration/child_process.h"
+#include "tests/integration/delay_relay.h"
 
 namespace altpilot {
 namespace {
@@ -124,19 +126,22 @@ class SplitNetwork {
     }
     return total;
   }
-  // Degrades the link in both directions (each end's egress): `delay_ms` ± `jitter_ms`, `loss_pct`
-  // of the packets dropped at random, at most `rate_kbit`. With sch_netem (the kernel may not
-  // have it) all of it is netem's; else the loss is nftables' and the rate tc's token bucket, and
-  // no delay is added. Returns what was applied, or empty with `*why` on failure.
+  // Degrades the link in both directions: `loss_pct` of the packets dropped at random and at
+  // most `rate_kbit`, on each end's egress, and `delay_ms` ± `jitter_ms` each way. With sch_netem
+  // (this kernel may not have it) all of it is netem's; else the loss is nftables', the rate tc's
+  // token bucket, and the delay a DelayRelay that the car's nftables redirects each connection
+  // across the link through (the car's to the edge's map service, the edge's to the car's pilot).
+  // Call it from a thread in the car's namespace before the connections are made. Returns what
+  // was applied, or empty with `*why` on failure.
   std::string Degrade(int delay_ms, int jitter_ms, int loss_pct, int rate_kbit, std::string* why) {
     std::string applied;
     for (const auto& [ns, dev] : {std::pair{edge_, edge_if_}, std::pair{car_, car_if_}}) {
       const std::string in = "ip netns exec " + ns + " ";
-      const std::string netem = absl::StrCat(in, "tc qdisc add dev ", dev, " root netem delay ", delay_ms, "ms ",
-                                             jitter_ms, "ms loss ", loss_pct, "% rate ", rate_kbit, "kbit");
+      const std::string netem = absl::StrCat(in, "tc qdisc add dev ", dev, " root netem delay ", delay_ms / 2, "ms ",
+                                             jitter_ms / 2, "ms loss ", loss_pct, "% rate ", rate_kbit, "kbit");
       if (Shell(netem) == 0) {
-        applied = absl::StrCat("netem: delay ", delay_ms, " ms ± ", jitter_ms, " ms, loss ", loss_pct, " %, rate ",
-                               rate_kbit, " kbit/s");
+        applied = absl::StrCat("netem: delay ", delay_ms, " ms ± ", jitter_ms, " ms each way (half on each end), loss ",
+                               loss_pct, " %, rate ", rate_kbit, " kbit/s");
         continue;
       }
       const std::vector<std::string> steps = {
@@ -152,16 +157,52 @@ class SplitNetwork {
           return "";
         }
       }
-      applied = absl::StrCat("no sch_netem in this kernel, so no delay; loss ", loss_pct,
-                             " % (nftables), rate ", rate_kbit, " kbit/s (tc tbf)");
+      applied.clear();
     }
-    return applied;
+    if (!applied.empty()) return applied;
+    constexpr int kMark = 0x2a;  // the relays' own connections, which the redirect lets through
+    const std::string in = "ip netns exec " + car_ + " ";
+    const std::vector<std::string> steps = {
+        in + "nft add table ip altpilot_delay",
+        in + "nft add chain ip altpilot_delay out '{ type nat hook output priority -100; }'",
+        absl::StrCat(in, "nft add rule ip altpilot_delay out meta mark != ", kMark, " ip daddr ", kEdgeAddress,
+                     " tcp dport 50051 redirect to :15051"),
+        in + "nft add chain ip altpilot_delay pre '{ type nat hook prerouting priority -100; }'",
+        absl::StrCat(in, "nft add rule ip altpilot_delay pre ip daddr ", kCarAddress,
+                     " tcp dport 50057 redirect to :15057"),
+    };
+    for (const std::string& step : steps) {
+      if (Shell(step) != 0) {
+        *why = "`" + step + "` failed";
+        return "";
+      }
+    }
+    for (const auto& [listen, host, port] : {std::tuple{15051, kEdgeAddress, 50051}, std::tuple{15057, kCarAddress, 50057}}) {
+      testing::DelayRelay::Options o;
+      o.listen_port = static_cast<uint16_t>(listen);
+      o.upstream_host = host;
+      o.upstream_port = static_cast<uint16_t>(port);
+      o.delay_ms = delay_ms;
+      o.jitter_ms = jitter_ms;
+      o.mark = kMark;
+      auto relay = testing::DelayRelay::Start(o, why);
+      if (!relay) return "";
+      relays_.push_back(std::move(relay));
+    }
+    return absl::StrCat("loss ", loss_pct, " % (nftables) and at most ", rate_kbit, " kbit/s (tc tbf) on both ends; ",
+                        "delay ", delay_ms, " ms ± ", jitter_ms, " ms each way in a relay (this kernel has no sch_netem)");
+  }
+  uint64_t RelayedConnections() const {
+    uint64_t n = 0;
+    for (const auto& r : relays_) n += r->connections();
+    return n;
   }
   const std::string& edge() const { return edge_; }
   const std::string& car() const { return car_; }
 
  private:
   std::string edge_, car_, edge_if_, car_if_;
+  std::vector<std::unique_ptr<testing::DelayRelay>> relays_;
 };
 
 // What the test watches of the mission, from the pilot's Watch stream (read on its own thread).
@@ -545,18 +586,17 @@ TEST_F(SplitDeploymentTest, OverASlowLossyLinkTheCarDrivesOnAndLandmarksStillArr
   Prepare(500);
   testing::ChildProcess edge(EdgeArgv(net));
   ASSERT_FALSE(edge.WaitForLine("ready:", seconds(60)).empty()) << "the edge did not come up";
+  // The whole mission over the degraded link, from the car's first call to the edge.
+  std::string why;
+  const std::string applied = net.Degrade(150, 50, 5, 1000, &why);
+  ASSERT_FALSE(applied.empty()) << why;
   testing::ChildProcess car(CarArgv(net, 350));
-  ASSERT_FALSE(car.WaitForLine("mission  ", seconds(180)).empty()) << "the mission did not start on the car";
+  ASSERT_FALSE(car.WaitForLine("mission  ", seconds(240)).empty()) << "the mission did not start on the car";
   ConnectAsCar();
   Observed seen;
   PilotWatch watch(absl::StrCat(kCarAddress, ":50057"), &seen);
   const auto driving = [](const v1::MissionStatus& s) { return s.state() == v1::MISSION_STATE_DRIVING; };
   ASSERT_TRUE(WaitFor(seen, driving, seconds(120))) << seen.Latest().ShortDebugString().substr(0, 400);
-
-  std::string why;
-  const std::string applied = net.Degrade(150, 50, 5, 1000, &why);
-  ASSERT_FALSE(applied.empty()) << why;
-  const v1::MissionStatus at_degrade = seen.Latest();
 
   // Per-RPC latency from the car to the edge's map service over the degraded link.
   auto map_rpc = v1::MapService::NewStub(rpc::MakeChannel(absl::StrCat(kEdgeAddress, ":50051")));
@@ -602,7 +642,7 @@ TEST_F(SplitDeploymentTest, OverASlowLossyLinkTheCarDrivesOnAndLandmarksStillArr
 
   nlohmann::json numbers = {
       {"link", applied},
-      {"degraded_at_m", at_degrade.truth_distance_m()},
+      {"relayed_connections", net.RelayedConnections()},
       {"get_map_info_ms", {{"p50", Percentile(info_ms, 0.5)}, {"p90", Percentile(info_ms, 0.9)}, {"failed", failed}}},
       {"landmark_propagation_s", arrived_on_car ? propagation_s : -1.0},
       {"stopped_for_link", stopped_for_link},
