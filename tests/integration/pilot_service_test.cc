@@ -171,9 +171,9 @@ TEST_P(ServiceFaultTest, TheMissionSurvivesAServiceKilledAndRestarted) {
   }
   runner.join();
   std::printf("%s killed at %.1f s (sim): safe stop at %.1f s, standstill at %.1f s, top speed while down %.1f m/s; "
-              "restarted at %.1f s, moving again at %.1f s; mission %s\n",
+              "restarted at %.1f s, moving again at %.1f s; mission %s, %.2f m from the goal (truth)\n",
               fault.service, killed_at, safe_at, stopped_at, max_speed_down, restart_at, resumed_at,
-              final_state.c_str());
+              final_state.c_str(), result.ok() ? result->final_goal_error_m : -1.0);
   ASSERT_GE(killed_at, 0) << "the car never drove faster than 4 m/s\n" << log.str();
   if (fault.needed_to_drive) {
     ASSERT_GE(safe_at, 0) << "no safe stop after " << fault.service << " died";
