@@ -26,6 +26,7 @@ json CandidateJson(const goal_gateway::Candidate& c) {
             {"lon", c.landmark.position.lon}, {"score", c.score},      {"x", c.xy.x()},
             {"y", c.xy.y()}};
   j["route_m"] = c.route_m < 0 ? json(nullptr) : json(c.route_m);
+  j["off_road_m"] = c.off_road_m < 0 ? json(nullptr) : json(c.off_road_m);
   return j;
 }
 
@@ -68,6 +69,10 @@ absl::Status Run(const GoalFlags& f) {
                  {"lon", r->goal_latlon.lon},
                  {"on_road", {r->goal_on_road.x(), r->goal_on_road.y()}},
                  {"snap_m", r->goal_snap_m}};
+  out["dropoff"] = r->dropoff ? json{{"lat", r->dropoff->latlon.lat},
+                                     {"lon", r->dropoff->latlon.lon},
+                                     {"walk_m", r->dropoff->walk_m}}
+                              : json(nullptr);
   std::cout << out.dump() << std::endl;
   return absl::OkStatus();
 }

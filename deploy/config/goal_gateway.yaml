@@ -31,7 +31,9 @@ resolver:
   tie_margin: 0.02                  # scores this close compete on route distance from the rider
   ambiguity_margin: 0.05            # another kind of place this close: "ambiguous", the app asks the rider
   max_candidates: 5
-  max_snap_m: 30                    # goals farther from a road are refused
+  max_snap_m: 30                    # map points farther from a road are refused; landmarks farther are
+                                    #   dropped off at the nearest road point (dropoff.walk_m)
+  max_walk_m: 500                   # landmarks farther from any road are not goals: NOT_FOUND says so
   max_text_chars: 500
 mission:                            # options of riders' missions (operators may send their own)
   method: altpilot

@@ -59,6 +59,9 @@ absl::Status ValidateResolverOptions(const ResolverOptions& o) {
     return absl::InvalidArgumentError("max_candidates and max_route_checks must be > 0");
   }
   if (!(o.max_snap_m > 0)) return absl::InvalidArgumentError("max_snap_m must be > 0");
+  if (!(o.max_walk_m >= o.max_snap_m && o.max_walk_m <= 100000)) {
+    return absl::InvalidArgumentError("max_walk_m must be in [max_snap_m, 100000]");
+  }
   if (o.max_text_chars == 0) return absl::InvalidArgumentError("max_text_chars must be > 0");
   return absl::OkStatus();
 }
@@ -182,19 +185,47 @@ absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
     }
   }
 
-  // Landmarks too far from any road cannot be goals.
-  std::vector<Candidate> reachable;
+  // How far each landmark is from the drivable road. One too far to walk is not a goal; when the
+  // best match is that far, so is its whole kind: the rider hears so instead of getting another.
   for (auto& c : pool) {
     const auto rp = road.index().Nearest(c.xy);
-    if (rp && rp->distance_m <= options_.max_snap_m) reachable.push_back(std::move(c));
+    c.off_road_m = rp ? rp->distance_m : 1e18;
   }
-  if (reachable.empty()) {
-    return absl::NotFoundError(absl::StrFormat("every landmark matching '%s' is more than %.0f m from a road",
-                                               r.description, options_.max_snap_m));
+  std::vector<Candidate> reachable;
+  for (const auto& c : pool) {
+    if (c.off_road_m <= options_.max_walk_m) reachable.push_back(c);
+  }
+  const std::string& best_kind = pool.front().landmark.tag;
+  if (std::none_of(reachable.begin(), reachable.end(),
+                   [&](const Candidate& c) { return c.landmark.tag == best_kind; })) {
+    double nearest = 1e18;
+    for (const auto& c : pool) {
+      if (c.landmark.tag == best_kind) nearest = std::min(nearest, c.off_road_m);
+    }
+    return absl::NotFoundError(absl::StrFormat(
+        "the best match for '%s' is '%s' (%.2f), but the nearest one is %.0f m from any road (at most %.0f m "
+        "is walked)%s",
+        r.description, best_kind, pool.front().score, nearest, options_.max_walk_m,
+        reachable.empty() ? std::string()
+                          : absl::StrFormat("; the best within reach is '%s' (%.2f)", reachable.front().landmark.tag,
+                                            reachable.front().score)));
+  }
+  // Among near-ties, one beside a road before one far from it (a bench in a field, another at
+  // the curb): the farther the walk, the later.
+  {
+    const float top = reachable.front().score;
+    const auto walk_rank = [&](const Candidate& c) {
+      return c.off_road_m > options_.max_snap_m ? c.off_road_m : 0.0;
+    };
+    auto tie_end = std::find_if(reachable.begin(), reachable.end(),
+                                [&](const Candidate& c) { return c.score < top - options_.tie_margin; });
+    std::stable_sort(reachable.begin(), tie_end,
+                     [&](const Candidate& a, const Candidate& b) { return walk_rank(a) < walk_rank(b); });
   }
 
   // Near-ties compete on route distance from the rider.
-  const float best = reachable.front().score;
+  float best = 0.0f;
+  for (const auto& c : reachable) best = std::max(best, c.score);
   size_t chosen = 0;
   if (q.from) {
     auto planner = Planner(m);
@@ -234,10 +265,22 @@ absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
   for (auto& c : Diverse(std::move(others), static_cast<size_t>(options_.max_candidates - 1), {r.landmark->landmark.tag})) {
     r.candidates.push_back(std::move(c));
   }
-  auto point = ResolvePoint(r.landmark->xy, road, std::move(r));
-  if (!point.ok()) return point.status();
-  point->goal_latlon = point->landmark->landmark.position;
-  return point;
+  // The goal is the landmark; the car stops on the road beside it.
+  const auto rp = road.index().Nearest(r.landmark->xy);
+  if (!rp) return absl::FailedPreconditionError("the loaded map has no roads");
+  r.goal_xy = r.landmark->xy;
+  r.goal_on_road = rp->point;
+  r.goal_snap_m = rp->distance_m;
+  r.goal_latlon = r.landmark->landmark.position;
+  r.dropoff = Dropoff{rp->point, road.projection().ToLatLon(rp->point), rp->distance_m};
+  if (rp->distance_m > options_.max_snap_m) {
+    const std::string walk = absl::StrFormat(
+        "'%s' is %.0f m from the nearest road: the car stops at the road point nearest to it (a %.0f m walk, "
+        "straight line)",
+        r.landmark->landmark.tag, rp->distance_m, rp->distance_m);
+    r.note = r.note.empty() ? walk : r.note + "; " + walk;
+  }
+  return r;
 }
 
 }  // namespace altpilot::goal_gateway

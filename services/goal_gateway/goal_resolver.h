@@ -26,8 +26,13 @@ struct ResolverOptions {
   // Candidates returned (> 0), and routes planned at most per request (> 0).
   int max_candidates = 5;
   int max_route_checks = 16;
-  // A goal point (or a landmark) farther than this from any road cannot be driven to (m, > 0).
+  // A goal point farther than this from any road cannot be driven to (m, > 0). A landmark farther
+  // than this is still a goal (a memorial in a park): the car stops at the road point nearest to
+  // it and the answer gives the walk; among near-ties, one this far loses to one closer to a road.
   double max_snap_m = 30.0;
+  // A landmark farther than this from any road is not a goal (m, >= max_snap_m): when the best
+  // kind of place is only that far away, the answer is NOT_FOUND saying so, never another kind.
+  double max_walk_m = 500.0;
   // Text longer than this is refused before parsing (characters, > 0).
   size_t max_text_chars = 500;
 };

@@ -140,12 +140,41 @@ TEST_F(ResolverTest, NothingMatchingIsNotFoundWithTheClosest) {
   EXPECT_EQ(resolver_->Resolve(Text("bench")).status().code(), absl::StatusCode::kNotFound);
 }
 
-TEST_F(ResolverTest, LandmarksFarFromAnyRoadAreSkipped) {
+TEST_F(ResolverTest, ANearTieBesideARoadBeatsOneFarFromIt) {
   world_->Add("in-a-field", "bench", 200, 150, 0.95f);  // 150 m from the nearest road
   world_->Add("roadside", "bench", 60, 4, 0.93f);
   auto r = resolver_->Resolve(Text("bench"));
   ASSERT_TRUE(r.ok()) << r.status();
   EXPECT_EQ(r->landmark->landmark.id, "roadside");
+  EXPECT_NEAR(r->landmark->off_road_m, 4, 1);
+  ASSERT_TRUE(r->dropoff);
+  EXPECT_NEAR(r->dropoff->walk_m, 4, 1);
+}
+
+TEST_F(ResolverTest, APlaceOffTheRoadIsDroppedOffAtTheNearestRoadPointNotSwappedForAnotherKind) {
+  world_->Add("memorial", "memorial", 200, 120, 0.90f);  // in a park, 120 m from the road
+  world_->Add("pub", "pub", 100, 4, 0.26f);              // beside the road, barely a match
+  auto r = resolver_->Resolve(Text("the war memorial"));
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_EQ(r->landmark->landmark.id, "memorial");
+  EXPECT_NEAR(r->landmark->off_road_m, 120, 2);
+  ASSERT_TRUE(r->dropoff);
+  EXPECT_NEAR(r->dropoff->walk_m, 120, 2);
+  EXPECT_NEAR(r->dropoff->xy.x(), r->landmark->xy.x(), 3);  // the road point beside it (a sample of the road)
+  EXPECT_NEAR(r->dropoff->xy.y(), r->landmark->xy.y() - 120, 2);
+  EXPECT_NEAR((r->goal_on_road - r->dropoff->xy).norm(), 0, 1e-9);
+  EXPECT_NEAR(r->goal_latlon.lat, world_->At(200, 120).lat, 1e-7) << "the goal is the place, not the road";
+  EXPECT_NE(r->note.find("120 m walk"), std::string::npos) << r->note;
+
+  // Only far beyond walking distance: said so, and not answered with the pub.
+  world_->hits.clear();
+  world_->Add("memorial", "memorial", 200, -900, 0.90f);
+  world_->Add("pub", "pub", 100, 4, 0.26f);
+  r = resolver_->Resolve(Text("the war memorial"));
+  ASSERT_EQ(r.status().code(), absl::StatusCode::kNotFound) << r.status();
+  EXPECT_NE(r.status().message().find("'memorial'"), std::string::npos) << r.status();
+  EXPECT_NE(r.status().message().find("m from any road (at most 500 m"), std::string::npos) << r.status();
+  EXPECT_NE(r.status().message().find("within reach is 'pub'"), std::string::npos) << r.status();
 }
 
 TEST_F(ResolverTest, PointsAreSnappedAndCheckedAgainstTheMap) {

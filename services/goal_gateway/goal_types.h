@@ -29,6 +29,15 @@ struct Candidate {
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();  // the landmark in the map frame
   float score = 0.0f;
   double route_m = -1.0;  // from `from` to the landmark's road point; -1 when not computed
+  double off_road_m = -1.0;  // from the landmark to the nearest drivable road; -1 when not computed
+};
+
+// Where the rider gets out for a landmark goal: the road point nearest to the landmark, and the
+// walk from there (straight line: the map has no footway network).
+struct Dropoff {
+  Eigen::Vector2d xy = Eigen::Vector2d::Zero();
+  geo::LatLon latlon;
+  double walk_m = 0.0;
 };
 
 enum class GoalKind { kLandmark, kLatLon, kXy };
@@ -46,6 +55,8 @@ struct Resolution {
   Eigen::Vector2d goal_on_road = Eigen::Vector2d::Zero();  // where the car will stop
   geo::LatLon goal_latlon;
   double goal_snap_m = 0.0;
+  // Landmark goals: where the car lets the rider out (point goals: none).
+  std::optional<Dropoff> dropoff;
   // The map it was resolved on (its frame places every coordinate above).
   std::shared_ptr<const map::RoadMap> map;
 };

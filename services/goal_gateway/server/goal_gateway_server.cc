@@ -26,6 +26,7 @@ absl::Status ReadResolver(const Config& c, ResolverOptions* r) {
   ALTPILOT_ASSIGN_OR_RETURN(n, c.GetInt("resolver.max_candidates", r->max_candidates));
   r->max_candidates = static_cast<int>(n);
   ALTPILOT_ASSIGN_OR_RETURN(r->max_snap_m, c.GetDouble("resolver.max_snap_m", r->max_snap_m));
+  ALTPILOT_ASSIGN_OR_RETURN(r->max_walk_m, c.GetDouble("resolver.max_walk_m", r->max_walk_m));
   ALTPILOT_ASSIGN_OR_RETURN(n, c.GetInt("resolver.max_text_chars", static_cast<int64_t>(r->max_text_chars)));
   if (n <= 0 || n > 100000) return absl::InvalidArgumentError("resolver.max_text_chars must be in [1, 100000]");
   r->max_text_chars = static_cast<size_t>(n);

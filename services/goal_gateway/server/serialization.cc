@@ -62,6 +62,7 @@ v1::GoalResolution ToProto(const Resolution& r, const geo::MapProjection& projec
     *out.mutable_landmark() = map::server::ToProto(c.landmark, &projection);
     out.set_score(c.score);
     out.set_route_m(c.route_m);
+    out.set_off_road_m(c.off_road_m);
     return out;
   };
   if (r.landmark) *p.mutable_landmark() = candidate(*r.landmark);
@@ -72,6 +73,11 @@ v1::GoalResolution ToProto(const Resolution& r, const geo::MapProjection& projec
   *p.mutable_goal_on_road() = map::server::ToProto(r.goal_on_road);
   *p.mutable_goal_latlon() = map::server::ToProto(r.goal_latlon);
   p.set_goal_snap_m(r.goal_snap_m);
+  if (r.dropoff) {
+    *p.mutable_dropoff()->mutable_latlon() = map::server::ToProto(r.dropoff->latlon);
+    *p.mutable_dropoff()->mutable_xy() = map::server::ToProto(r.dropoff->xy);
+    p.mutable_dropoff()->set_walk_m(r.dropoff->walk_m);
+  }
   return p;
 }
 
