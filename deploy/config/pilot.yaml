@@ -18,3 +18,4 @@ mission:
   uncertain_speed_m_s: 4.0          # the speed cap while doing so
   replan_retry_m: 20                # a re-plan with no legal route from the estimate: retry after this much driving
   max_localizing_m: 400             # FAILED when (re)localizing has not succeeded within this much driving
+  max_outage_s: 60                  # FAILED after this long stopped without a service's answer (it resumes before)

@@ -40,6 +40,9 @@ absl::Status ValidateMissionConfig(const MissionConfig& c) {
   }
   if (!(c.max_localizing_m > 0)) return absl::InvalidArgumentError("max_localizing_m must be > 0");
   if (!(c.max_creep_standing_s > 0)) return absl::InvalidArgumentError("max_creep_standing_s must be > 0");
+  if (!(c.max_outage_s > 0 && c.max_outage_s <= 86400)) {
+    return absl::InvalidArgumentError(absl::StrCat("max_outage_s ", c.max_outage_s, " is not in (0, 86400]"));
+  }
   if (!(c.arrival_offset_m >= c.arrival_radius_m && c.arrival_offset_m <= 50)) {
     return absl::InvalidArgumentError(
         absl::StrCat("arrival_offset_m ", c.arrival_offset_m, " is not in [arrival_radius_m, 50]"));
@@ -95,8 +98,15 @@ TickDecision MissionMachine::Step(const TickInput& in) {
     d.drive = DriveMode::kStop;
     d.safe_stop = true;
     d.reason = in.service_failure.empty() ? "no localization estimate" : in.service_failure;
+    if (outage_since_s_ < 0) outage_since_s_ = in.time_s;
+    if (in.time_s - outage_since_s_ > config_.max_outage_s) {
+      state_ = MissionState::kFailed;
+      d.state = state_;
+      d.reason = absl::StrCat("stopped for ", config_.max_outage_s, " s without a service's answer: ", d.reason);
+    }
     return d;
   }
+  outage_since_s_ = -1;
   const bool standing = in.speed_m_s < config_.stopped_speed_m_s;
   if (state_ == MissionState::kDriving && in.health == localization::Health::kLost) {
     // The estimate is no longer trusted: stop, then relocalize (creeping) and re-plan.

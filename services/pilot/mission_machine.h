@@ -52,6 +52,11 @@ struct MissionConfig {
   // FAILED when creeping to localize has left the car standing this long (s): no drivable road
   // ahead (a dead end the creep cannot turn out of) must end the mission, not hold it forever.
   double max_creep_standing_s = 30.0;
+  // FAILED when services have not answered (or localization has given no estimate) for this long
+  // without a break (s of mission time): the car holds its controlled stop meanwhile and resumes
+  // when they answer, but a fault that does not clear (a perception that cannot see anything any
+  // more) must end the mission with its reason, not keep it standing until max_sim_s.
+  double max_outage_s = 60.0;
 };
 
 absl::Status ValidateMissionConfig(const MissionConfig& config);
@@ -110,6 +115,7 @@ class MissionMachine {
   bool planned_ = false;           // a route was planned once (later failures are re-plans)
   double plan_not_before_m_ = 0;   // a failed re-plan: the next try after this distance
   double creep_standing_since_s_ = -1;  // mission time the creeping car stopped moving; -1: moving
+  double outage_since_s_ = -1;          // mission time services stopped answering; -1: they answer
 };
 
 }  // namespace altpilot::pilot

@@ -213,6 +213,32 @@ TEST(MissionMachine, ARouteThePlannerLostIsPlannedAgainFromTheEstimate) {
   EXPECT_EQ(m.Step(in).state, MissionState::kDriving);
 }
 
+TEST(MissionMachine, AnOutageThatDoesNotClearEndsTheMission) {
+  MissionConfig c;
+  c.max_outage_s = 10;
+  MissionMachine m(c);
+  TickInput in = StartDriving(m);
+  ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.service_failure = "perception at 127.0.0.1:1 did not answer: LiDAR scan is empty (error)";
+  for (double t = 1; t <= 9; t += 1) {  // a stop, then a wait
+    in.time_s = t;
+    const TickDecision d = m.Step(in);
+    EXPECT_EQ(d.state, MissionState::kDriving);
+    EXPECT_TRUE(d.safe_stop);
+  }
+  in.service_failure.clear();  // it answered: the clock starts again
+  in.time_s = 9.5;
+  EXPECT_FALSE(m.Step(in).safe_stop);
+  in.service_failure = "perception: again";
+  in.time_s = 15;
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.time_s = 25.1;
+  const TickDecision d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kFailed);
+  EXPECT_NE(d.reason.find("stopped for 10 s without a service's answer: perception: again"), std::string::npos)
+      << d.reason;
+}
+
 TEST(MissionMachine, FailsForGoodOnRouteErrorsAndTimeouts) {
   MissionMachine m({});
   m.Start();
