@@ -63,10 +63,12 @@ v1::Pose2 Compose(const v1::Pose2& a, const v1::Pose2& b) {
 // about the last estimate moved on by the odometry it missed, its spread widened by what dead
 // reckoning over that distance may have drifted; from a global start again when the estimate was
 // LOST, or not yet localized after a global start.
+// `updated`: whether any update of this mission went through (else nothing was learned since the
+// first start, and that start is the one to repeat).
 v1::InitializeRequest Resume(const v1::InitializeRequest& first, const v1::PoseEstimate& last,
-                             const v1::Pose2& missed_odometry) {
+                             const v1::Pose2& missed_odometry, bool updated) {
   v1::InitializeRequest init = first;
-  if (last.updates() == 0) return init;  // nothing learned since the first start
+  if (!updated) return init;
   if (last.health() == v1::LOST || (first.global() && last.health() != v1::LOCALIZED)) {
     init.set_global(true);
     return init;
@@ -270,6 +272,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
 
   // Odometry the localization service has not received (its updates failed), sent with the next.
   v1::Pose2 missed_odometry;
+  bool updated = false;  // an update of this mission went through
   v1::ControlCommand command;
   command.set_brake(1.0);
   std::string route_id, route_error;
@@ -360,6 +363,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       if (st.ok()) {
         estimate = std::move(next);
         have_estimate = true;
+        updated = true;
       } else if (failure.empty()) {
         failure = Failure("localization", config_.localization, st);
       }
@@ -367,7 +371,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       if (st.ok() || st.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) missed_odometry = v1::Pose2();
       if (st.error_code() == grpc::StatusCode::NOT_FOUND) {
         // The service restarted without the session: open it again where the car is.
-        const v1::InitializeRequest again = Resume(init, estimate, missed_odometry);
+        const v1::InitializeRequest again = Resume(init, estimate, missed_odometry, updated);
         auto ictx = rpc::MakeClientContext(config_.initialize_deadline);
         v1::PoseEstimate resumed;
         const grpc::Status ist = clients_->localization->Initialize(ictx.get(), again, &resumed);
