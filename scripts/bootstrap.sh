@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: install what is missing, build, then run.
 #   scripts/bootstrap.sh demo   -> main job: `altpilot demo`, a closed-loop mission on a generated town
+#                                  (builds only the altpilot binary and the dashboard)
 #   scripts/bootstrap.sh test   -> the whole test suite (ctest)
 #   scripts/bootstrap.sh deps   -> only install packages
 #   scripts/bootstrap.sh build  -> install + build
@@ -43,18 +44,35 @@ deps() {
   fi
 }
 
-build() {
-  deps
+configure() {
   # Warnings in altpilot's own code are errors (dependencies are included as system headers).
   cmake -S "$ROOT" -B "$BUILD" -DCMAKE_BUILD_TYPE=${BUILD_TYPE:-RelWithDebInfo} -DALTPILOT_WERROR=ON ${CMAKE_ARGS:-}
+}
+
+# Everything, tests included.
+build() {
+  deps
+  configure
   cmake --build "$BUILD" -j"$JOBS"
+}
+
+# What the demo runs: the altpilot binary and the dashboard the gateway serves (not the tests).
+build_demo() {
+  deps
+  configure
+  cmake --build "$BUILD" -j"$JOBS" --target altpilot
+  local targets
+  targets=$(cmake --build "$BUILD" --target help)  # no dashboard target without npm
+  if grep -qx '\.\.\. dashboard' <<< "$targets"; then
+    cmake --build "$BUILD" -j"$JOBS" --target dashboard
+  fi
 }
 
 case "${1:-demo}" in
   deps) deps ;;
   build) build ;;
   demo)
-    build
+    build_demo
     shift || true
     "$BUILD/bin/altpilot" demo "$@"
     ;;
