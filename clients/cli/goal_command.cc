@@ -8,6 +8,7 @@
 #include "clients/cli/flag_parsing.h"
 #include "clients/cli/map_catalog.h"
 #include "services/goal_gateway/goal_resolver.h"
+#include "services/goal_gateway/server/openapi.h"
 
 namespace altpilot::cli {
 namespace {
@@ -96,6 +97,18 @@ void RegisterGoalCommand(CLI::App& app) {
   cmd->add_option("--candidates", f->candidates, "How many candidates to print")->check(CLI::Range(1, 50));
   cmd->add_option("--encoder", f->encoder, "Text encoder: wordnet (default) or hashing");
   cmd->callback([f] { Exit(Run(*f)); });
+
+  auto json_out = std::make_shared<bool>(false);
+  auto* api = app.add_subcommand(
+      "openapi", "Print the goal gateway's REST API as an OpenAPI 3.1 document (YAML; docs/openapi.yaml is this)");
+  api->add_flag("--json", *json_out, "JSON instead (as GET /v1/openapi.json serves it)");
+  api->callback([json_out] {
+    if (*json_out) {
+      std::cout << goal_gateway::server::OpenApiDocument().dump(1) << std::endl;
+    } else {
+      std::cout << goal_gateway::server::OpenApiYaml();
+    }
+  });
 }
 
 }  // namespace altpilot::cli

@@ -30,6 +30,9 @@ altpilot_test(goal_gateway_test SRCS goal_gateway_test.cc
   DEPS altpilot_stack altpilot_goal_proto altpilot_goal_llm_testing altpilot_map_test_fixtures altpilot_test_probes PkgConfig::HTTPLIB
        nlohmann_json::nlohmann_json
   LABELS integration)
+if(TARGET goal_gateway_test)
+  target_compile_definitions(goal_gateway_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
 altpilot_test(tls_test SRCS tls_test.cc
   DEPS altpilot_map_server altpilot_goal_gateway_server altpilot_map_test_fixtures altpilot_test_probes altpilot_rpc
        PkgConfig::HTTPLIB

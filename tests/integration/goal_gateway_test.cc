@@ -388,6 +388,65 @@ TEST_F(GoalGatewayTest, ShutdownCutsOffSlowAndIdleConnections) {
   for (auto& s : idle) EXPECT_EQ(s->Receive("HTTP"), "") << "an idle connection got an answer instead of a close";
 }
 
+// The document served at /v1/openapi.json, checked by independent tools (swagger-parser, Ajv: see
+// clients/dashboard/test/openapi_check.mjs) against answers of this gateway, errors included.
+TEST_F(GoalGatewayTest, RealAnswersValidateAgainstTheOpenApiDocument) {
+  const std::string dashboard = std::string(ALTPILOT_SOURCE_DIR) + "/clients/dashboard";
+  if (std::system("node --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs node (scripts/bootstrap.sh installs it)";
+  ASSERT_EQ(std::system(("test -d " + dashboard + "/node_modules/@apidevtools/swagger-parser").c_str()), 0)
+      << "npm ci has not run in " << dashboard << " (the dashboard's build runs it)";
+  auto doc = Get("/v1/openapi.json", nullptr);
+  ASSERT_TRUE(doc);
+  ASSERT_EQ(doc->status, 200);
+  json samples = json::array();
+  const auto record = [&](const char* method, const char* path, const httplib::Result& r) {
+    ASSERT_TRUE(r) << method << " " << path;
+    samples.push_back({{"method", method}, {"path", path}, {"status", r->status},
+                       {"body", json::parse(r->body, nullptr, false)}});
+  };
+  record("GET", "/v1/healthz", Get("/v1/healthz", nullptr));
+  record("GET", "/v1/openapi.json", doc);
+  record("POST", "/v1/goals:resolve", Post("/v1/goals:resolve", R"({"text": "somewhere I can sit"})", kRider));
+  record("POST", "/v1/goals:resolve", Post("/v1/goals:resolve", R"({"text": "take me to the moon"})", kRider));
+  record("POST", "/v1/goals:resolve", Post("/v1/goals:resolve", R"({"text": "bench"})", nullptr));
+  record("POST", "/v1/goals:resolve", Post("/v1/goals:resolve", R"({"txet": "bench"})", kRider));
+  auto submitted = Post("/v1/goals", R"({"text": "take me to the cafe", "vehicleId": "car-1"})", kRider);
+  record("POST", "/v1/goals", submitted);
+  const json record_body = json::parse(submitted->body, nullptr, false);
+  ASSERT_TRUE(record_body.contains("id")) << submitted->body;
+  record("GET", "/v1/goals/{id}", Get("/v1/goals/" + record_body["id"].get<std::string>(), kRider));
+  record("GET", "/v1/goals/{id}", Get("/v1/goals/no-such-goal", kRider));
+  record("GET", "/v1/landmarks", Get("/v1/landmarks?limit=5", kRider));
+  record("GET", "/v1/landmarks:search", Get("/v1/landmarks:search?q=bench&k=3", kRider));
+  const auto [lat, lon] = At(150, 6);
+  auto created = Post("/v1/landmarks", json({{"position", {{"lat", lat}, {"lon", lon}}}, {"tag", "fountain"}}).dump(),
+                      kOperator);
+  record("POST", "/v1/landmarks", created);
+  record("POST", "/v1/landmarks", Post("/v1/landmarks", R"({"tag": "fountain"})", kRider));
+  const std::string id = json::parse(created->body, nullptr, false).value("id", "");
+  ASSERT_FALSE(id.empty()) << created->body;
+  httplib::Headers op = {{"Authorization", kOperator}};
+  record("PATCH", "/v1/landmarks/{id}",
+         http_->Patch(("/v1/landmarks/" + id).c_str(), op, R"({"tag": "water fountain", "updateMask": ["tag"]})",
+                      "application/json"));
+  record("DELETE", "/v1/landmarks/{id}", http_->Delete(("/v1/landmarks/" + id).c_str(), op));
+  record("GET", "/v1/map", Get("/v1/map", kRider));
+  record("GET", "/v1/map/roads", Get("/v1/map/roads", kRider));
+  record("GET", "/v1/vehicles", Get("/v1/vehicles", kRider));
+  const std::string file = map::testing::TempPath("openapi_samples.json");
+  std::ofstream(file) << json({{"document", json::parse(doc->body)}, {"samples", samples}}).dump();
+  const std::string out = map::testing::TempPath("openapi_check.log");
+  const int rc = std::system(("cd " + dashboard + " && node test/openapi_check.mjs " + file + " > " + out + " 2>&1").c_str());
+  std::ifstream log(out);
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  std::printf("%s", text.c_str());
+  EXPECT_EQ(rc, 0) << text;
+  EXPECT_NE(text.find(std::to_string(samples.size()) + " of " + std::to_string(samples.size()) + " answers valid"),
+            std::string::npos);
+  std::remove(file.c_str());
+  std::remove(out.c_str());
+}
+
 TEST_F(GoalGatewayTest, AnswersCarrySecurityHeadersAndTheMediaTypeIsCheckedExactly) {
   auto health = Get("/v1/healthz", nullptr);
   ASSERT_TRUE(health);

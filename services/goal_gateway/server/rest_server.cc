@@ -24,6 +24,7 @@
 #include "common/logging.h"
 #include "common/rpc/server_runner.h"
 #include "services/goal_gateway/server/elastic_task_queue.h"
+#include "services/goal_gateway/server/openapi.h"
 
 namespace altpilot::goal_gateway::server {
 
@@ -175,7 +176,7 @@ std::string RouteLabel(const httplib::Request& req) {
   const std::string& p = req.path;
   const bool known_method = req.method == "GET" || req.method == "POST" || req.method == "PATCH" || req.method == "DELETE";
   const std::string method = known_method ? req.method : "OTHER";
-  for (const char* route : {"/v1/healthz", "/v1/goals:resolve", "/v1/goals", "/v1/landmarks:search", "/v1/landmarks",
+  for (const char* route : {"/v1/healthz", "/v1/openapi.json", "/v1/goals:resolve", "/v1/goals", "/v1/landmarks:search", "/v1/landmarks",
                             "/v1/map/roads", "/v1/map", "/v1/vehicles"}) {
     if (p.rfind(route, 0) != 0) continue;
     if (std::string_view(route) == "/v1/vehicles" && p.size() > 12) return method + " /v1/vehicles/{id}/events";
@@ -325,6 +326,17 @@ void RestServer::Routes() {
   // A body over the limit is refused from its Content-Length, before a byte of it is read (else
   // the answer waits for the whole body, or for the read timeout when the client never sends it).
   const size_t max_body = options_.max_body_bytes;
+  // Every route is registered here, and recorded as "METHOD /template" (routes()): the OpenAPI
+  // document must describe exactly these (a test compares the two).
+  const auto route = [this, &h](const char* method, const char* path, const std::string& pattern,
+                                httplib::Server::Handler handler) {
+    routes_.push_back(absl::StrCat(method, " ", path));
+    const std::string_view m = method;
+    if (m == "GET") h.Get(pattern, std::move(handler));
+    if (m == "POST") h.Post(pattern, std::move(handler));
+    if (m == "PATCH") h.Patch(pattern, std::move(handler));
+    if (m == "DELETE") h.Delete(pattern, std::move(handler));
+  };
   h.set_pre_routing_handler([max_body](const httplib::Request& req, httplib::Response& res) {
     const std::string length = req.get_header_value("Content-Length");
     uint64_t bytes = 0;
@@ -337,23 +349,27 @@ void RestServer::Routes() {
     res.set_header("Connection", "close");  // the unread body must not be taken for the next request
     return httplib::Server::HandlerResponse::Handled;
   });
-  h.Get("/v1/healthz", [](const httplib::Request&, httplib::Response& res) {
+  route("GET", "/v1/healthz", "/v1/healthz", [](const httplib::Request&, httplib::Response& res) {
     res.set_content("{\"status\":\"SERVING\"}\n", "application/json");
   });
-  h.Post("/v1/goals", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  auto openapi = std::make_shared<const std::string>(OpenApiDocument().dump(1) + "\n");
+  route("GET", "/v1/openapi.json", "/v1/openapi.json", [openapi](const httplib::Request&, httplib::Response& res) {
+    res.set_content(*openapi, "application/json");
+  });
+  route("POST", "/v1/goals", "/v1/goals", [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::GoalRequest q;
     if (ParseBody(req, res, &q)) Answer(res, g->Submit(auth(req), q));
   });
-  h.Post("/v1/goals:resolve", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("POST", "/v1/goals:resolve", "/v1/goals:resolve", [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::GoalRequest q;
     if (ParseBody(req, res, &q)) Answer(res, g->Resolve(auth(req), q));
   });
-  h.Get(R"(/v1/goals/([A-Za-z0-9_\-]{1,64}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("GET", "/v1/goals/{id}", R"(/v1/goals/([A-Za-z0-9_\-]{1,64}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::GetGoalRequest q;
     q.set_id(req.matches[1]);
     Answer(res, g->Get(auth(req), q));
   });
-  h.Get("/v1/landmarks", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("GET", "/v1/landmarks", "/v1/landmarks", [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::ListLandmarksRequest q;
     uint32_t limit = 0;
     absl::Status s = ParseCount(req, "limit", &limit);
@@ -362,7 +378,7 @@ void RestServer::Routes() {
     q.set_limit(limit);
     Answer(res, g->ListLandmarks(auth(req), q));
   });
-  h.Get("/v1/landmarks:search", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("GET", "/v1/landmarks:search", "/v1/landmarks:search", [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::SearchLandmarksRequest q;
     q.set_query(req.get_param_value("q"));
     uint32_t k = 10;
@@ -370,33 +386,34 @@ void RestServer::Routes() {
     q.set_k(k);
     Answer(res, g->SearchLandmarks(auth(req), q));
   });
-  h.Post("/v1/landmarks", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("POST", "/v1/landmarks", "/v1/landmarks", [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::CreateLandmarkRequest q;
     if (ParseBody(req, res, &q)) Answer(res, g->CreateLandmark(auth(req), q));
   });
-  h.Patch(R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("PATCH", "/v1/landmarks/{id}", R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::UpdateLandmarkRequest q;
     if (!ParseBody(req, res, &q)) return;
     q.set_id(req.matches[1]);
     Answer(res, g->UpdateLandmark(auth(req), q));
   });
-  h.Delete(R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("DELETE", "/v1/landmarks/{id}", R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::DeleteLandmarkRequest q;
     q.set_id(req.matches[1]);
     Answer(res, g->DeleteLandmark(auth(req), q));
   });
-  h.Get("/v1/map", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("GET", "/v1/map", "/v1/map", [g, auth](const httplib::Request& req, httplib::Response& res) {
     Answer(res, g->GetMapInfo(auth(req), v1::GetMapInfoRequest()));
   });
-  h.Get("/v1/map/roads", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("GET", "/v1/map/roads", "/v1/map/roads", [g, auth](const httplib::Request& req, httplib::Response& res) {
     Answer(res, g->GetRoads(auth(req), v1::GetRoadsRequest()));
   });
-  h.Get("/v1/vehicles", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("GET", "/v1/vehicles", "/v1/vehicles", [g, auth](const httplib::Request& req, httplib::Response& res) {
     Answer(res, g->ListVehicles(auth(req), v1::ListVehiclesRequest()));
   });
   std::shared_ptr<std::atomic<bool>> stopping = stopping_;
   std::shared_ptr<StreamSlots> streams = streams_;
-  h.Get(R"(/v1/vehicles/([A-Za-z0-9_\-]{1,64})/events)", [g, auth, stopping, streams](const httplib::Request& req,
+  route("GET", "/v1/vehicles/{id}/events", R"(/v1/vehicles/([A-Za-z0-9_\-]{1,64})/events)",
+        [g, auth, stopping, streams](const httplib::Request& req,
                                                                                    httplib::Response& res) {
     std::string authorization = auth(req);
     if (authorization.empty() && req.has_param("access_token")) {

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <memory>
 #include <string>
+#include <vector>
 #include <thread>
 
 #include "absl/status/statusor.h"
@@ -70,6 +71,8 @@ class RestServer {
   std::string base_url() const;
   // "http://host:port/" when the dashboard is served, else empty.
   std::string dashboard_url() const;
+  // "METHOD /path" of every route served, path parameters in braces ("GET /v1/goals/{id}").
+  const std::vector<std::string>& routes() const { return routes_; }
   void Shutdown();
 
  private:
@@ -78,6 +81,7 @@ class RestServer {
 
   RestOptions options_;
   GoalGateway* gateway_ = nullptr;
+  std::vector<std::string> routes_;
   std::unique_ptr<httplib::Server> http_;  // an httplib::SSLServer with rest.tls
   std::string scheme_ = "http";
   bool dashboard_ = false;
