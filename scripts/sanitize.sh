@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the suite with sanitizers in its own build directory and runs it there.
 #   scripts/sanitize.sh address   ASan + UBSan (build-asan/): the unit and integration tests
-#   scripts/sanitize.sh thread    TSan (build-tsan/): the tests of the threaded servers
-#                                 (rpc, pilot, localization service, map service, gateway)
+#   scripts/sanitize.sh thread    TSan (build-tsan/): the tests of the threaded servers (rpc,
+#                                 TLS, landmark store, map, localization, pilot, gateway)
 # Extra arguments go to ctest (e.g. -R Pilot). A report fails the test it came from: ASan and
 # UBSan abort on the first error (-fno-sanitize-recover), TSan exits non-zero (halt_on_error).
 # Logs: /tmp/altpilot-sanitize-KIND.log. Takes about an hour per kind on 2 cores.
@@ -11,10 +11,12 @@ cd "$(dirname "$0")/.."
 KIND=${1:?usage: scripts/sanitize.sh address|thread [ctest args…]}
 shift
 case "$KIND" in
-  address) DIR=build-asan; SAN=address,undefined
+  address) DIR=build-asan; SAN=address,undefined; TARGETS=(all)
            TESTS=(-L "unit|integration") ;;
   thread)  DIR=build-tsan; SAN=thread
-           TESTS=(-L "unit|integration" -R "Rpc|Pilot|LocalizationService|MapService|GoalGateway|Landmark|ElasticTaskQueue") ;;
+           TARGETS=(altpilot common_test tls_test elastic_task_queue_test landmark_store_test map_service_test
+                    localization_service_test pilot_service_test goal_gateway_test)
+           TESTS=(-L "unit|integration" -R "BoundedExecutor|Tls|ElasticTaskQueue|LandmarkStoreTest|MapServiceTest|LocalizationService|PilotServiceTest|ServiceFault|GoalGatewayTest") ;;
   *) echo "unknown sanitizer kind: $KIND (address or thread)" >&2; exit 2 ;;
 esac
 LOG=/tmp/altpilot-sanitize-$KIND.log
@@ -22,7 +24,9 @@ LOG=/tmp/altpilot-sanitize-$KIND.log
 # sanitizers GCC 12 warns falsely (maybe-uninitialized inside std::regex and std::function).
 cmake -S . -B "$DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DALTPILOT_SANITIZE="$SAN" -DALTPILOT_BUILD_BENCHMARKS=OFF -DALTPILOT_WERROR=OFF > "$LOG"
-cmake --build "$DIR" -j"${JOBS:-2}" >> "$LOG" 2>&1 || { tail -40 "$LOG"; exit 1; }
+for target in "${TARGETS[@]}"; do
+  cmake --build "$DIR" -j"${JOBS:-2}" --target "$target" >> "$LOG" 2>&1 || { tail -40 "$LOG"; exit 1; }
+done
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}
