@@ -30,6 +30,7 @@ resolver:
   min_score: 0.2                    # below: "no landmark matches", with the closest candidates
   tie_margin: 0.02                  # scores this close compete on route distance from the rider
   ambiguity_margin: 0.05            # another kind of place this close: "ambiguous", the app asks the rider
+  same_kind_similarity: 0.8         # ... unless the two tags mean the same (atm / cash machine 0.97)
   max_candidates: 5
   max_snap_m: 30                    # map points farther from a road are refused; landmarks farther are
                                     #   dropped off at the nearest road point (dropoff.walk_m)

@@ -55,6 +55,9 @@ absl::Status ValidateResolverOptions(const ResolverOptions& o) {
   if (!(o.ambiguity_margin >= 0 && o.ambiguity_margin <= 1)) {
     return absl::InvalidArgumentError("ambiguity_margin must be in [0, 1]");
   }
+  if (!(o.same_kind_similarity >= 0 && o.same_kind_similarity <= 1)) {
+    return absl::InvalidArgumentError("same_kind_similarity must be in [0, 1]");
+  }
   if (o.max_candidates <= 0 || o.max_route_checks <= 0) {
     return absl::InvalidArgumentError("max_candidates and max_route_checks must be > 0");
   }
@@ -247,15 +250,27 @@ absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
   }
   r.landmark = reachable[chosen];
 
-  // Ambiguity: the best other kind of place scores about as well as the chosen one.
+  // Ambiguity: another kind of place scores about as well as the chosen one, and it is another
+  // kind by meaning, not only by name.
+  std::set<std::string> same_kind;
   for (const auto& c : reachable) {
-    if (c.landmark.tag == r.landmark->landmark.tag) continue;
-    if (c.score >= r.landmark->score - options_.ambiguity_margin) {
-      r.ambiguous = true;
-      r.note = absl::StrFormat("'%s' (%.2f) and '%s' (%.2f) are too close to call: ask the rider which one",
-                               r.landmark->landmark.tag, r.landmark->score, c.landmark.tag, c.score);
+    const std::string& chosen_tag = r.landmark->landmark.tag;
+    if (c.landmark.tag == chosen_tag || same_kind.count(c.landmark.tag)) continue;
+    if (c.score < r.landmark->score - options_.ambiguity_margin) break;
+    auto alike = world_->KindSimilarity(chosen_tag, c.landmark.tag, options_.search_k);
+    if (alike.ok() && *alike >= options_.same_kind_similarity) {
+      same_kind.insert(c.landmark.tag);
+      continue;
     }
+    r.ambiguous = true;
+    r.note = absl::StrFormat("'%s' (%.2f) and '%s' (%.2f) are too close to call: ask the rider which one", chosen_tag,
+                             r.landmark->score, c.landmark.tag, c.score);
     break;
+  }
+  if (!r.ambiguous && !same_kind.empty()) {
+    const std::string alike = absl::StrFormat("'%s' and '%s' are the same kind of place", r.landmark->landmark.tag,
+                                              absl::StrJoin(same_kind, "', '"));
+    r.note = r.note.empty() ? alike : r.note + "; " + alike;
   }
   std::vector<Candidate> others;
   for (size_t i = 0; i < reachable.size(); ++i) {

@@ -21,8 +21,11 @@ struct ResolverOptions {
   // Landmarks within this much of the best score are near-ties, decided by route distance from the
   // rider when `from` is given (in [0, 1]).
   float tie_margin = 0.02f;
-  // The best landmark of another kind of place within this much of the chosen one: ambiguous.
+  // The best landmark of another kind of place within this much of the chosen one: ambiguous —
+  // unless the two kinds mean the same (KindSimilarity at least same_kind_similarity: "atm" and
+  // "cash machine"), which is no choice to put to the rider.
   float ambiguity_margin = 0.05f;
+  float same_kind_similarity = 0.8f;
   // Candidates returned (> 0), and routes planned at most per request (> 0).
   int max_candidates = 5;
   int max_route_checks = 16;

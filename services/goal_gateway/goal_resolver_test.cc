@@ -21,6 +21,13 @@ class FakeWorld final : public GoalWorld {
     last_query = std::string(description);
     return hits;
   }
+  absl::StatusOr<float> KindSimilarity(std::string_view a, std::string_view b, int) override {
+    if (a == b) return 1.0f;
+    for (const auto& [pair, sim] : kind_similarity) {
+      if ((pair.first == a && pair.second == b) || (pair.first == b && pair.second == a)) return sim;
+    }
+    return 0.0f;
+  }
   absl::StatusOr<map::Landmark> Get(const std::string& id) override {
     for (const auto& h : hits) {
       if (h.landmark.id == id) return h.landmark;
@@ -41,6 +48,7 @@ class FakeWorld final : public GoalWorld {
   }
 
   std::vector<map::ScoredLandmark> hits;
+  std::vector<std::pair<std::pair<std::string, std::string>, float>> kind_similarity;
   std::string last_query;
   geo::LatLon base{48.2, 16.37};
 
@@ -127,6 +135,24 @@ TEST_F(ResolverTest, TwoKindsTooCloseToCallAreAmbiguous) {
   r = resolver_->Resolve(Text("somewhere to sit"));
   ASSERT_TRUE(r.ok());
   EXPECT_FALSE(r->ambiguous);
+}
+
+TEST_F(ResolverTest, TwoNamesOfOneKindOfPlaceAreNoChoice) {
+  world_->Add("a", "atm", 60, 4, 0.90f);
+  world_->Add("c", "cash machine", 100, 4, 0.89f);
+  world_->Add("r", "restaurant", 200, 4, 0.87f);
+  world_->kind_similarity = {{{"atm", "cash machine"}, 0.97f}, {{"atm", "restaurant"}, 0.15f}};
+  auto r = resolver_->Resolve(Text("I need cash"));
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_TRUE(r->ambiguous) << "past the synonym, the restaurant is within the margin: " << r->note;
+  EXPECT_NE(r->note.find("'restaurant'"), std::string::npos) << r->note;
+  world_->hits.pop_back();  // without the restaurant: the two names are one kind
+  r = resolver_->Resolve(Text("I need cash"));
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_FALSE(r->ambiguous) << r->note;
+  EXPECT_NE(r->note.find("same kind of place"), std::string::npos) << r->note;
+  world_->kind_similarity.clear();  // not known to mean the same: a choice for the rider
+  EXPECT_TRUE(resolver_->Resolve(Text("I need cash"))->ambiguous);
 }
 
 TEST_F(ResolverTest, NothingMatchingIsNotFoundWithTheClosest) {

@@ -1,6 +1,7 @@
 #ifndef ALTPILOT_SERVICES_GOAL_GATEWAY_GOAL_WORLD_H_
 #define ALTPILOT_SERVICES_GOAL_GATEWAY_GOAL_WORLD_H_
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -24,6 +25,20 @@ class GoalWorld {
   virtual absl::StatusOr<std::vector<map::ScoredLandmark>> Search(std::string_view description, int k) = 0;
   // NOT_FOUND for an unknown id.
   virtual absl::StatusOr<map::Landmark> Get(const std::string& id) = 0;
+  // How alike two kinds of place (tags) are in the landmarks' text space: 1 for the same tag, else
+  // the best score a landmark of kind `b` gets when searching for `a` (0 when none is among the
+  // best `k`). "atm" and "cash machine" are one kind (0.97 with the WordNet encoder); "cafe" and
+  // "restaurant" are two (0.47).
+  virtual absl::StatusOr<float> KindSimilarity(std::string_view a, std::string_view b, int k) {
+    if (a == b) return 1.0f;
+    auto hits = Search(a, k);
+    if (!hits.ok()) return hits.status();
+    float best = 0.0f;
+    for (const auto& h : *hits) {
+      if (h.landmark.tag == b) best = std::max(best, h.score);
+    }
+    return best;
+  }
 };
 
 // Over a loaded road map and a catalog held by the caller.

@@ -23,6 +23,8 @@ absl::Status ReadResolver(const Config& c, ResolverOptions* r) {
   r->tie_margin = static_cast<float>(v);
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetDouble("resolver.ambiguity_margin", r->ambiguity_margin));
   r->ambiguity_margin = static_cast<float>(v);
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetDouble("resolver.same_kind_similarity", r->same_kind_similarity));
+  r->same_kind_similarity = static_cast<float>(v);
   ALTPILOT_ASSIGN_OR_RETURN(n, c.GetInt("resolver.max_candidates", r->max_candidates));
   r->max_candidates = static_cast<int>(n);
   ALTPILOT_ASSIGN_OR_RETURN(r->max_snap_m, c.GetDouble("resolver.max_snap_m", r->max_snap_m));
