@@ -40,6 +40,10 @@ absl::Status RunLocalization(const LocalizationBenchFlags& f) {
                      {"direct_ms", r.direct_ms},
                      {"fast_ms", r.fast_ms},
                      {"speedup", r.speedup},
+                     {"match_ms", r.match_ms},
+                     {"weights_ms", r.weights_ms},
+                     {"total_ms", r.total_ms},
+                     {"speedup_total", r.speedup_total},
                      {"max_rel_diff", r.max_rel_diff},
                      {"max_rel_diff_exact_roads", r.max_rel_diff_exact_roads},
                      {"direct_scaled_from", r.direct_scaled_from}});
@@ -47,11 +51,13 @@ absl::Status RunLocalization(const LocalizationBenchFlags& f) {
     std::cout << out.dump() << "\n";
     return absl::OkStatus();
   }
-  std::cout << "particles landmarks points   direct_ms     fast_ms   speedup  max_rel_diff  (direct timed on)\n";
+  std::cout << "particles landmarks points   direct_ms    match_ms  weights_ms    total_ms  speedup(total)  "
+               "max_rel_diff  (direct timed on)\n";
   for (const auto& r : *rows) {
     std::cout << std::setw(9) << r.particles << std::setw(10) << r.landmarks << std::setw(7) << r.points
-              << std::setw(12) << std::fixed << std::setprecision(2) << r.direct_ms << std::setw(12) << r.fast_ms
-              << std::setw(10) << std::setprecision(0) << r.speedup << std::setw(14) << std::scientific
+              << std::setw(12) << std::fixed << std::setprecision(2) << r.direct_ms << std::setw(12) << r.match_ms
+              << std::setw(12) << r.weights_ms << std::setw(12) << r.total_ms << std::setw(16) << std::setprecision(0)
+              << r.speedup_total << std::setw(14) << std::scientific
               << std::setprecision(1) << r.max_rel_diff << std::defaultfloat << "  (" << r.direct_scaled_from
               << " particles, scaled)\n";
   }

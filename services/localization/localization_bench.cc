@@ -12,6 +12,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "services/localization/altpilot_model.h"
+#include "services/perception/landmark_matcher.h"
 #include "services/map/road_map.h"
 #include "services/map/town_generator.h"
 
@@ -162,14 +163,31 @@ absl::StatusOr<std::vector<BenchRow>> RunLocalizationBench(const std::vector<int
       if (auto st = model->LogWeights(particles, s.observation, &fast); !st.ok()) return st;
       best = std::min(best, Ms(std::chrono::steady_clock::now() - t0));
     }
+    // The per-frame matching the fast path needs before its weights: perception's own matcher
+    // (one K × N matrix product and a column-wise max, once per frame), warm, best of 5.
+    std::vector<perception::FeaturePoint> points(s.point_positions.size());
+    for (size_t i = 0; i < points.size(); ++i) points[i].position = s.point_positions[i];
+    double match_best = 1e300;
+    for (int r = 0; r < 6; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      auto matches = perception::MatchLandmarks(points, s.point_features, s.landmark_features);
+      const double ms = Ms(std::chrono::steady_clock::now() - t0);
+      if (!matches.ok()) return matches.status();
+      if (r > 0) match_best = std::min(match_best, ms);
+    }
     const int m = std::min(n, direct_subset);
     const std::vector<Particle> subset(particles.begin(), particles.begin() + m);
-    const auto t0 = std::chrono::steady_clock::now();
-    auto direct = DirectAlgorithm1(subset, s.landmark_features, s.point_features, s.point_positions,
-                                   s.landmark_positions, s.observation.camera, &s.esdf, *s.map, options,
-                                   &model->road_points());
-    const double direct_subset_ms = Ms(std::chrono::steady_clock::now() - t0);
-    if (!direct.ok()) return direct.status();
+    // Warm on both sides: the better of two runs.
+    double direct_subset_ms = 1e300;
+    absl::StatusOr<std::vector<double>> direct;
+    for (int r = 0; r < 2; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      direct = DirectAlgorithm1(subset, s.landmark_features, s.point_features, s.point_positions,
+                                s.landmark_positions, s.observation.camera, &s.esdf, *s.map, options,
+                                &model->road_points());
+      direct_subset_ms = std::min(direct_subset_ms, Ms(std::chrono::steady_clock::now() - t0));
+      if (!direct.ok()) return direct.status();
+    }
     auto exact = DirectAlgorithm1(subset, s.landmark_features, s.point_features, s.point_positions,
                                   s.landmark_positions, s.observation.camera, &s.esdf, *s.map, options, nullptr);
     if (!exact.ok()) return exact.status();
@@ -180,6 +198,10 @@ absl::StatusOr<std::vector<BenchRow>> RunLocalizationBench(const std::vector<int
     row.fast_ms = best;
     row.direct_ms = direct_subset_ms * n / m;
     row.speedup = row.direct_ms / std::max(best, 1e-9);
+    row.match_ms = match_best;
+    row.weights_ms = best;
+    row.total_ms = match_best + best;
+    row.speedup_total = row.direct_ms / std::max(row.total_ms, 1e-9);
     row.max_rel_diff = MaxRelDiff(fast_subset, *direct);
     row.max_rel_diff_exact_roads = MaxRelDiff(fast_subset, *exact);
     row.direct_scaled_from = m;

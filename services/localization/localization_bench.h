@@ -12,9 +12,16 @@ namespace altpilot::localization {
 // Algorithm 1 (DirectAlgorithm1) on the same particles and frame.
 struct BenchRow {
   int particles = 0, landmarks = 0, points = 0;
-  double direct_ms = 0.0;  // per update; scaled from `direct_scaled_from` particles when smaller
+  // Per update, warm (the better of two runs); scaled from `direct_scaled_from` particles when smaller.
+  double direct_ms = 0.0;
   double fast_ms = 0.0;    // per update, best of several runs, road-point tiles already built
   double speedup = 0.0;    // direct_ms / fast_ms
+  // The whole per-frame cost of the fast path: perception's landmark matching (MatchLandmarks,
+  // once per frame for every landmark; warm, best of 5) plus the weights (fast_ms).
+  double match_ms = 0.0;
+  double weights_ms = 0.0;  // = fast_ms
+  double total_ms = 0.0;    // match_ms + weights_ms
+  double speedup_total = 0.0;  // direct_ms / total_ms: the direct form matches per particle
   // Max relative difference of the normalized weights (over the direct subset, renormalized on
   // it): against the direct form using the same RoadPointCache road points ...
   double max_rel_diff = 0.0;
