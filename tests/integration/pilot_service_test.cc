@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 #include <sstream>
 #include <thread>
 
@@ -94,6 +95,8 @@ struct Fault {
   // (the map service, whose data the services hold; the gateway, which only relays) it drives on.
   bool needed_to_drive;
 };
+
+void PrintTo(const Fault& fault, std::ostream* os) { *os << fault.service; }
 
 class ServiceFaultTest : public PilotServiceTest, public ::testing::WithParamInterface<Fault> {
  protected:
