@@ -11,7 +11,11 @@ cd "$(dirname "$0")/.."
 KIND=${1:?usage: scripts/sanitize.sh address|thread [ctest args…]}
 shift
 case "$KIND" in
-  address) DIR=build-asan; SAN=address,undefined; TARGETS=(all)
+  # Eigen allocates by hand (storing an offset before each block) under ASan, but Debian's PCL,
+  # built without it, uses plain malloc: a vector PCL's code allocated and ours freed read 8 bytes
+  # before the block. One setting for all (a block ASan's malloc misaligned would fault in
+  # Eigen's aligned loads, not pass unseen).
+  address) DIR=build-asan; SAN=address,undefined; TARGETS=(all); EXTRA_FLAGS=-DEIGEN_MALLOC_ALREADY_ALIGNED=1
            TESTS=(-L "unit|integration") ;;
   thread)  DIR=build-tsan; SAN=thread
            TARGETS=(altpilot common_test tls_test elastic_task_queue_test landmark_store_test map_service_test
@@ -23,6 +27,7 @@ LOG=/tmp/altpilot-sanitize-$KIND.log
 # -O1 keeps the instrumented tests fast enough. Warnings are the normal build's to judge: with the
 # sanitizers GCC 12 warns falsely (maybe-uninitialized inside std::regex and std::function).
 cmake -S . -B "$DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DCMAKE_CXX_FLAGS="${EXTRA_FLAGS:-}" \
   -DALTPILOT_SANITIZE="$SAN" -DALTPILOT_BUILD_BENCHMARKS=OFF -DALTPILOT_WERROR=OFF > "$LOG"
 for target in "${TARGETS[@]}"; do
   cmake --build "$DIR" -j"${JOBS:-2}" --target "$target" >> "$LOG" 2>&1 || { tail -40 "$LOG"; exit 1; }
