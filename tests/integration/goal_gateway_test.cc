@@ -392,7 +392,9 @@ TEST_F(GoalGatewayTest, ShutdownCutsOffSlowAndIdleConnections) {
 // clients/dashboard/test/openapi_check.mjs) against answers of this gateway, errors included.
 TEST_F(GoalGatewayTest, RealAnswersValidateAgainstTheOpenApiDocument) {
   const std::string dashboard = std::string(ALTPILOT_SOURCE_DIR) + "/clients/dashboard";
-  if (std::system("node --version > /dev/null 2>&1") != 0) GTEST_SKIP() << "needs node (scripts/bootstrap.sh installs it)";
+  if (std::system("node --version > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "needs node (scripts/bootstrap.sh installs it)";
+  }
   ASSERT_EQ(std::system(("test -d " + dashboard + "/node_modules/@apidevtools/swagger-parser").c_str()), 0)
       << "npm ci has not run in " << dashboard << " (the dashboard's build runs it)";
   auto doc = Get("/v1/openapi.json", nullptr);
@@ -436,7 +438,8 @@ TEST_F(GoalGatewayTest, RealAnswersValidateAgainstTheOpenApiDocument) {
   const std::string file = map::testing::TempPath("openapi_samples.json");
   std::ofstream(file) << json({{"document", json::parse(doc->body)}, {"samples", samples}}).dump();
   const std::string out = map::testing::TempPath("openapi_check.log");
-  const int rc = std::system(("cd " + dashboard + " && node test/openapi_check.mjs " + file + " > " + out + " 2>&1").c_str());
+  const int rc =
+      std::system(("cd " + dashboard + " && node test/openapi_check.mjs " + file + " > " + out + " 2>&1").c_str());
   std::ifstream log(out);
   const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
   std::printf("%s", text.c_str());

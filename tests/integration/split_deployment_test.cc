@@ -140,8 +140,8 @@ class SplitNetwork {
       const std::string netem = absl::StrCat(in, "tc qdisc add dev ", dev, " root netem delay ", delay_ms / 2, "ms ",
                                              jitter_ms / 2, "ms loss ", loss_pct, "% rate ", rate_kbit, "kbit");
       if (Shell(netem) == 0) {
-        applied = absl::StrCat("netem: delay ", delay_ms, " ms ± ", jitter_ms, " ms each way (half on each end), loss ",
-                               loss_pct, " %, rate ", rate_kbit, " kbit/s");
+        applied = absl::StrCat("netem: delay ", delay_ms, " ms ± ", jitter_ms,
+                               " ms each way (half on each end), loss ", loss_pct, " %, rate ", rate_kbit, " kbit/s");
         continue;
       }
       const std::vector<std::string> steps = {
@@ -177,7 +177,8 @@ class SplitNetwork {
         return "";
       }
     }
-    for (const auto& [listen, host, port] : {std::tuple{15051, kEdgeAddress, 50051}, std::tuple{15057, kCarAddress, 50057}}) {
+    for (const auto& [listen, host, port] :
+         {std::tuple{15051, kEdgeAddress, 50051}, std::tuple{15057, kCarAddress, 50057}}) {
       testing::DelayRelay::Options o;
       o.listen_port = static_cast<uint16_t>(listen);
       o.upstream_host = host;
@@ -189,8 +190,9 @@ class SplitNetwork {
       if (!relay) return "";
       relays_.push_back(std::move(relay));
     }
-    return absl::StrCat("loss ", loss_pct, " % (nftables) and at most ", rate_kbit, " kbit/s (tc tbf) on both ends; ",
-                        "delay ", delay_ms, " ms ± ", jitter_ms, " ms each way in a relay (this kernel has no sch_netem)");
+    return absl::StrCat("loss ", loss_pct, " % (nftables) and at most ", rate_kbit,
+                        " kbit/s (tc tbf) on both ends; delay ", delay_ms, " ms ± ", jitter_ms,
+                        " ms each way in a relay (this kernel has no sch_netem)");
   }
   uint64_t RelayedConnections() const {
     uint64_t n = 0;

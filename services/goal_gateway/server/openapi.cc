@@ -59,7 +59,8 @@ class SchemaBuilder {
                      {"properties", properties},
                      {"additionalProperties", false}};
       if (!oneofs.empty()) {
-        schema["description"] = absl::StrCat(schema["description"].get<std::string>(), "; ", absl::StrJoin(oneofs, "; "));
+        schema["description"] =
+            absl::StrCat(schema["description"].get<std::string>(), "; ", absl::StrJoin(oneofs, "; "));
       }
       schemas_[name] = std::move(schema);
     }
@@ -310,7 +311,8 @@ nlohmann::json OpenApiDocument() {
       ok = {{"description", "This document"}, {"content", body("application/json", {{"type", "object"}})}};
     } else if (op.response == nullptr) {
       schemas.Message(Find("MissionStatus"));
-      ok = {{"description", "An event stream; each `data:` line is a MissionStatus (#/components/schemas/MissionStatus)"},
+      ok = {{"description",
+             "An event stream; each `data:` line is a MissionStatus (#/components/schemas/MissionStatus)"},
             {"content", body("text/event-stream", {{"type", "string"}})}};
     } else {
       ok = {{"description", "OK"}, {"content", body("application/json", schemas.Message(Find(op.response)))}};

@@ -176,8 +176,8 @@ std::string RouteLabel(const httplib::Request& req) {
   const std::string& p = req.path;
   const bool known_method = req.method == "GET" || req.method == "POST" || req.method == "PATCH" || req.method == "DELETE";
   const std::string method = known_method ? req.method : "OTHER";
-  for (const char* route : {"/v1/healthz", "/v1/openapi.json", "/v1/goals:resolve", "/v1/goals", "/v1/landmarks:search", "/v1/landmarks",
-                            "/v1/map/roads", "/v1/map", "/v1/vehicles"}) {
+  for (const char* route : {"/v1/healthz", "/v1/openapi.json", "/v1/goals:resolve", "/v1/goals",
+                            "/v1/landmarks:search", "/v1/landmarks", "/v1/map/roads", "/v1/map", "/v1/vehicles"}) {
     if (p.rfind(route, 0) != 0) continue;
     if (std::string_view(route) == "/v1/vehicles" && p.size() > 12) return method + " /v1/vehicles/{id}/events";
     return absl::StrCat(method, " ", route);
@@ -360,11 +360,13 @@ void RestServer::Routes() {
     v1::GoalRequest q;
     if (ParseBody(req, res, &q)) Answer(res, g->Submit(auth(req), q));
   });
-  route("POST", "/v1/goals:resolve", "/v1/goals:resolve", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("POST", "/v1/goals:resolve", "/v1/goals:resolve",
+        [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::GoalRequest q;
     if (ParseBody(req, res, &q)) Answer(res, g->Resolve(auth(req), q));
   });
-  route("GET", "/v1/goals/{id}", R"(/v1/goals/([A-Za-z0-9_\-]{1,64}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("GET", "/v1/goals/{id}", R"(/v1/goals/([A-Za-z0-9_\-]{1,64}))",
+        [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::GetGoalRequest q;
     q.set_id(req.matches[1]);
     Answer(res, g->Get(auth(req), q));
@@ -378,7 +380,8 @@ void RestServer::Routes() {
     q.set_limit(limit);
     Answer(res, g->ListLandmarks(auth(req), q));
   });
-  route("GET", "/v1/landmarks:search", "/v1/landmarks:search", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("GET", "/v1/landmarks:search", "/v1/landmarks:search",
+        [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::SearchLandmarksRequest q;
     q.set_query(req.get_param_value("q"));
     uint32_t k = 10;
@@ -390,13 +393,15 @@ void RestServer::Routes() {
     v1::CreateLandmarkRequest q;
     if (ParseBody(req, res, &q)) Answer(res, g->CreateLandmark(auth(req), q));
   });
-  route("PATCH", "/v1/landmarks/{id}", R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("PATCH", "/v1/landmarks/{id}", R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))",
+        [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::UpdateLandmarkRequest q;
     if (!ParseBody(req, res, &q)) return;
     q.set_id(req.matches[1]);
     Answer(res, g->UpdateLandmark(auth(req), q));
   });
-  route("DELETE", "/v1/landmarks/{id}", R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))", [g, auth](const httplib::Request& req, httplib::Response& res) {
+  route("DELETE", "/v1/landmarks/{id}", R"(/v1/landmarks/([A-Za-z0-9_\-/]{1,80}))",
+        [g, auth](const httplib::Request& req, httplib::Response& res) {
     v1::DeleteLandmarkRequest q;
     q.set_id(req.matches[1]);
     Answer(res, g->DeleteLandmark(auth(req), q));
