@@ -19,3 +19,4 @@ mission:
   replan_retry_m: 20                # a re-plan with no legal route from the estimate: retry after this much driving
   max_localizing_m: 400             # FAILED when (re)localizing has not succeeded within this much driving
   max_outage_s: 60                  # FAILED after this long stopped without a service's answer (it resumes before)
+  max_blocked_s: 30                 # standing this long with no feasible trajectory: drop the route, relocalize

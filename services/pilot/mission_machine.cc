@@ -40,6 +40,9 @@ absl::Status ValidateMissionConfig(const MissionConfig& c) {
   }
   if (!(c.max_localizing_m > 0)) return absl::InvalidArgumentError("max_localizing_m must be > 0");
   if (!(c.max_creep_standing_s > 0)) return absl::InvalidArgumentError("max_creep_standing_s must be > 0");
+  if (!(c.max_blocked_s > 0 && c.max_blocked_s <= 86400)) {
+    return absl::InvalidArgumentError(absl::StrCat("max_blocked_s ", c.max_blocked_s, " is not in (0, 86400]"));
+  }
   if (!(c.max_outage_s > 0 && c.max_outage_s <= 86400)) {
     return absl::InvalidArgumentError(absl::StrCat("max_outage_s ", c.max_outage_s, " is not in (0, 86400]"));
   }
@@ -189,6 +192,25 @@ TickDecision MissionMachine::Step(const TickInput& in) {
       d.reason = replan_note;
     }
     return d;
+  }
+  if (standing && in.planner_blocked) {
+    if (blocked_since_s_ < 0) blocked_since_s_ = in.time_s;
+    if (in.time_s - blocked_since_s_ > config_.max_blocked_s) {
+      blocked_since_s_ = -1;
+      state_ = MissionState::kLocalizing;
+      localizing_since_m_ = in.distance_m;
+      // A LOCALIZED filter would plan at once from the same estimate: creep on first (the filter
+      // sees new road), as after a failed re-plan.
+      plan_not_before_m_ = in.distance_m + config_.replan_retry_m;
+      d.state = state_;
+      d.drive = DriveMode::kStop;
+      d.drop_route = true;
+      d.reason = absl::StrCat("no feasible trajectory for ", config_.max_blocked_s,
+                              " s at a standstill (the estimate and the perceived road disagree): relocalizing");
+      return d;
+    }
+  } else {
+    blocked_since_s_ = -1;
   }
   const double to_goal = (in.estimate - in.goal_on_road).norm();
   const bool at_route_end = in.remaining_m >= 0 && in.remaining_m <= config_.arrival_radius_m;

@@ -57,6 +57,11 @@ struct MissionConfig {
   // when they answer, but a fault that does not clear (a perception that cannot see anything any
   // more) must end the mission with its reason, not keep it standing until max_sim_s.
   double max_outage_s = 60.0;
+  // DRIVING, standing, and the planner has found no feasible trajectory for this long (s): the
+  // estimate and the road perception sees disagree (a drifted or wrong estimate makes every
+  // candidate leave the perceived road), so the route is dropped and the car relocalizes by
+  // creeping (perception alone), then plans again — instead of standing until max_sim_s.
+  double max_blocked_s = 30.0;
 };
 
 absl::Status ValidateMissionConfig(const MissionConfig& config);
@@ -77,6 +82,8 @@ struct TickInput {
   Eigen::Vector2d goal_on_road = Eigen::Vector2d::Zero();
   // PlanRoute failed this tick (unreachable goal, goal off the map, no legal route from the pose).
   std::string route_error;
+  // The planner's last answer was an emergency stop: no feasible trajectory from the estimate.
+  bool planner_blocked = false;
 };
 
 // What the pilot does about it.
@@ -116,6 +123,7 @@ class MissionMachine {
   double plan_not_before_m_ = 0;   // a failed re-plan: the next try after this distance
   double creep_standing_since_s_ = -1;  // mission time the creeping car stopped moving; -1: moving
   double outage_since_s_ = -1;          // mission time services stopped answering; -1: they answer
+  double blocked_since_s_ = -1;         // mission time the standing car's planner found nothing; -1: not
 };
 
 }  // namespace altpilot::pilot

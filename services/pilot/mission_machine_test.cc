@@ -239,6 +239,34 @@ TEST(MissionMachine, AnOutageThatDoesNotClearEndsTheMission) {
       << d.reason;
 }
 
+TEST(MissionMachine, AStandingCarThePlannerCannotMoveRelocalizes) {
+  MissionConfig c;
+  c.max_blocked_s = 5;
+  MissionMachine m(c);
+  TickInput in = StartDriving(m);
+  ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.planner_blocked = true;  // braking for lack of a trajectory: not yet standing
+  in.time_s = 1;
+  EXPECT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.speed_m_s = 0;
+  for (double t = 2; t <= 7; t += 1) {
+    in.time_s = t;
+    EXPECT_EQ(m.Step(in).state, MissionState::kDriving) << t;
+  }
+  in.time_s = 7.5;
+  const TickDecision d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kLocalizing);
+  EXPECT_TRUE(d.drop_route);
+  EXPECT_NE(d.reason.find("relocalizing"), std::string::npos) << d.reason;
+  in.have_route = false;
+  in.planner_blocked = false;
+  EXPECT_EQ(m.Step(in).drive, DriveMode::kCreep) << "creeps on before planning from the same estimate";
+  EXPECT_FALSE(m.Step(in).plan_route);
+  in.distance_m += 21;  // past replan_retry_m (20)
+  in.speed_m_s = 1;
+  EXPECT_TRUE(m.Step(in).plan_route);
+}
+
 TEST(MissionMachine, FailsForGoodOnRouteErrorsAndTimeouts) {
   MissionMachine m({});
   m.Start();

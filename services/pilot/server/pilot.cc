@@ -282,6 +282,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   int vehicle_failures = 0;
   bool vehicle_gone = false;  // the mission failed because the vehicle stopped answering
   bool first_plan = true;
+  bool planner_blocked = false;  // the planner's last answer was an emergency stop
   auto next_tick = Clock::now();
   while (true) {
     {
@@ -400,6 +401,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     in.remaining_m = route_id.empty() ? -1 : remaining_m;
     in.goal_on_road = {goal_on_road.x(), goal_on_road.y()};
     in.route_error = route_error;
+    in.planner_blocked = planner_blocked;
     route_error.clear();  // judged once: a failed re-plan is retried when the machine asks again
     const TickDecision d = machine.Step(in);
     if (d.drop_route && !route_id.empty()) {
@@ -411,6 +413,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       route_id.clear();
       remaining_m = -1;
       status.clear_route();
+      planner_blocked = false;
     }
     if (status.localized_after_m() < 0 && in.health == localization::Health::kLocalized) {
       status.set_localized_after_m(distance);
@@ -463,6 +466,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       auto ctx = rpc::MakeClientContext(config_.stage_deadline);
       const grpc::Status st = clients_->planner->Plan(ctx.get(), plan, &planned);
       latency.set_planner_ms(latency.planner_ms() + MsSince(t));
+      planner_blocked = st.ok() && planned.emergency_stop();
       if (st.ok()) {
         next = planned.command();
         *status.mutable_waypoints() = planned.waypoints();

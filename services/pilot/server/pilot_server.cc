@@ -120,6 +120,7 @@ absl::StatusOr<PilotServerConfig> PilotServerConfigFrom(const Config& c) {
   ALTPILOT_ASSIGN_OR_RETURN(m.replan_retry_m, c.GetDouble("mission.replan_retry_m", m.replan_retry_m));
   ALTPILOT_ASSIGN_OR_RETURN(m.max_localizing_m, c.GetDouble("mission.max_localizing_m", m.max_localizing_m));
   ALTPILOT_ASSIGN_OR_RETURN(m.max_outage_s, c.GetDouble("mission.max_outage_s", m.max_outage_s));
+  ALTPILOT_ASSIGN_OR_RETURN(m.max_blocked_s, c.GetDouble("mission.max_blocked_s", m.max_blocked_s));
   if (auto s = ValidateMissionConfig(m); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("mission: ", s.message()));
   }
