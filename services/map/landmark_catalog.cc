@@ -81,6 +81,10 @@ void LandmarkCatalog::CacheFeatures(const FeatureBatch& features) {
 
 absl::StatusOr<LandmarkChange> LandmarkCatalog::Add(const Landmark& landmark) {
   absl::MutexLock wl(&write_mu_);
+  return CreateLocked(landmark);
+}
+
+absl::StatusOr<LandmarkChange> LandmarkCatalog::CreateLocked(const Landmark& landmark) {
   auto change = store_->Create(landmark);
   if (!change.ok()) return change;
   FeatureBatch features;
@@ -98,12 +102,7 @@ absl::StatusOr<LandmarkChange> LandmarkCatalog::AddOnce(const Landmark& landmark
                                                       "deleted since (revision ", (*last)->revision,
                                                       "): a new request_id creates another"));
   }
-  auto change = store_->Create(landmark);
-  if (!change.ok()) return change;
-  FeatureBatch features;
-  ApplyLocked(*change, &features);
-  CacheFeatures(features);
-  return change;
+  return CreateLocked(landmark);
 }
 
 absl::StatusOr<LandmarkChange> LandmarkCatalog::Update(const Landmark& landmark) {

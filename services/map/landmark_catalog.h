@@ -84,6 +84,8 @@ class LandmarkCatalog {
   // Applies a committed change to the in-memory view and notifies listeners; appends the features
   // to cache to `features` (written in one transaction by CacheFeatures).
   void ApplyLocked(const LandmarkChange& change, FeatureBatch* features) ABSL_EXCLUSIVE_LOCKS_REQUIRED(write_mu_);
+  // Creates the landmark in the store and applies it (Add's work, under write_mu_).
+  absl::StatusOr<LandmarkChange> CreateLocked(const Landmark& landmark) ABSL_EXCLUSIVE_LOCKS_REQUIRED(write_mu_);
   void CacheFeatures(const FeatureBatch& features) ABSL_EXCLUSIVE_LOCKS_REQUIRED(write_mu_);
   void RebuildMatrixLocked() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
   absl::Status CheckWatchStartLocked(uint64_t after_revision) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(write_mu_);

@@ -78,6 +78,16 @@ Landmark RowToLandmark(const PGresult* r, int row) {
   return lm;
 }
 
+// A row of the change log: the landmark columns, then kind and time_ms.
+LandmarkChange RowToChange(const PGresult* r, int row) {
+  LandmarkChange c;
+  c.landmark = RowToLandmark(r, row);
+  c.revision = c.landmark.revision;
+  c.kind = static_cast<LandmarkChange::Kind>(PgNum<int>(r, row, 9));
+  c.time_ms = PgNum<int64_t>(r, row, 10);
+  return c;
+}
+
 // Text parameters are C strings, so an id with a NUL byte cannot name any stored row.
 bool HasNul(const std::string& s) { return s.find('\0') != std::string::npos; }
 
@@ -362,14 +372,7 @@ absl::StatusOr<std::vector<LandmarkChange>> PostgresLandmarkStore::ChangesSince(
                                                   "WHERE revision > $1 ORDER BY revision LIMIT $2",
                                                   params));
     out.clear();
-    for (int i = 0; i < PQntuples(r.get()); ++i) {
-      LandmarkChange c;
-      c.landmark = RowToLandmark(r.get(), i);
-      c.revision = c.landmark.revision;
-      c.kind = static_cast<LandmarkChange::Kind>(PgNum<int>(r.get(), i, 9));
-      c.time_ms = PgNum<int64_t>(r.get(), i, 10);
-      out.push_back(std::move(c));
-    }
+    for (int i = 0; i < PQntuples(r.get()); ++i) out.push_back(RowToChange(r.get(), i));
     return absl::OkStatus();
   });
   if (!s.ok()) return s;
@@ -387,13 +390,7 @@ absl::StatusOr<std::optional<LandmarkChange>> PostgresLandmarkStore::LastChange(
                                                   "WHERE id = $1 ORDER BY revision DESC LIMIT 1",
                                                   params));
     out.reset();
-    if (PQntuples(r.get()) == 0) return absl::OkStatus();
-    LandmarkChange c;
-    c.landmark = RowToLandmark(r.get(), 0);
-    c.revision = c.landmark.revision;
-    c.kind = static_cast<LandmarkChange::Kind>(PgNum<int>(r.get(), 0, 9));
-    c.time_ms = PgNum<int64_t>(r.get(), 0, 10);
-    out = std::move(c);
+    if (PQntuples(r.get()) > 0) out = RowToChange(r.get(), 0);
     return absl::OkStatus();
   });
   if (!s.ok()) return s;

@@ -160,6 +160,16 @@ Landmark RowToLandmark(const Stmt& s) {
   return lm;
 }
 
+// A row of the change log: the landmark columns, then kind and time_ms.
+LandmarkChange RowToChange(const Stmt& s) {
+  LandmarkChange c;
+  c.landmark = RowToLandmark(s);
+  c.revision = c.landmark.revision;
+  c.kind = static_cast<LandmarkChange::Kind>(s.Int(9));
+  c.time_ms = s.Int(10);
+  return c;
+}
+
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<SqliteLandmarkStore>> SqliteLandmarkStore::Open(const std::string& path) {
@@ -399,14 +409,7 @@ absl::StatusOr<std::vector<LandmarkChange>> SqliteLandmarkStore::ChangesSince(ui
   s.Bind(1, static_cast<int64_t>(after));
   std::vector<LandmarkChange> out;
   int rc;
-  while ((rc = s.Step()) == SQLITE_ROW) {
-    LandmarkChange c;
-    c.landmark = RowToLandmark(s);
-    c.revision = c.landmark.revision;
-    c.kind = static_cast<LandmarkChange::Kind>(s.Int(9));
-    c.time_ms = s.Int(10);
-    out.push_back(std::move(c));
-  }
+  while ((rc = s.Step()) == SQLITE_ROW) out.push_back(RowToChange(s));
   if (rc != SQLITE_DONE) return s.Error(rc);
   return out;
 }
@@ -421,12 +424,7 @@ absl::StatusOr<std::optional<LandmarkChange>> SqliteLandmarkStore::LastChange(co
   const int rc = s.Step();
   if (rc == SQLITE_DONE) return std::optional<LandmarkChange>();
   if (rc != SQLITE_ROW) return s.Error(rc);
-  LandmarkChange c;
-  c.landmark = RowToLandmark(s);
-  c.revision = c.landmark.revision;
-  c.kind = static_cast<LandmarkChange::Kind>(s.Int(9));
-  c.time_ms = s.Int(10);
-  return std::optional<LandmarkChange>(std::move(c));
+  return std::optional<LandmarkChange>(RowToChange(s));
 }
 
 uint64_t SqliteLandmarkStore::Revision() const {

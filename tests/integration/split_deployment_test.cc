@@ -336,6 +336,14 @@ bool WaitFor(Observed& seen, Pred pred, std::chrono::milliseconds timeout) {
   return false;
 }
 
+// A run's numbers: build/tests/artifacts/NAME.json, and one line on stdout.
+void Report(const std::string& name, const std::string& label, const nlohmann::json& numbers) {
+  const std::string artifacts = std::string(ALTPILOT_BINARY_DIR) + "/tests/artifacts";
+  std::filesystem::create_directories(artifacts);
+  std::ofstream(artifacts + "/" + name + ".json") << numbers.dump(2) << "\n";
+  std::cout << label << ": " << numbers.dump() << std::endl;
+}
+
 // The pilot's Watch stream read into `seen` on a thread of its own, until the mission ends or the
 // watch is destroyed.
 class PilotWatch {
@@ -569,10 +577,7 @@ TEST_F(SplitDeploymentTest, DrivesAcrossTheSplitKeepsDrivingWhenCutAndCatchesUp)
       {"catch_up_after_link_up_s", catch_up_s},
       {"result", result},
   };
-  const std::string artifacts = std::string(ALTPILOT_BINARY_DIR) + "/tests/artifacts";
-  std::filesystem::create_directories(artifacts);
-  std::ofstream(artifacts + "/split_deployment.json") << numbers.dump(2) << "\n";
-  std::cout << "split deployment: " << numbers.dump() << std::endl;
+  Report("split_deployment", "split deployment", numbers);
   edge.Kill(SIGTERM);
   EXPECT_EQ(edge.Wait(seconds(30)), 0);
 }
@@ -650,10 +655,7 @@ TEST_F(SplitDeploymentTest, OverASlowLossyLinkTheCarDrivesOnAndLandmarksStillArr
       {"stopped_for_link", stopped_for_link},
       {"result", result},
   };
-  const std::string artifacts = std::string(ALTPILOT_BINARY_DIR) + "/tests/artifacts";
-  std::filesystem::create_directories(artifacts);
-  std::ofstream(artifacts + "/split_degraded_link.json") << numbers.dump(2) << "\n";
-  std::cout << "split deployment, degraded link: " << numbers.dump() << std::endl;
+  Report("split_degraded_link", "split deployment, degraded link", numbers);
   edge.Kill(SIGTERM);
   EXPECT_EQ(edge.Wait(seconds(30)), 0);
 }

@@ -40,7 +40,7 @@ class SchemaBuilder {
     if (const json* wkt = WellKnown(d)) return *wkt;
     const std::string name = ComponentName(d->full_name());
     if (!schemas_.contains(name)) {
-      schemas_[name] = json::object();  // a placeholder: recursive messages refer to themselves
+      schemas_[name] = json::object();  // entered first: a recursive message refers to itself
       json properties = json::object();
       std::vector<std::string> oneofs;
       for (int i = 0; i < d->field_count(); ++i) {
