@@ -18,6 +18,7 @@ find_package(BZip2 REQUIRED)
 find_package(EXPAT REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 
 # libosmium is header-only and ships no CMake config.
 find_path(OSMIUM_INCLUDE_DIR osmium/version.hpp REQUIRED)

@@ -31,3 +31,8 @@ altpilot_library(altpilot_untrusted_json SRCS json/untrusted_json.cc
   DEPS nlohmann_json::nlohmann_json absl::status absl::statusor
   PRIVATE_DEPS absl::strings)
 altpilot_test(untrusted_json_test SRCS json/untrusted_json_test.cc DEPS altpilot_untrusted_json)
+
+altpilot_library(altpilot_mcap SRCS mcap/mcap.cc
+  DEPS absl::status absl::statusor
+  PRIVATE_DEPS PkgConfig::ZSTD ZLIB::ZLIB absl::strings)
+altpilot_test(mcap_test SRCS mcap/mcap_test.cc DEPS altpilot_mcap)

@@ -7,3 +7,4 @@ altpilot_proto_library(altpilot_localization_proto PROTO altpilot/v1/localizatio
 altpilot_proto_library(altpilot_planner_proto PROTO altpilot/v1/planner.proto DEPS altpilot_vehicle_proto)
 altpilot_proto_library(altpilot_pilot_proto PROTO altpilot/v1/pilot.proto DEPS altpilot_localization_proto)
 altpilot_proto_library(altpilot_goal_proto PROTO altpilot/v1/goal.proto DEPS altpilot_map_proto altpilot_pilot_proto)
+altpilot_proto_library(altpilot_foxglove_proto PROTO foxglove/foxglove.proto)

@@ -15,7 +15,7 @@ PACKAGES=(
   g++ cmake pkg-config make git python3 ca-certificates openssl
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libeigen3-dev libpcl-dev libopencv-dev libosmium2-dev libprotozero-dev
-  zlib1g-dev libbz2-dev libexpat1-dev
+  zlib1g-dev libbz2-dev libexpat1-dev libzstd-dev
   prometheus-cpp-dev nlohmann-json3-dev libsqlite3-dev sqlite3 libpq-dev libcpp-httplib-dev libssl-dev
   libcli11-dev libyaml-cpp-dev libboost-dev
   wordnet-dev wordnet-base libgtest-dev libgmock-dev libbenchmark-dev libgeographiclib-dev

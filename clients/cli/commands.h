@@ -21,6 +21,7 @@ void RegisterBenchCommands(CLI::App& app);
 void RegisterUpCommand(CLI::App& app);
 void RegisterDriveCommand(CLI::App& app);
 void RegisterEvalCommand(CLI::App& app);
+void RegisterReplayCommand(CLI::App& app);
 void RegisterGoalCommand(CLI::App& app);
 
 // Ends the command with `status`: prints "error: <message>" to stderr and exits 1 (2 for

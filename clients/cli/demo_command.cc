@@ -43,6 +43,7 @@ struct DemoFlags {
   bool dashboard = false;       // keep serving the dashboard after the mission, until Ctrl-C
   bool wait_for_goal = false;   // the goal comes from the dashboard (or any gateway client)
   bool oracle_world = false;    // the simulator's oracle world (MissionSpec::oracle_world)
+  std::string record;           // MCAP recording of the drive (MissionSpec::record_path)
 };
 
 // Ctrl-C while the demo runs: cancels the mission (so the summary still prints) and ends the wait
@@ -215,6 +216,8 @@ absl::Status RunDemo(const DemoFlags& f) {
   }
 
   spec.oracle_world = f.oracle_world;
+  spec.record_path = f.record;
+  if (f.oracle_world) spec.localization_overrides = LocalizationOverrides(OracleWorldOverrides());
   StackOptions so;
   if (f.oracle_world) {
     auto config = LoadDeploymentConfig("", OracleWorldOverrides());
@@ -299,6 +302,9 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_flag("--oracle-world", flags->oracle_world,
                 "The simulator's oracle world (the map is the world, near-oracle camera features): a plumbing check, "
                 "not a measurement");
+  cmd->add_option("--record", flags->record,
+                  "Record the drive as MCAP (Foxglove's schemas and the raw sensor frames; "
+                  "`altpilot replay` reads it)");
   cmd->add_option("--dir", flags->dir, "Where to write the town, the landmark store and the result (default: a temp dir)");
   cmd->callback([flags] { Exit(RunDemo(*flags)); });
 }

@@ -14,7 +14,7 @@ namespace altpilot::cli {
 namespace {
 
 struct DriveFlags {
-  std::string map, goal_latlon, goal_xy, start_latlon, method = "altpilot", work_dir, config;
+  std::string map, goal_latlon, goal_xy, start_latlon, method = "altpilot", work_dir, config, record;
   std::vector<std::string> overrides;
   double noise = 0, max_sim_s = 600, reach_radius = 2.0, min_route = 300;
   uint64_t seed = 1;
@@ -56,6 +56,8 @@ absl::Status Run(const DriveFlags& f) {
   spec.min_route_m = f.min_route;
   std::vector<std::string> overrides = f.oracle_world ? OracleWorldOverrides() : std::vector<std::string>{};
   overrides.insert(overrides.end(), f.overrides.begin(), f.overrides.end());  // the caller's win
+  spec.record_path = f.record;
+  spec.localization_overrides = LocalizationOverrides(overrides);
   auto config = LoadDeploymentConfig(f.config, overrides);
   if (!config.ok()) return config.status();
   StackOptions so;
@@ -114,6 +116,9 @@ void RegisterDriveCommand(CLI::App& app) {
                   "Run the services of this deployment config (its services: list, configured addresses and TLS) "
                   "instead of every service on free loopback ports; the others are reached where it says");
   cmd->add_option("--set", f->overrides, "Config override key.path=value (repeatable), e.g. --set localization.particles=4000");
+  cmd->add_option("--record", f->record,
+                  "Record the drive as MCAP (Foxglove's schemas and the raw sensor frames; "
+                  "`altpilot replay` reads it)");
   cmd->add_flag("--json", f->json, "Print one JSON object (the last line); progress goes to stderr");
   cmd->callback([f] { Exit(Run(*f)); });
 }

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   altpilot::cli::RegisterDemoCommand(app);
   altpilot::cli::RegisterDriveCommand(app);
   altpilot::cli::RegisterEvalCommand(app);
+  altpilot::cli::RegisterReplayCommand(app);
   altpilot::cli::RegisterGoalCommand(app);
   altpilot::cli::RegisterUpCommand(app);
   CLI11_PARSE(app, argc, argv);

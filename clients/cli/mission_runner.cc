@@ -1,5 +1,7 @@
 #include "clients/cli/mission_runner.h"
 
+#include "clients/cli/drive_recorder.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <chrono>
@@ -13,6 +15,7 @@
 #include <unistd.h>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "altpilot/v1/map.grpc.pb.h"
 #include "altpilot/v1/pilot.grpc.pb.h"
 #include "altpilot/v1/sim.grpc.pb.h"
@@ -29,6 +32,15 @@ std::vector<std::string> OracleWorldOverrides() {
           "localization.observation.mixture_landmarks=false", "localization.observation.evidence_length_m=0",
           "localization.filter.sequential_innovation=false", "localization.filter.recovery_global_after_m=0",
           "localization.observation.esdf_road_cap_m=0", "localization.observation.scale_free_visibility=false"};
+}
+
+std::vector<std::string> LocalizationOverrides(const std::vector<std::string>& overrides) {
+  std::vector<std::string> out;
+  constexpr std::string_view kPrefix = "localization.";
+  for (const std::string& o : overrides) {
+    if (o.compare(0, kPrefix.size(), kPrefix) == 0) out.push_back(o.substr(kPrefix.size()));
+  }
+  return out;
 }
 
 namespace {
@@ -114,6 +126,17 @@ nlohmann::json MissionResult::ToJson() const {
   j["goal"] = {goal.x(), goal.y()};
   j["latency_ms"] = latency;
   return j;
+}
+
+void EstimateScore::Add(const v1::PoseEstimate& estimate, const v1::Pose2& truth, double truth_distance_m) {
+  const auto& e = estimate.pose().pose();
+  sum_ += std::hypot(e.x() - truth.x(), e.y() - truth.y());
+  ++n_;
+  if (converged_after_m_ < 0 && estimate.position_variance_m2() < 10.0) {
+    std::vector<double> d;
+    for (const auto& p : estimate.particles()) d.push_back(std::hypot(p.x() - truth.x(), p.y() - truth.y()));
+    if (!d.empty() && Percentile(d, 0.5) < 5.0) converged_after_m_ = truth_distance_m;
+  }
 }
 
 absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, std::ostream& log) {
@@ -265,6 +288,39 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
     for (double v : {1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.01}) o->mutable_start()->add_covariance(v);
   }
 
+  std::shared_ptr<DriveRecorder> recorder;  // shared with the pilot's observer (its mission thread)
+  if (!spec.record_path.empty()) {
+    pilot::server::Pilot* pilot = stack.pilot_instance();
+    if (pilot == nullptr) return absl::FailedPreconditionError("--record needs the pilot to run in this process");
+    RecordingInfo rec;
+    rec.given_map_path = world.given_osm_path();
+    v1::ListLandmarksRequest list;
+    ctx = rpc::MakeClientContext(milliseconds(60000));
+    if (auto s = rpc::FromGrpcStatus(map_rpc->ListLandmarks(ctx.get(), list, &rec.landmarks), "map service"); !s.ok()) {
+      return s;
+    }
+    rec.settings = {{"map", spec.map_path},
+                    {"method", spec.method},
+                    {"seed", std::to_string(spec.seed)},
+                    {"global_start", spec.global_start ? "true" : "false"},
+                    {"noise_pct", absl::StrCat(spec.noise_pct)},
+                    {"oracle_world", spec.oracle_world ? "true" : "false"},
+                    {"particles", std::to_string(spec.particles)},
+                    {"localization_overrides", absl::StrJoin(spec.localization_overrides, "\n")}};
+    auto opened = DriveRecorder::Open(spec.record_path, rec);
+    if (!opened.ok()) return opened.status();
+    recorder = std::move(*opened);
+    pilot->SetTickObserver([recorder](const pilot::server::TickRecord& t) { recorder->OnTick(t); });
+  }
+  // Whatever happens below, the pilot stops calling into the recorder before it goes away.
+  struct Unobserve {
+    Stack& stack;
+    bool armed;
+    ~Unobserve() {
+      if (armed && stack.pilot_instance() != nullptr) stack.pilot_instance()->SetTickObserver(nullptr);
+    }
+  } unobserve{stack, recorder != nullptr};
+
   auto pilot_rpc = v1::PilotService::NewStub(rpc::MakeChannel(stack.pilot()));
   grpc::ClientContext watch_ctx;
   watch_ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(static_cast<int>(spec.max_sim_s * 20 + 600)));
@@ -289,8 +345,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
       << spec.method << ", goal (" << r.goal.x() << ", " << r.goal.y() << ")" << std::endl;
 
   v1::MissionStatus st;
-  double ape_sum = 0;
-  int ape_n = 0;
+  EstimateScore score;
   std::map<std::string, std::vector<double>> lat;
   std::string last_state, last_reason;
   const bool trace = std::getenv("ALTPILOT_DRIVE_TRACE") != nullptr;
@@ -300,15 +355,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
       if (spec.on_status) spec.on_status(st);
       const auto& e = st.estimate().pose().pose();
       const double err = std::hypot(e.x() - st.truth_pose().x(), e.y() - st.truth_pose().y());
-      ape_sum += err;
-      ++ape_n;
-      if (r.converged_after_m < 0 && st.estimate().position_variance_m2() < 10.0) {
-        std::vector<double> d;
-        for (const auto& p : st.estimate().particles()) {
-          d.push_back(std::hypot(p.x() - st.truth_pose().x(), p.y() - st.truth_pose().y()));
-        }
-        if (!d.empty() && Percentile(d, 0.5) < 5.0) r.converged_after_m = st.truth_distance_m();
-      }
+      score.Add(st.estimate(), st.truth_pose(), st.truth_distance_m());
       if (trace) {
         log << "tick " << st.tick() << " t=" << st.time_s() << " d=" << st.truth_distance_m() << " err=" << err
             << " var=" << st.estimate().position_variance_m2() << " " << v1::LocalizationHealth_Name(st.estimate().health())
@@ -344,13 +391,22 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   }
   watch_ctx.TryCancel();
   (void)reader->Finish();
+  if (recorder != nullptr) {
+    // The mission has ended: wait for its thread (the last tick's record) before closing the file.
+    if (auto* pilot = stack.pilot_instance(); pilot != nullptr) (void)pilot->Wait(milliseconds(30000));
+    stack.pilot_instance()->SetTickObserver(nullptr);
+    r.recorded_messages = recorder->messages();
+    if (absl::Status s = recorder->Close(); !s.ok()) return s;
+    log << "record   " << spec.record_path << ": " << r.recorded_messages << " messages\n";
+  }
   r.state = StateName(st.state());
   r.reason = st.reason();
   r.ticks = st.tick();
   r.sim_s = st.time_s();
   r.distance_m = st.truth_distance_m();
   r.route_length_m = st.route_length_m();
-  r.ape_mean_m = ape_n > 0 ? ape_sum / ape_n : 0;
+  r.ape_mean_m = score.ape_mean_m();
+  r.converged_after_m = score.converged_after_m();
   const Eigen::Vector2d target = st.has_goal_on_road() ? Eigen::Vector2d(st.goal_on_road().x(), st.goal_on_road().y())
                                                         : r.goal;
   r.final_goal_error_m = (Eigen::Vector2d(st.truth_pose().x(), st.truth_pose().y()) - target).norm();

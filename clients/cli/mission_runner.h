@@ -46,6 +46,10 @@ struct MissionSpec {
   // goal gateway): gets the request RunMission prepared (options set; the goal set when the spec
   // has one) and returns the pilot's first status. With it the spec needs a start but no goal.
   std::function<absl::StatusOr<v1::MissionStatus>(const v1::StartMissionRequest&)> start_mission;
+  // Record the drive as MCAP here (clients/cli/drive_recorder.h; empty: no recording), with these
+  // localization overrides ("key=value" below localization.) noted for `altpilot replay`.
+  std::string record_path;
+  std::vector<std::string> localization_overrides;
   // Called with every status of the mission that carries the truth (tick > 0), e.g. to score it.
   std::function<void(const v1::MissionStatus&)> on_status;
 };
@@ -59,6 +63,9 @@ struct MissionSpec {
 // docs/localization.md). The closed-loop plumbing tests drive on it.
 std::vector<std::string> OracleWorldOverrides();
 
+// The localization ones of `key=value` config overrides, without their "localization." prefix.
+std::vector<std::string> LocalizationOverrides(const std::vector<std::string>& overrides);
+
 struct MissionResult {
   std::string state, reason;
   bool reached = false;
@@ -69,7 +76,24 @@ struct MissionResult {
   geo::Pose2 start;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();
   nlohmann::json latency;  // per stage: p50, p90, p99, max (ms)
+  uint64_t recorded_messages = 0;  // with MissionSpec::record_path
   nlohmann::json ToJson() const;
+};
+
+// The drive's localization scores, tick by tick (shared by RunMission and `altpilot replay`): the
+// mean position error against the truth, and where the convergence test (position variance
+// < 10 m² and the particles' median within 5 m of the truth) first passed.
+class EstimateScore {
+ public:
+  void Add(const v1::PoseEstimate& estimate, const v1::Pose2& truth, double truth_distance_m);
+  double ape_mean_m() const { return n_ > 0 ? sum_ / n_ : 0; }
+  double converged_after_m() const { return converged_after_m_; }
+  int ticks() const { return n_; }
+
+ private:
+  double sum_ = 0;
+  int n_ = 0;
+  double converged_after_m_ = -1;
 };
 
 // Picks the start, resets the simulator, loads the map service, runs the mission on `stack`'s

@@ -81,6 +81,10 @@ class Stack {
   void StopPerception() { (void)Stop("perception"); }
   absl::Status RestartPerception() { return Restart("perception"); }
 
+  // The pilot running in this process (null when it runs elsewhere): for in-process observers
+  // such as the drive recorder.
+  pilot::server::Pilot* pilot_instance() { return pilot_ ? &pilot_->pilot() : nullptr; }
+
   void Shutdown();
 
  private:

@@ -52,3 +52,11 @@ endif()
 altpilot_test(map_source_test SRCS map_source_test.cc
   DEPS altpilot_map_client altpilot_map_server altpilot_map_test_fixtures nlohmann_json::nlohmann_json
   LABELS integration)
+altpilot_test(recording_test SRCS recording_test.cc
+  DEPS altpilot_stack altpilot_mcap altpilot_town altpilot_map_test_fixtures nlohmann_json::nlohmann_json
+  LABELS integration)
+if(TARGET recording_test)
+  add_dependencies(recording_test altpilot)
+  target_compile_definitions(recording_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                             ALTPILOT_BINARY_DIR="${CMAKE_BINARY_DIR}")
+endif()

@@ -223,6 +223,11 @@ void Pilot::Unsubscribe(int token) {
   listeners_.erase(token);
 }
 
+void Pilot::SetTickObserver(TickObserver observer) {
+  absl::MutexLock lock(&mu_);
+  tick_observer_ = std::move(observer);
+}
+
 void Pilot::Publish(const v1::MissionStatus& status) {
   absl::MutexLock lock(&mu_);
   current_ = status;
@@ -270,6 +275,13 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     }
   }
 
+  TickObserver observer;
+  {
+    absl::MutexLock lock(&mu_);
+    observer = tick_observer_;
+  }
+  v1::InitializeRequest opened = init;  // the session's last (re)initialization, for the observer
+  bool reopened = true;
   // Odometry the localization service has not received (its updates failed), sent with the next.
   v1::Pose2 missed_odometry;
   bool updated = false;  // an update of this mission went through
@@ -381,6 +393,8 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
                              << (again.global() ? "from a global start" : "about the last estimate");
           estimate = std::move(resumed);
           missed_odometry = v1::Pose2();
+          opened = again;
+          reopened = true;
           failure = "localization restarted: resuming the session";
         } else {
           failure = Failure("localization", config_.localization, ist);
@@ -519,6 +533,17 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     *status.mutable_latency() = latency;
     status.set_distance_m(distance);
     Publish(status);
+    if (observer) {
+      TickRecord r;
+      r.initialize = reopened ? &opened : nullptr;
+      r.frame = &frame;
+      r.perception = have_perception ? &perception : nullptr;
+      r.update = &up;
+      r.estimate = &estimate;
+      r.status = &status;
+      observer(r);
+      reopened = false;
+    }
     if (o.realtime()) {
       next_tick += std::chrono::microseconds(static_cast<int64_t>(o.dt_s() * 1e6));
       std::this_thread::sleep_until(next_tick);

@@ -39,9 +39,22 @@ struct PilotConfig {
 // machine → planner (route once, then Plan each tick) or the creep controller → the next command.
 // Every call has a deadline; a call that fails puts the car in a controlled stop with the reason,
 // and the loop keeps ticking (so it resumes when the service is back). Thread-safe.
+// What one tick saw and decided, for a recorder (`altpilot drive --record`): the messages as they
+// crossed the wire. `initialize` is set on the tick after the session was (re)opened; `perception`
+// is null when perception did not answer. Valid during the observer's call only.
+struct TickRecord {
+  const v1::InitializeRequest* initialize = nullptr;
+  const v1::SensorFrame* frame = nullptr;
+  const v1::PerceptionResult* perception = nullptr;
+  const v1::UpdateRequest* update = nullptr;
+  const v1::PoseEstimate* estimate = nullptr;
+  const v1::MissionStatus* status = nullptr;
+};
+
 class Pilot {
  public:
   using Listener = std::function<void(const v1::MissionStatus&)>;
+  using TickObserver = std::function<void(const TickRecord&)>;
 
   explicit Pilot(PilotConfig config);
   ~Pilot();  // cancels a running mission and joins its thread
@@ -56,6 +69,9 @@ class Pilot {
 
   int Subscribe(Listener listener);
   void Unsubscribe(int token);
+  // Called on the mission thread at the end of every tick that got a frame (null: none). Set it
+  // before Start; the tick waits for it.
+  void SetTickObserver(TickObserver observer);
 
  private:
   struct Clients;  // the gRPC clients of the services the loop drives
@@ -73,6 +89,7 @@ class Pilot {
   bool shutdown_ ABSL_GUARDED_BY(mu_) = false;
   uint64_t next_mission_ ABSL_GUARDED_BY(mu_) = 1;
   std::map<int, Listener> listeners_ ABSL_GUARDED_BY(mu_);
+  TickObserver tick_observer_ ABSL_GUARDED_BY(mu_);
   int next_token_ ABSL_GUARDED_BY(mu_) = 1;
   std::thread thread_;
 };
