@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 SECONDS_EACH=${1:-60}
 shift || true
 TARGETS=("$@")
-[[ ${#TARGETS[@]} -gt 0 ]] || TARGETS=(geojson osm tag llm_reply rest_body config tokens)
+[[ ${#TARGETS[@]} -gt 0 ]] || TARGETS=(geojson osm tag llm_reply rest_body config tokens mcap)
 if ! command -v clang++ > /dev/null || ! ls /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a > /dev/null 2>&1; then
   sudo_=""; [[ $(id -u) -eq 0 ]] || sudo_=sudo
   $sudo_ apt-get install -y clang libclang-rt-dev

@@ -2,9 +2,11 @@
 
 #include <chrono>
 
+#include "absl/strings/str_cat.h"
 #include "altpilot/v1/localization.grpc.pb.h"
 #include "altpilot/v1/map.grpc.pb.h"
 #include "altpilot/v1/perception.grpc.pb.h"
+#include "altpilot/v1/planner.grpc.pb.h"
 #include "altpilot/v1/sim.grpc.pb.h"
 #include "clients/cli/stack.h"
 #include "common/config.h"
@@ -14,6 +16,10 @@
 #include "services/localization/server/session.h"
 #include "services/perception/server/perception_server.h"
 #include "services/perception/server/process_request.h"
+#include "services/planner/route_planner.h"
+#include "services/planner/server/planner_server.h"
+#include "services/planner/server/route_session.h"
+#include "services/planner/server/serialization.h"
 #include "services/sim/server/serialization.h"
 #include "services/sim/server/sim_grpc_service.h"
 
@@ -41,6 +47,12 @@ class InProcessBackend final : public RunBackend {
     auto lc = localization::server::LocalizationServerConfigFrom(localization);
     if (!lc.ok()) return lc.status();
     b->defaults_ = lc->defaults;
+    auto planner = planner::server::PlannerServerConfigFrom(Config());
+    if (!planner.ok()) return planner.status();
+    b->planner_ = planner->planner;
+    auto frenet = planner::FrenetPlanner::Create(b->planner_.frenet);
+    if (!frenet.ok()) return frenet.status();
+    b->frenet_ = std::make_unique<planner::FrenetPlanner>(std::move(*frenet));
     return std::unique_ptr<RunBackend>(std::move(b));
   }
 
@@ -89,6 +101,35 @@ class InProcessBackend final : public RunBackend {
     *estimate = std::move(*e);
     return absl::OkStatus();
   }
+  // The planner service's steps (planner_grpc_service.cc) on this process's map: one route at a time.
+  absl::Status PlanRoute(const v1::PlanRouteRequest& request, v1::Route* route) override {
+    if (!map_) return absl::FailedPreconditionError("no map: call LoadMap first");
+    auto start = planner::server::PoseFromProto(request.start(), "start");
+    if (!start.ok()) return start.status();
+    auto goal = planner::server::GoalFromProto(request, map_->projection());
+    if (!goal.ok()) return goal.status();
+    auto planner = planner::RoutePlanner::Create(map_, planner_.route);
+    if (!planner.ok()) return planner.status();
+    auto planned = planner->PlanRoute(*start, *goal);
+    if (!planned.ok()) return planned.status();
+    *route = planner::server::ToProto(*planned, "route-1");
+    auto session = planner::server::RouteSession::Create("route-1", map_, std::move(*planned), planner_.tracker,
+                                                         planner_.tracking.speed_pid);
+    if (!session.ok()) return session.status();
+    route_ = std::move(*session);
+    return absl::OkStatus();
+  }
+  absl::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response) override {
+    if (!route_ || request.route_id() != route_->id()) {
+      return absl::NotFoundError(absl::StrCat("no route '", request.route_id(), "'"));
+    }
+    auto tick = planner::server::FromProto(request);
+    if (!tick.ok()) return tick.status();
+    auto plan = route_->Plan(*tick, *frenet_, planner_.tracking);
+    if (!plan.ok()) return plan.status();
+    *response = std::move(*plan);
+    return absl::OkStatus();
+  }
 
  private:
   std::shared_ptr<const text::TextEncoder> text_;
@@ -97,13 +138,16 @@ class InProcessBackend final : public RunBackend {
   std::unique_ptr<sim::Simulator> sim_;
   std::shared_ptr<const map::RoadMap> map_;
   std::unique_ptr<localization::server::Session> session_;
+  planner::server::PlannerOptions planner_;
+  std::unique_ptr<planner::FrenetPlanner> frenet_;
+  std::shared_ptr<planner::server::RouteSession> route_;
 };
 
 class GrpcBackend final : public RunBackend {
  public:
   static absl::StatusOr<std::unique_ptr<RunBackend>> Create() {
     cli::StackOptions so;
-    so.services = {"map", "sim", "perception", "localization"};
+    so.services = {"map", "sim", "perception", "localization", "planner"};
     so.store_path = ":memory:";
     so.import_landmarks = false;
     auto stack = cli::Stack::Start(so);
@@ -113,6 +157,7 @@ class GrpcBackend final : public RunBackend {
     b->perception_ = v1::PerceptionService::NewStub(rpc::MakeChannel((*stack)->perception()));
     b->localization_ = v1::LocalizationService::NewStub(rpc::MakeChannel((*stack)->localization()));
     b->map_ = v1::MapService::NewStub(rpc::MakeChannel((*stack)->map()));
+    b->planner_ = v1::PlannerService::NewStub(rpc::MakeChannel((*stack)->planner()));
     b->stack_ = std::move(*stack);
     return std::unique_ptr<RunBackend>(std::move(b));
   }
@@ -151,9 +196,18 @@ class GrpcBackend final : public RunBackend {
     auto ctx = rpc::MakeClientContext(milliseconds(30000));
     return rpc::FromGrpcStatus(localization_->Update(ctx.get(), request, estimate), "localization service");
   }
+  absl::Status PlanRoute(const v1::PlanRouteRequest& request, v1::Route* route) override {
+    auto ctx = rpc::MakeClientContext(milliseconds(60000));
+    return rpc::FromGrpcStatus(planner_->PlanRoute(ctx.get(), request, route), "planner service");
+  }
+  absl::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response) override {
+    auto ctx = rpc::MakeClientContext(milliseconds(30000));
+    return rpc::FromGrpcStatus(planner_->Plan(ctx.get(), request, response), "planner service");
+  }
 
  private:
   std::unique_ptr<cli::Stack> stack_;
+  std::unique_ptr<v1::PlannerService::Stub> planner_;
   std::unique_ptr<v1::SimService::Stub> sim_;
   std::unique_ptr<v1::PerceptionService::Stub> perception_;
   std::unique_ptr<v1::LocalizationService::Stub> localization_;

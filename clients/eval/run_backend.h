@@ -4,15 +4,15 @@
 #include <memory>
 #include <string>
 #include <vector>
-#include <string>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "altpilot/v1/localization.pb.h"
 #include "altpilot/v1/perception.pb.h"
+#include "altpilot/v1/planner.pb.h"
 #include "altpilot/v1/sim.pb.h"
 
-// What an evaluation run talks to: the simulator, perception, localization and the car's map, in
+// What an evaluation run talks to: the simulator, perception, localization, the planner and the car's map, in
 // the services' own messages. Two implementations run the same code: in-process (the services'
 // request functions called directly, the fast path) and over gRPC (a Stack of real services on
 // loopback). Same requests → same answers, bit for bit; eval_test checks it.
@@ -29,6 +29,9 @@ class RunBackend {
   virtual absl::Status LoadMap(const std::string& osm_path) = 0;
   virtual absl::Status Initialize(const v1::InitializeRequest& request, v1::PoseEstimate* estimate) = 0;
   virtual absl::Status Update(const v1::UpdateRequest& request, v1::PoseEstimate* estimate) = 0;
+  // The planner on the loaded map: a route, then one tick of tracking it.
+  virtual absl::Status PlanRoute(const v1::PlanRouteRequest& request, v1::Route* route) = 0;
+  virtual absl::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response) = 0;
 };
 
 // The services' request functions in this process; the default configuration of each service,

@@ -15,6 +15,7 @@
 #include "clients/eval/run_backend.h"
 #include "clients/eval/run_records.h"
 #include "clients/eval/scenarios.h"
+#include "clients/eval/tick_bench.h"
 #include "services/map/testing/osm_fixtures.h"
 #include "services/map/town_generator.h"
 #include "tests/integration/child_process.h"
@@ -274,6 +275,41 @@ TEST(Eval, ShardsMergeIntoTheUnshardedEvaluation) {
     EXPECT_TRUE(v[col("lost")] == "0" || v[col("lost")] == "1");
   }
   EXPECT_EQ(n, 4);
+}
+
+}  // namespace
+}  // namespace altpilot::eval
+
+namespace altpilot::eval {
+namespace {
+
+// `bench tick`'s measurement on the same town: both sides ran every stage (the planner included,
+// in process and over gRPC), the quantiles are ordered, and the bytes between the services are
+// counted per stage. Times are reported, never asserted.
+TEST(TickBench, TimesEveryStageInProcessAndOverGrpcOnTheSameDrive) {
+  TickBenchOptions o;
+  o.map_path = Town();
+  o.ticks = 20;
+  o.particles = 500;
+  auto j = RunTickBench(o);
+  ASSERT_TRUE(j.ok()) << j.status();
+  for (const char* side : {"in_process", "grpc"}) {
+    for (const char* stage : {"vehicle", "perception", "localization", "planner", "tick"}) {
+      const auto& q = (*j)[side][stage];
+      ASSERT_TRUE(q.is_object()) << side << " " << stage;
+      EXPECT_GT(q["p50"].get<double>(), 0.0) << side << " " << stage;
+      EXPECT_LE(q["p50"].get<double>(), q["p90"].get<double>());
+      EXPECT_LE(q["p90"].get<double>(), q["p99"].get<double>());
+      EXPECT_LE(q["p99"].get<double>(), q["max"].get<double>());
+    }
+  }
+  const auto& bytes = (*j)["bytes_per_tick"];
+  for (const char* stage : {"vehicle", "perception", "localization", "planner"}) EXPECT_GT(bytes[stage].get<double>(), 0);
+  EXPECT_GT(bytes["total"].get<double>(), bytes["vehicle"].get<double>());
+  EXPECT_GT((*j)["sim_to_wall_in_process"].get<double>(), 0.0);
+  EXPECT_GT((*j)["sim_to_wall_grpc"].get<double>(), 0.0);
+  o.ticks = 5;
+  EXPECT_EQ(RunTickBench(o).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 }  // namespace
