@@ -193,6 +193,27 @@ components:
             - GOAL_STATE_SUBMITTED
           type: string
         - type: integer
+    HistorySample:
+      additionalProperties: false
+      description: protobuf message altpilot.v1.HistorySample (JSON mapping)
+      properties:
+        distanceM:
+          $ref: "#/components/schemas/Number"
+        errorM:
+          $ref: "#/components/schemas/Number"
+        latency:
+          $ref: "#/components/schemas/StageLatency"
+        spreadM:
+          $ref: "#/components/schemas/Number"
+        tick:
+          format: uint64
+          pattern: ^[0-9]+$
+          type:
+            - string
+            - integer
+        timeS:
+          $ref: "#/components/schemas/Number"
+      type: object
     Landmark:
       additionalProperties: false
       description: protobuf message altpilot.v1.Landmark (JSON mapping)
@@ -467,6 +488,23 @@ components:
             $ref: "#/components/schemas/Point2"
           type: array
       type: object
+    MissionSummary:
+      additionalProperties: false
+      description: protobuf message altpilot.v1.MissionSummary (JSON mapping)
+      properties:
+        distanceM:
+          $ref: "#/components/schemas/Number"
+        missionId:
+          type: string
+        samples:
+          format: uint32
+          minimum: 0
+          type: integer
+        state:
+          $ref: "#/components/schemas/MissionState"
+        timeS:
+          $ref: "#/components/schemas/Number"
+      type: object
     Number:
       description: "a double or float field: a JSON number, or NaN and the infinities as strings"
       oneOf:
@@ -684,6 +722,19 @@ components:
         vehicleMs:
           $ref: "#/components/schemas/Number"
       type: object
+    StateChange:
+      additionalProperties: false
+      description: protobuf message altpilot.v1.StateChange (JSON mapping)
+      properties:
+        distanceM:
+          $ref: "#/components/schemas/Number"
+        reason:
+          type: string
+        state:
+          $ref: "#/components/schemas/MissionState"
+        timeS:
+          $ref: "#/components/schemas/Number"
+      type: object
     UpdateLandmarkRequest:
       additionalProperties: false
       description: protobuf message altpilot.v1.UpdateLandmarkRequest (JSON mapping)
@@ -706,6 +757,37 @@ components:
       description: protobuf message altpilot.v1.Vehicle (JSON mapping)
       properties:
         id:
+          type: string
+      type: object
+    VehicleHistory:
+      additionalProperties: false
+      description: protobuf message altpilot.v1.VehicleHistory (JSON mapping)
+      properties:
+        missionId:
+          type: string
+        missions:
+          items:
+            $ref: "#/components/schemas/MissionSummary"
+          type: array
+        samples:
+          items:
+            $ref: "#/components/schemas/HistorySample"
+          type: array
+        state:
+          $ref: "#/components/schemas/MissionState"
+        states:
+          items:
+            $ref: "#/components/schemas/StateChange"
+          type: array
+        track:
+          items:
+            $ref: "#/components/schemas/Point2"
+          type: array
+        truthTrack:
+          items:
+            $ref: "#/components/schemas/Point2"
+          type: array
+        vehicleId:
           type: string
       type: object
     WeightedPose:
@@ -1422,6 +1504,58 @@ paths:
                 $ref: "#/components/schemas/Error"
           description: A service behind the gateway does not answer (UNAVAILABLE)
       summary: "Server-sent events of one vehicle: `event: status` with `data:` a MissionStatus (JSON), the latest only; `: ping` every 10 s. EventSource sends no headers: the token may be given as access_token"
+      tags:
+        - altpilot
+      x-altpilot-role: rider
+  /v1/vehicles/{id}/history:
+    get:
+      operationId: getVehicleHistory
+      parameters:
+        - description: the vehicle's id
+          in: path
+          name: id
+          required: true
+          schema:
+            pattern: ^[A-Za-z0-9_\-]{1,64}$
+            type: string
+        - description: "a mission of `missions` (default: the current one)"
+          in: query
+          name: mission
+          required: false
+          schema:
+            type: string
+      responses:
+        "200":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/VehicleHistory"
+          description: OK
+        "401":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "No or an unknown token (UNAUTHENTICATED); WWW-Authenticate: Bearer"
+        "404":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "Not found (NOT_FOUND): no such goal / landmark / vehicle, or nothing matches the text"
+        "429":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: Over the token's rate, or too many event streams (RESOURCE_EXHAUSTED)
+        "503":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: A service behind the gateway does not answer (UNAVAILABLE)
+      summary: "What the gateway kept of the vehicle's current (or a recent) mission: the track so far, the spread / error / latency samples and the state changes, bounded per mission, with the list of recent missions"
       tags:
         - altpilot
       x-altpilot-role: rider

@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "altpilot/v1/goal.grpc.pb.h"
 #include "altpilot/v1/pilot.grpc.pb.h"
 #include "clients/cli/mission_runner.h"
 #include "clients/cli/stack.h"
@@ -86,6 +87,22 @@ TEST_F(PilotServiceTest, DrivesAMissionToTheGoalOverGrpc) {
   EXPECT_LT(r->final_goal_error_m, 3.0);
   EXPECT_GT(r->distance_m, 100.0);
   EXPECT_LT(r->ape_mean_m, 3.0);
+
+  // The gateway kept the mission for a display opened late: its track, a sample per tick and the
+  // states it went through.
+  auto gateway = v1::GoalService::NewStub(rpc::MakeChannel(stack_->goal_gateway()));
+  grpc::ClientContext ctx;
+  ctx.AddMetadata("authorization", "Bearer " + stack_->rider_token());
+  v1::GetVehicleHistoryRequest req;
+  req.set_vehicle_id("car-1");
+  v1::VehicleHistory history;
+  ASSERT_TRUE(gateway->GetVehicleHistory(&ctx, req, &history).ok());
+  EXPECT_EQ(history.state(), v1::MISSION_STATE_ARRIVED);
+  EXPECT_GE(history.samples_size(), static_cast<int>(r->ticks) * 9 / 10);  // a status may be coalesced
+  EXPECT_GT(history.track_size(), static_cast<int>(r->distance_m / 2));  // points at least 1 m apart
+  ASSERT_GE(history.states_size(), 3);
+  EXPECT_EQ(history.states(history.states_size() - 1).state(), v1::MISSION_STATE_ARRIVED);
+  ASSERT_EQ(history.missions_size(), 1);
 }
 
 // One service killed mid-mission and started again (same ports, nothing kept in memory).

@@ -1,5 +1,5 @@
 altpilot_library(altpilot_goal_gateway_server
-  SRCS serialization.cc map_service_goal_world.cc vehicle_watch.cc goal_gateway.cc goal_grpc_service.cc rest_server.cc
+  SRCS serialization.cc map_service_goal_world.cc vehicle_watch.cc vehicle_history.cc goal_gateway.cc goal_grpc_service.cc rest_server.cc
        elastic_task_queue.cc openapi.cc
        goal_gateway_server.cc
   DEPS altpilot_goal_gateway altpilot_goal_proto altpilot_map_proto altpilot_pilot_proto altpilot_map_client
@@ -17,3 +17,4 @@ altpilot_test(rest_metrics_test SRCS rest_metrics_test.cc
 altpilot_test(openapi_test SRCS openapi_test.cc
   DEPS altpilot_goal_gateway_server PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 target_compile_definitions(openapi_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+altpilot_test(vehicle_history_test SRCS vehicle_history_test.cc DEPS altpilot_goal_gateway_server)

@@ -55,6 +55,12 @@ absl::StatusOr<std::unique_ptr<GoalGateway>> GoalGateway::Create(const GatewayOp
   for (const auto& [id, address] : options.vehicles) {
     g->pilots_[id] = v1::PilotService::NewStub(rpc::MakeChannel(address));  // generated gRPC client
   }
+  for (const auto& [id, stub] : g->pilots_) {
+    VehicleHistoryStore* history = g->history_.get();
+    const std::string vehicle = id;
+    g->history_watches_.push_back(std::make_unique<VehicleWatch>(
+        stub.get(), [history, vehicle](const v1::MissionStatus& s) { history->Add(vehicle, s); }, 1));
+  }
   return g;
 }
 
@@ -253,6 +259,13 @@ absl::StatusOr<v1::ListVehiclesResponse> GoalGateway::ListVehicles(std::string_v
   v1::ListVehiclesResponse out;
   for (const auto& [id, stub] : pilots_) out.add_vehicles()->set_id(id);
   return out;
+}
+
+absl::StatusOr<v1::VehicleHistory> GoalGateway::GetVehicleHistory(std::string_view authorization,
+                                                                  const v1::GetVehicleHistoryRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
+  if (auto pilot = PilotOf(request.vehicle_id()); !pilot.ok()) return pilot.status();
+  return history_->Get(request.vehicle_id(), request.mission_id());
 }
 
 absl::StatusOr<std::unique_ptr<VehicleWatch>> GoalGateway::WatchVehicle(

@@ -17,6 +17,7 @@
 #include "services/goal_gateway/goal_store.h"
 #include "services/goal_gateway/goal_text_parser.h"
 #include "services/goal_gateway/server/map_service_goal_world.h"
+#include "services/goal_gateway/server/vehicle_history.h"
 #include "services/goal_gateway/server/vehicle_watch.h"
 
 namespace altpilot::goal_gateway::server {
@@ -66,6 +67,11 @@ class GoalGateway {
                                                              const std::string& vehicle_id,
                                                              std::function<void(const v1::MissionStatus&)> on_status);
 
+  // What the gateway kept of the vehicle's missions (VehicleHistoryStore; NOT_FOUND for an unknown
+  // vehicle or a mission no longer kept).
+  absl::StatusOr<v1::VehicleHistory> GetVehicleHistory(std::string_view authorization,
+                                                       const v1::GetVehicleHistoryRequest& request);
+
   // The tokens made for this run when no tokens file is configured (else empty).
   const std::string& run_rider_token() const { return run_rider_token_; }
   const std::string& run_operator_token() const { return run_operator_token_; }
@@ -86,6 +92,10 @@ class GoalGateway {
   std::unique_ptr<GoalStore> store_;
   std::unique_ptr<v1::MapService::Stub> map_rpc_;
   std::map<std::string, std::unique_ptr<v1::PilotService::Stub>> pilots_;
+  // Every vehicle's status stream, always on, into the history (declared last: the watches stop
+  // before the store and the stubs they use go away).
+  std::unique_ptr<VehicleHistoryStore> history_ = std::make_unique<VehicleHistoryStore>();
+  std::vector<std::unique_ptr<VehicleWatch>> history_watches_;
 };
 
 }  // namespace altpilot::goal_gateway::server

@@ -81,6 +81,12 @@ grpc::ServerUnaryReactor* GoalGrpcService::ListVehicles(grpc::CallbackServerCont
   return Run(ctx, req, resp, &GoalGateway::ListVehicles);
 }
 
+grpc::ServerUnaryReactor* GoalGrpcService::GetVehicleHistory(grpc::CallbackServerContext* ctx,
+                                                             const v1::GetVehicleHistoryRequest* req,
+                                                             v1::VehicleHistory* resp) {
+  return Run(ctx, req, resp, &GoalGateway::GetVehicleHistory);
+}
+
 grpc::ServerWriteReactor<v1::MissionStatus>* GoalGrpcService::WatchVehicle(grpc::CallbackServerContext* ctx,
                                                                           const v1::WatchVehicleRequest* req) {
   using Writer = rpc::LatestValueWriter<v1::MissionStatus>;

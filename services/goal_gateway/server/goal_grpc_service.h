@@ -36,6 +36,8 @@ class GoalGrpcService final : public v1::GoalService::CallbackService {
                                      v1::RoadNetwork*) override;
   grpc::ServerUnaryReactor* ListVehicles(grpc::CallbackServerContext*, const v1::ListVehiclesRequest*,
                                          v1::ListVehiclesResponse*) override;
+  grpc::ServerUnaryReactor* GetVehicleHistory(grpc::CallbackServerContext*, const v1::GetVehicleHistoryRequest*,
+                                              v1::VehicleHistory*) override;
   grpc::ServerWriteReactor<v1::MissionStatus>* WatchVehicle(grpc::CallbackServerContext*,
                                                             const v1::WatchVehicleRequest*) override;
 

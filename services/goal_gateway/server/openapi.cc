@@ -201,6 +201,13 @@ const std::vector<Operation>& Operations() {
        "RoadNetwork", {}, {401, 409, 429, 503}},
       {"get", "/v1/vehicles", "listVehicles", "The vehicles the gateway knows, with their latest status", "rider",
        nullptr, "ListVehiclesResponse", {}, {401, 429, 503}},
+      {"get", "/v1/vehicles/{id}/history", "getVehicleHistory",
+       "What the gateway kept of the vehicle's current (or a recent) mission: the track so far, the spread / error "
+       "/ latency samples and the state changes, bounded per mission, with the list of recent missions",
+       "rider", nullptr, "VehicleHistory",
+       {PathParameter("id", "^[A-Za-z0-9_\\-]{1,64}$", "the vehicle's id"),
+        QueryParameter("mission", {{"type", "string"}}, "a mission of `missions` (default: the current one)")},
+       {401, 404, 429, 503}},
       {"get", "/v1/vehicles/{id}/events", "watchVehicle",
        "Server-sent events of one vehicle: `event: status` with `data:` a MissionStatus (JSON), the latest only; "
        "`: ping` every 10 s. EventSource sends no headers: the token may be given as access_token",

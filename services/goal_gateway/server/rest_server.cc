@@ -18,6 +18,7 @@
 #include "absl/hash/hash.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/synchronization/mutex.h"
@@ -179,7 +180,9 @@ std::string RouteLabel(const httplib::Request& req) {
   for (const char* route : {"/v1/healthz", "/v1/openapi.json", "/v1/goals:resolve", "/v1/goals",
                             "/v1/landmarks:search", "/v1/landmarks", "/v1/map/roads", "/v1/map", "/v1/vehicles"}) {
     if (p.rfind(route, 0) != 0) continue;
-    if (std::string_view(route) == "/v1/vehicles" && p.size() > 12) return method + " /v1/vehicles/{id}/events";
+    if (std::string_view(route) == "/v1/vehicles" && p.size() > 12) {
+      return method + (absl::EndsWith(p, "/history") ? " /v1/vehicles/{id}/history" : " /v1/vehicles/{id}/events");
+    }
     return absl::StrCat(method, " ", route);
   }
   return p.rfind("/v1/", 0) == 0 ? "unknown /v1" : "dashboard";
@@ -415,6 +418,13 @@ void RestServer::Routes() {
   route("GET", "/v1/vehicles", "/v1/vehicles", [g, auth](const httplib::Request& req, httplib::Response& res) {
     Answer(res, g->ListVehicles(auth(req), v1::ListVehiclesRequest()));
   });
+  route("GET", "/v1/vehicles/{id}/history", R"(/v1/vehicles/([A-Za-z0-9_\-]{1,64})/history)",
+        [g, auth](const httplib::Request& req, httplib::Response& res) {
+          v1::GetVehicleHistoryRequest q;
+          q.set_vehicle_id(req.matches[1]);
+          q.set_mission_id(req.get_param_value("mission"));
+          Answer(res, g->GetVehicleHistory(auth(req), q));
+        });
   std::shared_ptr<std::atomic<bool>> stopping = stopping_;
   std::shared_ptr<StreamSlots> streams = streams_;
   route("GET", "/v1/vehicles/{id}/events", R"(/v1/vehicles/([A-Za-z0-9_\-]{1,64})/events)",

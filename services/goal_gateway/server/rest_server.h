@@ -50,6 +50,7 @@ struct RestOptions {
 //   PATCH  /v1/landmarks/{id}      UpdateLandmark (operator)
 //   DELETE /v1/landmarks/{id}      DeleteLandmark (operator)
 //   GET    /v1/map  /v1/map/roads  /v1/vehicles                           GetMapInfo, GetRoads, ListVehicles
+//   GET    /v1/vehicles/{id}/history  GetVehicleHistory (?mission=ID for a recent one)
 //   GET    /v1/vehicles/{id}/events  server-sent events of the vehicle's MissionStatus (the token
 //                                    may come as ?access_token=, since EventSource sends no headers)
 //   GET    /v1/healthz             no token needed

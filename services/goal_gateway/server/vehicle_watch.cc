@@ -4,8 +4,9 @@
 
 namespace altpilot::goal_gateway::server {
 
-VehicleWatch::VehicleWatch(v1::PilotService::Stub* pilot, std::function<void(const v1::MissionStatus&)> on_status)
-    : pilot_(pilot), on_status_(std::move(on_status)) {
+VehicleWatch::VehicleWatch(v1::PilotService::Stub* pilot, std::function<void(const v1::MissionStatus&)> on_status,
+                           uint32_t max_particles)
+    : pilot_(pilot), max_particles_(max_particles), on_status_(std::move(on_status)) {
   thread_ = std::thread([this] { Run(); });
 }
 
@@ -31,7 +32,7 @@ void VehicleWatch::Run() {
     // is ~23 kB, most of it the landmark queries' features, the particles and the route), and
     // put the route back in when the pilot says it is the one it sent last.
     v1::WatchMissionRequest request;
-    request.set_max_particles(kDisplayParticles);
+    request.set_max_particles(max_particles_);
     request.set_omit_landmark_queries(true);
     request.set_route_on_change(true);
     auto reader = pilot_->Watch(&ctx, request);

@@ -22,7 +22,8 @@ class VehicleWatch {
   // Particles per status relayed to displays (the pilot sends an evenly spaced subset).
   static constexpr uint32_t kDisplayParticles = 100;
 
-  VehicleWatch(v1::PilotService::Stub* pilot, std::function<void(const v1::MissionStatus&)> on_status);
+  VehicleWatch(v1::PilotService::Stub* pilot, std::function<void(const v1::MissionStatus&)> on_status,
+               uint32_t max_particles = kDisplayParticles);
   ~VehicleWatch();
   VehicleWatch(const VehicleWatch&) = delete;
   VehicleWatch& operator=(const VehicleWatch&) = delete;
@@ -31,6 +32,7 @@ class VehicleWatch {
   void Run();
 
   v1::PilotService::Stub* pilot_;
+  const uint32_t max_particles_;
   std::function<void(const v1::MissionStatus&)> on_status_;
   absl::Mutex mu_;
   bool stopping_ ABSL_GUARDED_BY(mu_) = false;
