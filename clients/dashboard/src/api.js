@@ -72,6 +72,10 @@ export class Api {
   mapInfo() { return this.request('GET', '/map'); }
   roads() { return this.request('GET', '/map/roads', { timeoutMs: 60000 }); }
   vehicles() { return this.request('GET', '/vehicles'); }
+  history(vehicleId, missionId = '') {
+    return this.request('GET', `/vehicles/${encodeURIComponent(vehicleId)}/history`,
+                        { query: missionId ? { mission: missionId } : undefined });
+  }
   landmarks(limit) { return this.request('GET', '/landmarks', { query: { limit } }); }
   search(q, k = 10) { return this.request('GET', '/landmarks:search', { query: { q, k } }); }
   createLandmark(x, y, tag) { return this.request('POST', '/landmarks', { body: { positionMap: { x, y }, tag } }); }

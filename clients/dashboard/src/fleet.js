@@ -8,13 +8,16 @@ import { VehicleStream } from './vehicle_stream.js';
 const DRAW_MS = 100;  // at most 10 redraws a second, however fast the pilot ticks
 
 export class Fleet {
-  // options: {api, mapView, panel, uncertainty, latency, select (HTMLSelectElement), state,
-  //           showTruth(), follow(), onStream(state) (a stream opened or dropped)}
+  // options: {api, mapView, panel, uncertainty, latency, select (HTMLSelectElement), missionSelect
+  //           (HTMLSelectElement: the current mission or a recent one in the plots), state,
+  //           showTruth(), follow(), onStream(state) (a stream opened or dropped), say(text, kind)}
   constructor(options) {
     Object.assign(this, options);
     this.entries = new Map();  // id -> {stream, layer}
     this.draw = throttle(() => this.drawAll(), DRAW_MS);
     this.select.addEventListener('change', () => this.choose(this.select.value));
+    this.missionSelect?.addEventListener('change', () => this.showMission(this.missionSelect.value));
+    this.state.history = { vehicle: null, missionId: null, samples: 0, track: 0, past: null };
   }
 
   setVehicles(vehicles) {
@@ -35,6 +38,7 @@ export class Fleet {
       });
       this.entries.set(id, { stream, layer });
       stream.open();
+      this.loadTrack(id);
     }
     this.choose(ids[0] ?? null);
   }
@@ -44,9 +48,72 @@ export class Fleet {
     if (id) this.select.value = id;
     this.uncertainty.reset();
     this.latency.reset();
+    this.state.history.past = null;
     const v = this.state.vehicles[id];
     this.panel.setStream(v ? v.stream : 'no vehicle');
+    if (id) this.loadHistory(id, '');
     this.draw();
+  }
+
+  // The track so far of every vehicle, from the gateway: a page opened mid-mission shows it.
+  async loadTrack(id) {
+    try {
+      const h = await this.api.history(id);
+      const entry = this.entries.get(id);
+      const v = this.state.vehicles[id];
+      if (!entry || !v || !h.missionId) return;
+      if (v.missionId && v.missionId !== h.missionId) return;  // a newer mission started meanwhile
+      if (!(this.state.history.past && id === this.state.selected)) entry.layer.setTrack(h.track ?? []);
+    } catch (e) {
+      this.say?.(`the track of ${id} did not load: ${e.message}`, 'error');
+    }
+  }
+
+  // The selected vehicle's mission `missionId` ('' = the current one) into the plots, and the
+  // list of its recent missions into the mission select.
+  async loadHistory(id, missionId) {
+    let h;
+    try {
+      h = await this.api.history(id, missionId);
+    } catch (e) {
+      this.say?.(`the history of ${id} did not load: ${e.message}`, 'error');
+      return;
+    }
+    if (id !== this.state.selected) return;
+    const past = missionId || null;
+    if (past !== this.state.history.past) return;  // another mission was chosen meanwhile
+    const v = this.state.vehicles[id];
+    if (!past && v?.missionId && h.missionId && v.missionId !== h.missionId) return;
+    this.uncertainty.load(h.samples ?? []);
+    this.latency.load(h.samples ?? []);
+    const entry = this.entries.get(id);
+    if (entry && h.missionId) entry.layer.setTrack(h.track ?? [], { past: Boolean(past) });
+    this.state.history = { vehicle: id, missionId: h.missionId ?? null, samples: (h.samples ?? []).length,
+                           track: (h.track ?? []).length, past };
+    this.fillMissions(h.missions ?? [], past);
+  }
+
+  fillMissions(missions, chosen) {
+    if (!this.missionSelect) return;
+    const current = document.createElement('option');
+    current.value = '';
+    current.textContent = 'the current mission';
+    const options = [current, ...missions.slice(1).map((m) => {
+      const o = document.createElement('option');
+      o.value = m.missionId;
+      o.textContent = `${m.missionId} · ${String(m.state ?? '').replace('MISSION_STATE_', '')} · `
+        + `${num(m.distanceM, 0).toFixed(0)} m`;
+      return o;
+    })];
+    this.missionSelect.replaceChildren(...options);
+    this.missionSelect.value = chosen ?? '';
+  }
+
+  showMission(missionId) {
+    const id = this.state.selected;
+    if (!id) return;
+    this.state.history.past = missionId || null;
+    this.loadHistory(id, missionId);
   }
 
   closeAll() {
@@ -70,15 +137,21 @@ export class Fleet {
     const v = this.state.vehicles[id];
     if (!v) return;
     const newMission = status.missionId !== v.missionId;
+    const entry = this.entries.get(id);
+    const showingPast = id === this.state.selected && this.state.history.past;
     if (newMission) {
+      const first = v.missionId === null;  // the stream's first status: the history has the rest
       v.missionId = status.missionId;
       v.seen = [];
+      if (!first && !showingPast) entry?.layer.setTrack([]);
     }
     if (!v.seen.includes(status.state)) v.seen.push(status.state);
     v.status = status;
     v.updates += 1;
-    if (id === this.state.selected) {
-      if (newMission) {
+    const localized = status.estimate?.health === 'LOCALIZED';  // as the gateway's track
+    if (status.missionId && localized && !showingPast) entry?.layer.extendTrack(status.estimate?.pose?.pose);
+    if (id === this.state.selected && !showingPast) {
+      if (newMission && this.state.history.missionId !== status.missionId) {
         this.uncertainty.reset();
         this.latency.reset();
       }

@@ -91,7 +91,8 @@ const fleet = new Fleet({
   api, mapView, state, panel: new StatusPanel(byTestId('vehicle-panel')),
   uncertainty: new UncertaintyPlot(byTestId('uncertainty-plot')),
   latency: new LatencyPlot(byTestId('latency'), byTestId('latency-readout')),
-  select: byTestId('vehicle'), showTruth: () => ui.showTruth.checked, follow: () => ui.follow.checked,
+  select: byTestId('vehicle'), missionSelect: byTestId('mission-select'), say,
+  showTruth: () => ui.showTruth.checked, follow: () => ui.follow.checked,
   // A stream that drops or comes back is news about the gateway: check it now, not at the next poll.
   onStream: (s) => {
     if ((s === 'retrying' && state.connection === 'connected') || (s === 'open' && state.connection === 'unreachable')) {
@@ -248,7 +249,7 @@ document.addEventListener('keydown', (event) => {
 });
 
 window.__dashboard = {
-  map: mapView.map, state, mapView, plots: { uncertainty: fleet.uncertainty, latency: fleet.latency },
+  map: mapView.map, state, mapView, fleet, plots: { uncertainty: fleet.uncertainty, latency: fleet.latency },
   roadMidpoints: () => state.roads.map((e) => ({ edgeId: e.id, ...polylineMidpoint(e.polyline ?? []) })),
 };
 showAuth();

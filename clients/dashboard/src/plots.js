@@ -45,6 +45,12 @@ export class UncertaintyPlot {
     this.plot.setData(this.data);
   }
 
+  // A mission's history from the gateway (VehicleHistory.samples): replaces what is drawn.
+  load(samples) {
+    this.reset();
+    for (const s of samples) this.push(num(s.distanceM, 0), num(s.spreadM), s.errorM === undefined ? null : num(s.errorM));
+  }
+
   // One status: distanceM (m), the spread sd (m) and the truth error (m, or null).
   push(distanceM, sd, error) {
     const [xs] = this.data;
@@ -80,6 +86,12 @@ export class LatencyPlot {
     this.data = [[], ...STAGES.map(() => [])];
     this.lastTick = -Infinity;
     this.plot.setData(this.data);
+  }
+
+  // The last LATENCY_TICKS samples of a mission's history (VehicleHistory.samples).
+  load(samples) {
+    this.reset();
+    for (const s of samples.slice(-LATENCY_TICKS)) this.push(num(s.tick), s.latency ?? {});
   }
 
   push(tick, latency) {

@@ -25,6 +25,10 @@ export class VehicleLayer {
     this.group = L.layerGroup().addTo(mapView.map);
     this.route = L.polyline([], { ...quiet, renderer: svg, className: 'route', color: '#3b5bdb', weight: 4,
                                   opacity: 0.55 }).addTo(this.group);
+    // Where the estimate has been this mission (from the gateway's history, then live).
+    this.track = L.polyline([], { ...quiet, renderer: svg, className: 'track', color: '#862e9c', weight: 2.5,
+                                  opacity: 0.8 }).addTo(this.group);
+    this.trackPoints = [];
     this.window = L.polyline([], { ...quiet, renderer: svg, className: 'waypoints', color: '#2b8a3e',
                                    weight: 8, opacity: 0.85, lineCap: 'round' }).addTo(this.group);
     this.ellipse = L.polygon([], { ...quiet, renderer: svg, className: 'cov-ellipse', color: '#c2255c',
@@ -37,6 +41,22 @@ export class VehicleLayer {
     this.truth = L.marker([0, 0], { ...quiet, icon: arrowIcon('vehicle-truth', ''), keyboard: false,
                                     zIndexOffset: 900, title: `${vehicleId} (truth)` });
     this.routeKey = '';
+  }
+
+  // The track: replaced by a history (map-frame points), or extended by a live estimate when it
+  // is at least 1 m from the last point (the gateway's spacing).
+  setTrack(points, { past = false } = {}) {
+    this.trackPoints = points.filter(finitePose).map((p) => ({ x: num(p.x), y: num(p.y) }));
+    this.track.setLatLngs(this.trackPoints.map(toLatLng));
+    this.track.getElement?.()?.classList.toggle('past', past);
+  }
+
+  extendTrack(pose) {
+    if (!finitePose(pose)) return;
+    const last = this.trackPoints[this.trackPoints.length - 1];
+    if (last && Math.hypot(num(pose.x) - last.x, num(pose.y) - last.y) < 1) return;
+    this.trackPoints.push({ x: num(pose.x), y: num(pose.y) });
+    this.track.addLatLng(toLatLng(pose));
   }
 
   // Draws `status`; showTruth decides whether the true pose is shown when the status has one.

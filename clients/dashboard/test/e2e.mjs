@@ -99,7 +99,30 @@ async function submitGoal(page) {
   return record;
 }
 
-async function drive(page, record) {
+// A page opened in the middle of the mission: the gateway's history gives it the track so far
+// and plots with every tick, not only what arrives after the page loaded.
+async function openedLate(page, record, reopen) {
+  await reopen();
+  const loaded = await waitFor('the mission history in a page opened late', async () => {
+    const h = await page.evaluate(() => window.__dashboard.state.history);
+    return { done: h && h.missionId === record.missionId && h.samples >= 30 && h.track >= 5, h,
+             detail: JSON.stringify(h) };
+  }, 20);
+  const plotted = await page.evaluate(() => window.__dashboard.plots.uncertainty.data[0].length);
+  const vertices = await page.evaluate((id) => {
+    const d = document.querySelector('path.track')?.getAttribute('d') ?? '';
+    const drawn = (d.match(/[ML]/g) ?? []).length;  // Leaflet simplifies by zoom: at least a segment
+    return drawn >= 2 ? window.__dashboard.fleet.entries.get(id)?.layer.trackPoints.length ?? 0 : 0;
+  }, record.vehicleId || 'car-1');
+  if (plotted < loaded.h.samples * 0.9) {
+    throw new Failure(`the uncertainty plot has ${plotted} points; the history had ${loaded.h.samples}`);
+  }
+  if (vertices < 5) throw new Failure(`the track on the map has ${vertices} points`);
+  step(`opened late: ${loaded.h.samples} samples and a track of ${loaded.h.track} points from the history `
+    + `(${plotted} points plotted, ${vertices} on the map)`);
+}
+
+async function drive(page, record, reopen) {
   const vehicleId = record.vehicleId || await page.evaluate(() => window.__dashboard.state.selected);
   const deadline = Date.now() + TIMEOUT_S * 1000;
   const left = () => Math.max(1, (deadline - Date.now()) / 1000);
@@ -125,6 +148,11 @@ async function drive(page, record) {
   if (await page.locator('.vehicle-estimate').count() < 1) throw new Failure('no .vehicle-estimate marker on the map');
   if (far.status.hasTruth && await page.locator('.vehicle-truth').count() < 1) {
     throw new Failure('the stream has the truth but no .vehicle-truth marker is drawn');
+  }
+  if (reopen) {
+    const along = (s) => Number(s.distanceM) > 50;
+    await waitFor('50 m driven before opening the page again', probe('DRIVING', along), left());
+    await openedLate(page, record, reopen);
   }
   if (!EXPECT_ARRIVED) return;
   const arrived = await waitFor(`mission-state ARRIVED within ${TIMEOUT_S} s`, probe('ARRIVED', (s) => s.state.endsWith('ARRIVED')), left());
@@ -157,7 +185,10 @@ async function full() {
     await open(page, env.OPERATOR_TOKEN);
     await mapLoaded(page);
     const record = await submitGoal(page);
-    await drive(page, record);
+    await drive(page, record, async () => {
+      await open(page, env.OPERATOR_TOKEN);
+      await mapLoaded(page);
+    });
     await page.screenshot({ path: shotBeside('arrived') });
 
     const before = await landmarksTagged(URL_, env.OPERATOR_TOKEN, TAG);

@@ -134,6 +134,8 @@ async function api(req, res, url) {
   const m = req.method;
   if (m === 'GET' && path === '/v1/healthz') return send(res, 200, { status: 'SERVING' });
   const r = role(req, url);
+  const history = path.match(/^\/v1\/vehicles\/([^/]+)\/history$/);
+  if (m === 'GET' && history) return send(res, 200, { vehicleId: vehicleOf(decodeURIComponent(history[1])).id });
   const events = path.match(/^\/v1\/vehicles\/([^/]+)\/events$/);
   if (m === 'GET' && events) return watch(req, res, vehicleOf(decodeURIComponent(events[1])));
   if (m === 'GET' && path === '/v1/map') {

@@ -56,7 +56,10 @@ void VehicleHistoryStore::Add(const std::string& vehicle_id, const v1::MissionSt
   if (status.tick() == 0 || status.tick() <= m.last_tick) return;  // the first status, or one seen already
   m.last_tick = status.tick();
   const auto& e = status.estimate().pose().pose();
-  if (status.has_estimate() && std::isfinite(e.x()) && std::isfinite(e.y()) &&
+  // The track only where the estimate is a claim (LOCALIZED): the mean of a set spread over the
+  // town after a global start is no place the car has been.
+  if (status.has_estimate() && status.estimate().health() == v1::LOCALIZED && std::isfinite(e.x()) &&
+      std::isfinite(e.y()) &&
       (m.last_distance_m < 0 || status.distance_m() - m.last_distance_m >= kTrackSpacingM)) {
     v1::Point2* p = h.add_track();
     p->set_x(e.x());

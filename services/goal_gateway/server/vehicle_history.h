@@ -11,8 +11,8 @@
 #include "altpilot/v1/goal.pb.h"
 
 // What the gateway keeps of each vehicle's missions from the statuses its pilot streams, so that a
-// display opened in the middle of a mission (or after it) can draw the track so far and whole
-// plots. Memory is bounded: per mission at most kMaxTrack track points of each kind, kMaxSamples
+// display opened in the middle of a mission (or after it) can draw the track so far (the
+// estimate while LOCALIZED, and the truth when the statuses carry it) and whole plots. Memory is bounded: per mission at most kMaxTrack track points of each kind, kMaxSamples
 // samples and kMaxStates state changes (a full series is thinned to every other entry, so it keeps
 // covering the whole mission); kMaxMissions missions per vehicle (the oldest is dropped). That is
 // under 1 MB per mission. Thread-safe.

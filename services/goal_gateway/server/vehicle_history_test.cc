@@ -17,6 +17,7 @@ v1::MissionStatus Status(const std::string& mission, uint64_t tick, double dista
   s.set_state(state);
   s.mutable_estimate()->mutable_pose()->mutable_pose()->set_x(distance_m);
   s.mutable_estimate()->set_position_variance_m2(4.0);
+  s.mutable_estimate()->set_health(v1::LOCALIZED);
   s.set_has_truth(true);
   s.mutable_truth_pose()->set_x(distance_m + 3.0);
   s.set_truth_distance_m(distance_m);
@@ -40,6 +41,12 @@ TEST(VehicleHistoryTest, KeepsTheTrackByDistanceAndEverySampleOfTheMission) {
   EXPECT_GE(h->track_size(), 24);
   EXPECT_LE(h->track_size(), 26);
   EXPECT_EQ(h->truth_track_size(), h->track_size());
+  // Not LOCALIZED: a sample, but no track point.
+  v1::MissionStatus lost = Status("m-1", 101, 40.0);
+  lost.mutable_estimate()->set_health(v1::LOST);
+  store.Add("car-1", lost);
+  EXPECT_EQ(store.Get("car-1", "")->track_size(), h->track_size());
+  EXPECT_EQ(store.Get("car-1", "")->samples_size(), 101);
   ASSERT_EQ(h->states_size(), 2);  // LOCALIZING, then DRIVING
   EXPECT_EQ(h->states(1).state(), v1::MISSION_STATE_DRIVING);
   ASSERT_EQ(h->missions_size(), 1);
