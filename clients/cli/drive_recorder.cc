@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -100,6 +101,8 @@ absl::StatusOr<std::unique_ptr<DriveRecorder>> DriveRecorder::Open(const std::st
   for (const auto& [topic, type] : channels) {
     if (absl::Status s = r->Channel(topic, type); !s.ok()) return s;
   }
+  DriveRecorder* raw = r.get();
+  r->writer_thread_ = std::thread([raw] { raw->WriteLoop(); });
   return r;
 }
 
@@ -141,18 +144,65 @@ void DriveRecorder::PutPose2(const v1::Pose2& p, double time_s, const char* fram
   (void)Put(topic, t, pose);
 }
 
-void DriveRecorder::OnTick(const pilot::server::TickRecord& tick) {
+void DriveRecorder::OnTick(const pilot::server::TickRecord& record) {
+  if (record.frame == nullptr || record.status == nullptr) return;
+  {
+    absl::MutexLock lock(&mu_);
+    if (closed_) return;
+    if (queue_.size() >= kMaxQueuedTicks) {
+      ++dropped_;
+      return;
+    }
+  }
+  Tick t;  // copied outside the lock: the writer thread keeps going meanwhile
+  if (record.initialize != nullptr) t.initialize = *record.initialize;
+  t.frame = *record.frame;
+  if (record.perception != nullptr) t.perception = *record.perception;
+  if (record.update != nullptr) t.update = *record.update;
+  if (record.estimate != nullptr) t.estimate = *record.estimate;
+  t.status = *record.status;
   absl::MutexLock lock(&mu_);
-  if (!closed_) Record(tick);
+  if (!closed_) queue_.push_back(std::move(t));
 }
+
+void DriveRecorder::WriteLoop() {
+  const auto ready = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return closed_ || !queue_.empty(); };
+  while (true) {
+    Tick t;
+    {
+      absl::MutexLock lock(&mu_);
+      mu_.Await(absl::Condition(&ready));
+      if (queue_.empty()) return;  // closed and drained
+      t = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    Record(t);
+  }
+}
+
+DriveRecorder::~DriveRecorder() { (void)Close(); }
 
 uint64_t DriveRecorder::messages() {
   absl::MutexLock lock(&mu_);
-  return writer_->message_count();
+  return closed_ && !writer_thread_.joinable() ? writer_->message_count() : 0;
 }
 
-void DriveRecorder::Record(const pilot::server::TickRecord& tick) {
-  if (!error_.ok() || tick.frame == nullptr || tick.status == nullptr) return;
+uint64_t DriveRecorder::dropped_ticks() {
+  absl::MutexLock lock(&mu_);
+  return dropped_;
+}
+
+void DriveRecorder::Record(const Tick& rec) {
+  if (!error_.ok()) return;
+  const struct {
+    const v1::InitializeRequest* initialize;
+    const v1::SensorFrame* frame;
+    const v1::PerceptionResult* perception;
+    const v1::UpdateRequest* update;
+    const v1::PoseEstimate* estimate;
+    const v1::MissionStatus* status;
+  } tick{rec.initialize ? &*rec.initialize : nullptr, &rec.frame, rec.perception ? &*rec.perception : nullptr,
+         rec.update ? &*rec.update : nullptr, rec.estimate ? &*rec.estimate : nullptr, &rec.status};
   const double time_s = tick.frame->time_s();
   const uint64_t t = Nanos(time_s);
   if (!wrote_landmarks_) {
@@ -302,10 +352,13 @@ void DriveRecorder::Record(const pilot::server::TickRecord& tick) {
 }
 
 absl::Status DriveRecorder::Close() {
-  absl::MutexLock lock(&mu_);
-  if (closed_) return error_;
-  closed_ = true;
-  absl::Status s = writer_->Close();
+  {
+    absl::MutexLock lock(&mu_);
+    closed_ = true;  // the writer thread drains the queue, then ends
+  }
+  if (writer_thread_.joinable()) writer_thread_.join();
+  if (writer_ == nullptr) return error_;
+  absl::Status s = writer_->Close();  // a second Close answers the first one's status
   return error_.ok() ? s : error_;
 }
 

@@ -1,7 +1,10 @@
 #ifndef ALTPILOT_CLIENTS_CLI_DRIVE_RECORDER_H_
 #define ALTPILOT_CLIENTS_CLI_DRIVE_RECORDER_H_
 
+#include <deque>
 #include <map>
+#include <optional>
+#include <thread>
 #include <memory>
 #include <string>
 #include <vector>
@@ -43,23 +46,48 @@ struct RecordingInfo {
 class DriveRecorder {
  public:
   static absl::StatusOr<std::unique_ptr<DriveRecorder>> Open(const std::string& path, const RecordingInfo& info);
-  // One tick (the pilot's TickObserver, on the mission thread). Errors are kept and returned by
-  // Close (a full disk must not stop the car); ticks after Close are dropped. Thread-safe.
+  ~DriveRecorder();  // closes, ignoring errors, if Close was not called
+  DriveRecorder(const DriveRecorder&) = delete;
+  DriveRecorder& operator=(const DriveRecorder&) = delete;
+
+  // One tick (the pilot's TickObserver, on the mission thread): copied into a queue that a writer
+  // thread of the recorder serializes, compresses and writes, so a recording never delays the
+  // car's tick. A tick that finds kMaxQueuedTicks waiting is dropped and counted (the disk is too
+  // slow); write errors are kept and returned by Close (a full disk must not stop the car); ticks
+  // after Close are dropped. Thread-safe.
   void OnTick(const pilot::server::TickRecord& tick);
+  // Writes what is queued and closes the file: the first write error, if any.
   absl::Status Close();
-  uint64_t messages();
+  uint64_t messages();  // written, once closed (0 before)
+  uint64_t dropped_ticks();
+  static constexpr size_t kMaxQueuedTicks = 64;
 
  private:
+  // A tick's messages, owned (a TickRecord only points at the pilot's).
+  struct Tick {
+    std::optional<v1::InitializeRequest> initialize;
+    v1::SensorFrame frame;
+    std::optional<v1::PerceptionResult> perception;
+    std::optional<v1::UpdateRequest> update;
+    std::optional<v1::PoseEstimate> estimate;
+    v1::MissionStatus status;
+  };
+
   DriveRecorder() = default;
   absl::Status Channel(const std::string& topic, const google::protobuf::Descriptor* type);
   absl::Status Put(const std::string& topic, uint64_t time_ns, const google::protobuf::Message& message);
-  void Record(const pilot::server::TickRecord& tick);
+  void WriteLoop();  // the writer thread
+  void Record(const Tick& tick);
   // A map-frame pose as a /tf transform map → `frame` and a PoseInFrame on `topic`.
   void PutPose2(const v1::Pose2& pose, double time_s, const char* frame, const char* topic);
 
   absl::Mutex mu_;
-  bool closed_ = false;
+  bool closed_ ABSL_GUARDED_BY(mu_) = false;
+  std::deque<Tick> queue_ ABSL_GUARDED_BY(mu_);
+  uint64_t dropped_ ABSL_GUARDED_BY(mu_) = 0;
+  std::thread writer_thread_;
 
+  // The writer thread's (and Open's / Close's once it has ended).
   std::unique_ptr<mcap::Writer> writer_;
   std::map<std::string, uint16_t> schemas_;   // full message name → schema id
   std::map<std::string, uint16_t> channels_;  // topic → channel id

@@ -395,9 +395,13 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
     // The mission has ended: wait for its thread (the last tick's record) before closing the file.
     if (auto* pilot = stack.pilot_instance(); pilot != nullptr) (void)pilot->Wait(milliseconds(30000));
     stack.pilot_instance()->SetTickObserver(nullptr);
-    r.recorded_messages = recorder->messages();
     if (absl::Status s = recorder->Close(); !s.ok()) return s;
-    log << "record   " << spec.record_path << ": " << r.recorded_messages << " messages\n";
+    r.recorded_messages = recorder->messages();
+    log << "record   " << spec.record_path << ": " << r.recorded_messages << " messages";
+    if (const uint64_t dropped = recorder->dropped_ticks(); dropped > 0) {
+      log << ", " << dropped << " ticks dropped (the disk was too slow)";
+    }
+    log << "\n";
   }
   r.state = StateName(st.state());
   r.reason = st.reason();

@@ -548,6 +548,12 @@ absl::StatusOr<FileInfo> ReadFile(const std::string& path,
           if (data.size() != uncompressed) return Malformed("chunk (size)", offset);
           records.assign(data);
         } else if (compression == "zstd") {
+          // A frame that states its size must state the chunk's: checked before allocating it.
+          const unsigned long long framed = ZSTD_getFrameContentSize(data.data(), data.size());
+          if (framed == ZSTD_CONTENTSIZE_ERROR || (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != uncompressed)) {
+            return absl::DataLossError(
+                absl::StrCat("mcap: chunk at byte ", offset, " is not a zstd frame of its ", uncompressed, " bytes"));
+          }
           records.resize(uncompressed);
           const size_t n = ZSTD_decompress(records.data(), records.size(), data.data(), data.size());
           if (ZSTD_isError(n) || n != uncompressed) {
