@@ -79,8 +79,9 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
   if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
 
   // ALTPILOT_EVAL_TRACE=1: one stderr line per tick (error against the truth, spread, odometry scale,
-  // health),
-  // for reading why a run failed.
+  // health, the posterior mass near the truth, and where the truth itself ranks under the model:
+  // truth_pct, the share of particles it outscores, and truth_gap, how far the best particle
+  // outscores it, in process only), for reading why a run failed.
   const bool trace = std::getenv("ALTPILOT_EVAL_TRACE") != nullptr;
   RouteFollower follower(scenario.route, options.follower);
   const int max_ticks =
@@ -106,6 +107,13 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
     *update.mutable_odometry_delta() = perceive.frame().odometry_delta();
     update.set_time_s(perceive.frame().time_s());
     update.set_wheel_speed_m_s(perceive.frame().speed_m_s());
+    if (trace) {
+      // Where the truth stands under the model in this update (in process only): the truth after
+      // this step, on the car's map.
+      v1::Truth now;
+      if (auto s = backend.GetTruth(&now); !s.ok()) return s;
+      (void)backend.SetTruthProbe(now.pose_given());
+    }
     if (auto s = backend.Update(update, &estimate); !s.ok()) return s;
     if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
     metrics.Add(MakeTickSample(estimate, truth.pose_given(), truth.distance_m()));
@@ -119,11 +127,15 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
       }
       const double near_share =
           estimate.particles().empty() ? 0.0 : static_cast<double>(near) / estimate.particles().size();
-      std::fprintf(stderr, "trace %s %s s=%d d=%.1f err=%.2f var=%.2f scale=%.3f health=%s rec=%d near=%.3f n=%u\n",
+      const std::optional<TruthScore> ts = backend.TruthScoreOfLastUpdate();
+      std::fprintf(stderr,
+                   "trace %s %s s=%d d=%.1f err=%.2f var=%.2f scale=%.3f health=%s rec=%d near=%.3f n=%u "
+                   "truth_pct=%.3f truth_gap=%.2f\n",
                    spec.method.c_str(), spec.map.c_str(), spec.scenario, truth.distance_m(),
                    std::hypot(estimate.pose().pose().x() - g.x(), estimate.pose().pose().y() - g.y()), estimate.position_variance_m2(),
                    estimate.odometry_scale(), v1::LocalizationHealth_Name(estimate.health()).c_str(), estimate.recovering() ? 1 : 0,
-                   near_share, estimate.particle_count());
+                   near_share, estimate.particle_count(), ts ? ts->percentile : std::nan(""),
+                   ts ? ts->gap : std::nan(""));
     }
   }
   metrics.Fill(spec.mode == kModeGlobal, &record);

@@ -101,6 +101,17 @@ class InProcessBackend final : public RunBackend {
     *estimate = std::move(*e);
     return absl::OkStatus();
   }
+  absl::Status SetTruthProbe(const v1::Pose2& pose) override {
+    if (!session_) return absl::FailedPreconditionError("no session: call Initialize first");
+    session_->SetProbe(geo::Pose2(pose.x(), pose.y(), pose.theta()));
+    return absl::OkStatus();
+  }
+  std::optional<TruthScore> TruthScoreOfLastUpdate() override {
+    if (!session_) return std::nullopt;
+    const std::optional<localization::ProbeScore> p = session_->last_probe();
+    if (!p.has_value()) return std::nullopt;
+    return TruthScore{p->percentile, p->best_log_likelihood - p->log_likelihood};
+  }
   // The planner service's steps (planner_grpc_service.cc) on this process's map: one route at a time.
   absl::Status PlanRoute(const v1::PlanRouteRequest& request, v1::Route* route) override {
     if (!map_) return absl::FailedPreconditionError("no map: call LoadMap first");

@@ -2,6 +2,7 @@
 #define ALTPILOT_CLIENTS_EVAL_RUN_BACKEND_H_
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,9 +19,22 @@
 // loopback). Same requests → same answers, bit for bit; eval_test checks it.
 namespace altpilot::eval {
 
+// Where the true pose stands under the localization model (RunBackend::SetTruthProbe).
+struct TruthScore {
+  double percentile = 0;  // share of the particles the model scored below the truth, [0, 1]
+  double gap = 0;         // the best particle's log-likelihood minus the truth's (model units, ≥ 0 when outscored)
+};
+
 class RunBackend {
  public:
   virtual ~RunBackend() = default;
+  // Diagnostics of an evaluation run, in process only: from now on every localization update also
+  // scores `pose` (the truth on the car's map) with the session's model; TruthScoreOfLastUpdate()
+  // reads the last update's. UNIMPLEMENTED / nullopt where the backend cannot see the model.
+  virtual absl::Status SetTruthProbe(const v1::Pose2& /*pose*/) {
+    return absl::UnimplementedError("this backend cannot score the truth");
+  }
+  virtual std::optional<TruthScore> TruthScoreOfLastUpdate() { return std::nullopt; }
   virtual absl::Status Reset(const v1::ResetRequest& request, v1::ResetResponse* response) = 0;
   virtual absl::Status Step(const v1::StepRequest& request, v1::SensorFrame* frame) = 0;
   virtual absl::Status GetTruth(v1::Truth* truth) = 0;

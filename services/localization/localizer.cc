@@ -227,6 +227,11 @@ absl::Status Localizer::Update(const geo::Pose2& reported_delta, const FrameObse
   return absl::OkStatus();
 }
 
+void Localizer::SetProbe(const std::optional<geo::Pose2>& pose) {
+  if (!pose.has_value()) return filter_->SetProbe(std::nullopt);
+  filter_->SetProbe(Particle{pose->x(), pose->y(), pose->theta(), 1.0, filter_->estimate().odometry_scale});
+}
+
 int Localizer::wanted_ground_samples() const { return options_.method == "maplite" ? options_.ground_samples : 0; }
 
 std::vector<LandmarkQueryItem> Localizer::LandmarkQueries() const {

@@ -124,6 +124,9 @@ class Localizer {
   int odometry_replacements() const { return odometry_replacements_; }
 
   Estimate estimate() const { return filter_->estimate(); }
+  // ParticleFilter::SetProbe with `pose` at the set's current odometry scale (nullopt: stop).
+  void SetProbe(const std::optional<geo::Pose2>& pose);
+  const std::optional<ProbeScore>& last_probe() const { return filter_->last_probe(); }
   const ParticleFilter& filter() const { return *filter_; }
   int unknown_matches() const { return unknown_matches_; }
   // The last tick did not run the filter: the car had not moved enough since its last run.

@@ -255,6 +255,7 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   if (!initialized_) return absl::FailedPreconditionError("Update: the filter is not initialized");
   recovering_ = false;
   agreement_ = std::nan("");
+  last_probe_.reset();
   motion_only_ = observation == nullptr || !model_->uses_observations();
   if (motion_only_) {
     ++updates_;
@@ -271,6 +272,18 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   for (double lw : log_likelihood_) {
     if (std::isnan(lw) || lw == std::numeric_limits<double>::infinity()) {
       return absl::InternalError(absl::StrCat("observation model ", model_->name(), " returned a NaN or +inf weight"));
+    }
+  }
+  if (probe_.has_value() && !log_likelihood_.empty()) {
+    std::vector<double> probe_ll;
+    if (model_->LogWeights({*probe_}, *observation, &probe_ll).ok() && probe_ll.size() == 1) {
+      ProbeScore score;
+      score.log_likelihood = probe_ll[0];
+      score.best_log_likelihood = *std::max_element(log_likelihood_.begin(), log_likelihood_.end());
+      const auto below = std::count_if(log_likelihood_.begin(), log_likelihood_.end(),
+                                       [&](double lw) { return lw < probe_ll[0]; });
+      score.percentile = static_cast<double>(below) / static_cast<double>(log_likelihood_.size());
+      last_probe_ = score;
     }
   }
   if (Unconfirmed() && options_.unconfirmed_tempering != 1.0) {

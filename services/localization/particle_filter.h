@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -188,6 +189,14 @@ struct Estimate {
   uint64_t updates = 0;             // Update calls since the last initialization
 };
 
+// A pose scored by the observation model next to the set (ParticleFilter::SetProbe): where, say,
+// the true pose stands under the model in an evaluation, update by update.
+struct ProbeScore {
+  double log_likelihood = 0;       // the probe's, as the model gives it (before tempering)
+  double best_log_likelihood = 0;  // the best particle's
+  double percentile = 0;           // share of the particles the model scored below the probe, [0, 1]
+};
+
 // Not thread-safe: one session = one caller. Failed calls leave the filter unchanged.
 class ParticleFilter {
  public:
@@ -212,6 +221,11 @@ class ParticleFilter {
   // ESS < fraction·N, injects global particles while LOST. FAILED_PRECONDITION before
   // initialization; the model's errors are passed on.
   absl::Status Update(const Observation* observation);
+
+  // Every observation update from now on also scores `probe` (nullopt: stop), read by
+  // last_probe() after the update (nullopt after a motion-only one). It changes nothing else.
+  void SetProbe(std::optional<Particle> probe) { probe_ = probe; }
+  const std::optional<ProbeScore>& last_probe() const { return last_probe_; }
 
   Estimate estimate() const;
   const std::vector<Particle>& particles() const { return particles_; }
@@ -274,6 +288,8 @@ class ParticleFilter {
     double driven_m;
   };
   std::vector<SeenObject> seen_objects_;  // counted by the sequential test within its memory
+  std::optional<Particle> probe_;
+  std::optional<ProbeScore> last_probe_;
 };
 
 }  // namespace altpilot::localization

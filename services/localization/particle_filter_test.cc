@@ -160,6 +160,42 @@ TEST(ParticleFilter, GlobalStartConvergesAndTracks) {
   EXPECT_LT(std::abs(geo::WrapAngle(e.mean.theta() - drive.truth().theta())), 0.1);
 }
 
+// A probe is scored next to the set and changes nothing: at the truth of a tracking filter it is
+// within a few nats of the best particle, 50 m off below every one of them; motion-only updates
+// score none.
+TEST(ParticleFilter, AProbeIsScoredBesideTheSetWithoutChangingIt) {
+  Drive drive(Ladder(), {100, 0});
+  auto f = MakeFilter(drive.measured());
+  auto twin = MakeFilter(drive.measured());
+  ASSERT_TRUE(f->InitializeAround(drive.truth(), Eigen::Vector3d(1, 1, 0.01).asDiagonal()).ok());
+  ASSERT_TRUE(twin->InitializeAround(drive.truth(), Eigen::Vector3d(1, 1, 0.01).asDiagonal()).ok());
+  Drive again(Ladder(), {100, 0});  // the same measurements for the twin
+  for (int i = 0; i < 10; ++i) {
+    f->SetProbe(Particle{drive.truth().x(), drive.truth().y(), drive.truth().theta(), 1.0, 1.0});
+    drive.Step(*f);
+    again.Step(*twin);
+  }
+  f->SetProbe(Particle{drive.truth().x(), drive.truth().y(), drive.truth().theta(), 1.0, 1.0});
+  drive.Step(*f);
+  again.Step(*twin);
+  ASSERT_TRUE(f->last_probe().has_value());
+  const ProbeScore at_truth = *f->last_probe();
+  EXPECT_GT(at_truth.percentile, 0.05);  // the measurement is the truth + 0.5 m noise: near, not best
+  EXPECT_LT(at_truth.best_log_likelihood - at_truth.log_likelihood, 5.0);
+  const Eigen::Vector2d off = drive.truth() * Eigen::Vector2d(0, 50);
+  f->SetProbe(Particle{off.x(), off.y(), drive.truth().theta(), 1.0, 1.0});
+  drive.Step(*f);
+  again.Step(*twin);
+  ASSERT_TRUE(f->last_probe().has_value());
+  EXPECT_EQ(f->last_probe()->percentile, 0.0);
+  EXPECT_GT(f->last_probe()->best_log_likelihood - f->last_probe()->log_likelihood, 100.0);
+  // Scoring the probe moved nothing: the twin without one holds the same particles.
+  ASSERT_EQ(f->particles().size(), twin->particles().size());
+  for (size_t i = 0; i < f->particles().size(); ++i) EXPECT_EQ(f->particles()[i].x, twin->particles()[i].x);
+  drive.Step(*f, /*observe=*/false);
+  EXPECT_FALSE(f->last_probe().has_value());
+}
+
 TEST(ParticleFilter, MotionOnlyErrorGrowsWithDistance) {
   Drive drive(Ladder(), {50, 0}, /*odo_scale=*/1.03);  // 3 % odometry scale error
   auto f = MakeFilter(drive.measured(), {}, /*uses=*/false);

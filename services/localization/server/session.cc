@@ -53,6 +53,16 @@ std::vector<LandmarkEntry> ToEntries(const map::client::LandmarkSnapshot& snapsh
   return out;
 }
 
+void Session::SetProbe(const std::optional<geo::Pose2>& pose) {
+  absl::MutexLock lock(&mu_);
+  localizer_->SetProbe(pose);
+}
+
+std::optional<ProbeScore> Session::last_probe() {
+  absl::MutexLock lock(&mu_);
+  return localizer_->last_probe();
+}
+
 Session::Session(std::string id, std::unique_ptr<Localizer> localizer, std::shared_ptr<map::client::MapSource> source,
                  uint64_t landmark_revision, double time_s)
     : id_(std::move(id)),

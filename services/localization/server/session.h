@@ -44,6 +44,9 @@ class Session {
   const std::string& id() const { return id_; }
   // The estimate of Initialize (already published).
   v1::PoseEstimate Current();
+  // Evaluation only: Localizer::SetProbe, and the last update's score of the probe.
+  void SetProbe(const std::optional<geo::Pose2>& pose);
+  std::optional<ProbeScore> last_probe();
   // One tick (see LocalizationService.Update). Landmarks are brought up to the mirror's latest
   // revision first. The session is unchanged when the request is refused.
   absl::StatusOr<v1::PoseEstimate> Update(const v1::UpdateRequest& request);
