@@ -1523,6 +1523,7 @@ paths:
           name: mission
           required: false
           schema:
+            pattern: ^[A-Za-z0-9_\-]{0,64}$
             type: string
       responses:
         "200":
@@ -1531,6 +1532,12 @@ paths:
               schema:
                 $ref: "#/components/schemas/VehicleHistory"
           description: OK
+        "400":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "Invalid argument (INVALID_ARGUMENT): the message says which field and why"
         "401":
           content:
             application/json:

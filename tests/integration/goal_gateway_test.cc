@@ -437,6 +437,7 @@ TEST_F(GoalGatewayTest, RealAnswersValidateAgainstTheOpenApiDocument) {
   record("GET", "/v1/vehicles", Get("/v1/vehicles", kRider));
   record("GET", "/v1/vehicles/{id}/history", Get("/v1/vehicles/car-1/history", kRider));
   record("GET", "/v1/vehicles/{id}/history", Get("/v1/vehicles/car-1/history?mission=none", kRider));
+  record("GET", "/v1/vehicles/{id}/history", Get("/v1/vehicles/car-1/history?mission=%C0%80%3Cb%3E", kRider));
   const std::string file = map::testing::TempPath("openapi_samples.json");
   std::ofstream(file) << json({{"document", json::parse(doc->body)}, {"samples", samples}}).dump();
   const std::string out = map::testing::TempPath("openapi_check.log");

@@ -1,5 +1,7 @@
 #include "services/goal_gateway/server/goal_gateway.h"
 
+#include <algorithm>
+
 #include <google/protobuf/util/time_util.h>
 
 #include "absl/strings/str_cat.h"
@@ -265,7 +267,12 @@ absl::StatusOr<v1::VehicleHistory> GoalGateway::GetVehicleHistory(std::string_vi
                                                                   const v1::GetVehicleHistoryRequest& request) {
   if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();
   if (auto pilot = PilotOf(request.vehicle_id()); !pilot.ok()) return pilot.status();
-  return history_->Get(request.vehicle_id(), request.mission_id());
+  const std::string& m = request.mission_id();
+  const bool plain = m.size() <= 64 && std::all_of(m.begin(), m.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  if (!plain) return absl::InvalidArgumentError("mission_id: at most 64 of A-Z, a-z, 0-9, '_' and '-'");
+  return history_->Get(request.vehicle_id(), m);
 }
 
 absl::StatusOr<std::unique_ptr<VehicleWatch>> GoalGateway::WatchVehicle(

@@ -206,8 +206,9 @@ const std::vector<Operation>& Operations() {
        "/ latency samples and the state changes, bounded per mission, with the list of recent missions",
        "rider", nullptr, "VehicleHistory",
        {PathParameter("id", "^[A-Za-z0-9_\\-]{1,64}$", "the vehicle's id"),
-        QueryParameter("mission", {{"type", "string"}}, "a mission of `missions` (default: the current one)")},
-       {401, 404, 429, 503}},
+        QueryParameter("mission", {{"type", "string"}, {"pattern", "^[A-Za-z0-9_\\-]{0,64}$"}},
+                       "a mission of `missions` (default: the current one)")},
+       {400, 401, 404, 429, 503}},
       {"get", "/v1/vehicles/{id}/events", "watchVehicle",
        "Server-sent events of one vehicle: `event: status` with `data:` a MissionStatus (JSON), the latest only; "
        "`: ping` every 10 s. EventSource sends no headers: the token may be given as access_token",
