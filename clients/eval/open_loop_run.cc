@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <Eigen/Core>
+
 #include "absl/strings/str_cat.h"
 #include "clients/eval/metrics.h"
 #include "clients/eval/tick_sample.h"
@@ -128,14 +130,23 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
       const double near_share =
           estimate.particles().empty() ? 0.0 : static_cast<double>(near) / estimate.particles().size();
       const std::optional<TruthScore> ts = backend.TruthScoreOfLastUpdate();
+      // The error and the estimate's standard deviation along the truth's heading and across it.
+      const Eigen::Vector2d e(estimate.pose().pose().x() - g.x(), estimate.pose().pose().y() - g.y());
+      const Eigen::Vector2d along(std::cos(g.theta()), std::sin(g.theta())), across(-along.y(), along.x());
+      Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+      if (estimate.pose().covariance_size() == 9) {
+        const auto& pc = estimate.pose().covariance();
+        cov << pc[0], pc[1], pc[3], pc[4];
+      }
       std::fprintf(stderr,
                    "trace %s %s s=%d d=%.1f err=%.2f var=%.2f scale=%.3f health=%s rec=%d near=%.3f n=%u "
-                   "truth_pct=%.3f truth_gap=%.2f\n",
-                   spec.method.c_str(), spec.map.c_str(), spec.scenario, truth.distance_m(),
-                   std::hypot(estimate.pose().pose().x() - g.x(), estimate.pose().pose().y() - g.y()), estimate.position_variance_m2(),
-                   estimate.odometry_scale(), v1::LocalizationHealth_Name(estimate.health()).c_str(), estimate.recovering() ? 1 : 0,
-                   near_share, estimate.particle_count(), ts ? ts->percentile : std::nan(""),
-                   ts ? ts->gap : std::nan(""));
+                   "truth_pct=%.3f truth_gap=%.2f e_along=%.2f e_cross=%.2f sd_along=%.2f sd_cross=%.2f\n",
+                   spec.method.c_str(), spec.map.c_str(), spec.scenario, truth.distance_m(), e.norm(),
+                   estimate.position_variance_m2(), estimate.odometry_scale(),
+                   v1::LocalizationHealth_Name(estimate.health()).c_str(), estimate.recovering() ? 1 : 0, near_share,
+                   estimate.particle_count(), ts ? ts->percentile : std::nan(""), ts ? ts->gap : std::nan(""),
+                   e.dot(along), e.dot(across), std::sqrt(std::max(0.0, along.dot(cov * along))),
+                   std::sqrt(std::max(0.0, across.dot(cov * across))));
     }
   }
   metrics.Fill(spec.mode == kModeGlobal, &record);

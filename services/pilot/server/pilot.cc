@@ -1,6 +1,8 @@
 #include "services/pilot/server/pilot.h"
 
 #include <cmath>
+#include <map>
+#include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -493,7 +495,10 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
         }
         if (planned.emergency_stop()) {
           reason = "no feasible trajectory (rejected:";
-          for (const auto& [why, n] : planned.rejections()) absl::StrAppend(&reason, " ", why, " ", n);
+          // In the order of the reasons' names: a protobuf map's order varies from message to
+          // message, and a reason that changes every tick is printed every tick.
+          const std::map<std::string, uint32_t> rejections(planned.rejections().begin(), planned.rejections().end());
+          for (const auto& [why, n] : rejections) absl::StrAppend(&reason, " ", why, " ", n);
           absl::StrAppend(&reason, "): braking");
         }
       } else if (st.error_code() == grpc::StatusCode::NOT_FOUND) {
