@@ -31,7 +31,8 @@ std::vector<std::string> OracleWorldOverrides() {
           "localization.filter.innovation_precision=0.9", "localization.filter.innovation_chance=0.05",
           "localization.observation.mixture_landmarks=false", "localization.observation.evidence_length_m=0",
           "localization.filter.sequential_innovation=false", "localization.filter.recovery_global_after_m=0",
-          "localization.observation.esdf_road_cap_m=0", "localization.observation.scale_free_visibility=false"};
+          "localization.observation.esdf_road_cap_m=0", "localization.observation.scale_free_visibility=false",
+          "localization.observation.shared_sensor_scale=false"};
 }
 
 std::vector<std::string> LocalizationOverrides(const std::vector<std::string>& overrides) {

@@ -106,7 +106,11 @@ class LandmarkGrid {
 AltPilotModel::AltPilotModel(std::string name, const ObservationOptions& options,
                              std::shared_ptr<const map::RoadMap> map)
     : name_(std::move(name)), options_(options), map_(map),
-      cache_(std::move(map), options.road_points_v, options.road_cache_cell_m) {}
+      cache_(map, options.road_points_v, options.road_cache_cell_m) {
+  if (options_.road_edge_weight > 0) {
+    edges_ = std::make_unique<MapLiteModel>(options_, std::move(map), options_.road_edge_tolerance_m);
+  }
+}
 
 absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, const Observation& observation,
                                        std::vector<double>* log_weights) const {
@@ -145,8 +149,11 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
                                      options_.esdf_road_cap_m);  // binds a reference, no copy
   log_weights->resize(particles.size());
   RoadPointCache::Scratch scratch;
+  const double shared_scale = options_.shared_sensor_scale ? internal::MeanScale(particles) : 0.0;
   for (size_t i = 0; i < particles.size(); ++i) {
-    const ParticleFrame pf(particles[i], /*scaled=*/true);
+    Particle placed = particles[i];
+    if (options_.shared_sensor_scale) placed.scale = shared_scale;
+    const ParticleFrame pf(placed, /*scaled=*/true);
     const ParticleFrame road(particles[i], /*scaled=*/false);
     const ParticleFrame& view = options_.scale_free_visibility ? road : pf;
     const double w_lm = grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
@@ -179,6 +186,11 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
       }
     }
     (*log_weights)[i] = kappa * Combine(w_lm, w_miss, w_yaw, options_);
+  }
+  if (edges_ != nullptr && !(observation.road_points.empty() && observation.offroad_points.empty())) {
+    std::vector<double> edge;
+    if (absl::Status s = edges_->LogWeights(particles, observation, &edge); !s.ok()) return s;
+    for (size_t i = 0; i < particles.size(); ++i) (*log_weights)[i] += kappa * options_.road_edge_weight * edge[i];
   }
   return absl::OkStatus();
 }
@@ -268,8 +280,11 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
   const internal::EsdfView esdf_view(use_esdf ? *esdf : empty, options.esdf_clamp_m, options.esdf_road_cap_m);  // binds a reference, no copy
   std::vector<double> out(particles.size());
   RoadPointCache::Scratch scratch;
+  const double shared_scale = options.shared_sensor_scale ? internal::MeanScale(particles) : 0.0;
   for (size_t i = 0; i < particles.size(); ++i) {
-    const ParticleFrame pf(particles[i], /*scaled=*/true);
+    Particle placed = particles[i];
+    if (options.shared_sensor_scale) placed.scale = shared_scale;
+    const ParticleFrame pf(placed, /*scaled=*/true);
     const ParticleFrame road(particles[i], /*scaled=*/false);
     const ParticleFrame& view = options.scale_free_visibility ? road : pf;
     double w_lm = 0.0, w_miss = 0.0;

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "absl/status/statusor.h"
+#include "services/localization/maplite_model.h"
 #include "services/localization/observation_model.h"
 #include "services/localization/road_point_cache.h"
 #include "services/perception/perception_types.h"
@@ -20,7 +21,9 @@ namespace altpilot::localization {
 // d̃_j = 1/(‖p∘l_j − k_j‖ + ε). R(p): the v map road points nearest p (RoadPointCache). E: the
 // frame's ESDF (nearest cell; road points outside the grid add 0: no evidence either way).
 // M(p), μ: the negative information of ObservationOptions::miss_penalty (landmarks in view within
-// miss_range_m whose query perception did not detect), beyond the paper.
+// miss_range_m whose query perception did not detect), beyond the paper. With
+// ObservationOptions::road_edge_weight > 0 the log weight also gets that weight × MapLite's
+// road-segmentation term (both sides of the road edge; beyond the paper).
 // exp is strictly increasing, so the weight exp(w/T) orders particles exactly as w does; T sets
 // how sharply: one landmark's d changes by ≈ 0.3 between a 0 m and a 3 m miss (β = 1, ε = 0.5),
 // and T = 0.1 turns that into a factor e³ ≈ 20 per landmark, enough to converge in a few frames
@@ -56,6 +59,8 @@ class AltPilotModel : public ObservationModel {
   ObservationOptions options_;
   std::shared_ptr<const map::RoadMap> map_;
   RoadPointCache cache_;
+  // The two-sided road term (ObservationOptions::road_edge_weight > 0), else null.
+  std::unique_ptr<MapLiteModel> edges_;
 };
 
 // Brute-force step 2 of Algorithm 1 for landmark column `j`: the point whose feature has the

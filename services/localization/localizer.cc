@@ -232,7 +232,12 @@ void Localizer::SetProbe(const std::optional<geo::Pose2>& pose) {
   filter_->SetProbe(Particle{pose->x(), pose->y(), pose->theta(), 1.0, filter_->estimate().odometry_scale});
 }
 
-int Localizer::wanted_ground_samples() const { return options_.method == "maplite" ? options_.ground_samples : 0; }
+int Localizer::wanted_ground_samples() const {
+  // ALT-Pilot's two-sided road term reads the same samples (not ALT-Pilot(L): landmarks only).
+  const bool edges = options_.observation.road_edge_weight > 0 && MethodUsesLandmarks(options_.method) &&
+                     options_.method != "altpilot-l";
+  return options_.method == "maplite" || edges ? options_.ground_samples : 0;
+}
 
 std::vector<LandmarkQueryItem> Localizer::LandmarkQueries() const {
   std::vector<LandmarkQueryItem> out;

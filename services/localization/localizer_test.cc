@@ -124,6 +124,7 @@ RunResult DriveRun(const RunSpec& spec) {
   // cli::OracleWorldOverrides: with them this oracle world's kidnapped car was never re-localized.
   o.observation.esdf_road_cap_m = 0;
   o.observation.scale_free_visibility = false;
+  o.observation.shared_sensor_scale = false;
   o.filter.particles = spec.particles;
   o.filter.seed = spec.seed;
   auto loc = Localizer::Create(o, *map);

@@ -12,8 +12,9 @@ namespace {
 constexpr int kTile = 16;
 }  // namespace
 
-MapLiteModel::MapLiteModel(const ObservationOptions& options, std::shared_ptr<const map::RoadMap> map)
-    : options_(options), map_(std::move(map)) {
+MapLiteModel::MapLiteModel(const ObservationOptions& options, std::shared_ptr<const map::RoadMap> map,
+                           double tolerance_m)
+    : options_(options), map_(std::move(map)), tolerance_m_(std::max(0.0, tolerance_m)) {
   const map::Box& box = map_->stats().bbox_map;
   const Eigen::Vector2d margin(30.0, 30.0);
   tiles_ = std::make_unique<internal::LazyTiles<Tile>>(box.min - margin, box.max + margin, options.maplite_grid_m,
@@ -91,11 +92,11 @@ absl::Status MapLiteModel::LogWeights(const std::vector<Particle>& particles, co
     const Eigen::Matrix2d r = pose.rotation();
     double sum = 0.0;
     for (const Eigen::Vector2d& q : road) {
-      const double s = EdgeDistance(r * q + pose.translation());
+      const double s = EdgeDistance(r * q + pose.translation()) - tolerance_m_;
       sum += s <= 0.0 ? 0.0 : log_p(s);  // log(ρ + (1−ρ)·1) = 0 on the surface
     }
     for (const Eigen::Vector2d& q : off) {
-      const double s = EdgeDistance(r * q + pose.translation());
+      const double s = EdgeDistance(r * q + pose.translation()) + tolerance_m_;
       sum += s >= 0.0 ? 0.0 : log_p(s);
     }
     (*log_weights)[i] = tempering * sum;

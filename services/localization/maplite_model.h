@@ -27,7 +27,9 @@ namespace altpilot::localization {
 // between lattice nodes; exact RoadIndex::Nearest outside the map's box + 30 m).
 class MapLiteModel : public ObservationModel {
  public:
-  MapLiteModel(const ObservationOptions& options, std::shared_ptr<const map::RoadMap> map);
+  // `tolerance_m` ≥ 0: s is taken as max(0, |s| − tolerance) on the side that costs (0: MapLite's
+  // own model). ALT-Pilot's two-sided road term uses ObservationOptions::road_edge_tolerance_m.
+  MapLiteModel(const ObservationOptions& options, std::shared_ptr<const map::RoadMap> map, double tolerance_m = 0);
   MapLiteModel(const MapLiteModel&) = delete;  // the tile builder refers to this object
   MapLiteModel& operator=(const MapLiteModel&) = delete;
 
@@ -50,6 +52,7 @@ class MapLiteModel : public ObservationModel {
 
   ObservationOptions options_;
   std::shared_ptr<const map::RoadMap> map_;
+  double tolerance_m_ = 0;
   std::unique_ptr<internal::LazyTiles<Tile>> tiles_;
 };
 

@@ -104,6 +104,12 @@ absl::Status ValidateObservationOptions(const ObservationOptions& o) {
   if (!(o.maplite_max_points >= 1 && o.maplite_max_points <= 100000)) {
     return OutOfRange("maplite_max_points", o.maplite_max_points, "in [1, 100000]");
   }
+  if (!(o.road_edge_tolerance_m >= 0.0 && o.road_edge_tolerance_m <= 50.0)) {
+    return OutOfRange("road_edge_tolerance_m", o.road_edge_tolerance_m, "in [0, 50]");
+  }
+  if (!(o.road_edge_weight >= 0.0 && o.road_edge_weight <= 100.0)) {
+    return OutOfRange("road_edge_weight", o.road_edge_weight, "in [0, 100]");
+  }
   if (!(o.maplite_effective_points >= 0.0 && o.maplite_effective_points <= 100000.0)) {
     return OutOfRange("maplite_effective_points", o.maplite_effective_points, "in [0, 100000]");
   }
@@ -133,7 +139,7 @@ absl::StatusOr<std::unique_ptr<ObservationModel>> MakeObservationModel(const std
   if (map == nullptr) return absl::InvalidArgumentError(absl::StrCat("observation model ", name, " needs a map"));
   if (name == "maplite") return std::unique_ptr<ObservationModel>(std::make_unique<MapLiteModel>(options, map));
   ObservationOptions o = options;
-  if (name == "altpilot-l") o.lambda = 0.0;  // ALT-Pilot(L): landmarks only
+  if (name == "altpilot-l") o.lambda = 0.0, o.road_edge_weight = 0.0;  // ALT-Pilot(L): landmarks only
   if (name == "altpilot-noscale") o.scale_state = false;
   if (name == "altpilot-noneg") o.negative_information = false;
   return std::unique_ptr<ObservationModel>(std::make_unique<AltPilotModel>(name, o, std::move(map)));

@@ -165,6 +165,15 @@ struct ObservationOptions {
   // scale saw fewer of them, and the set was pulled toward ever lower scales (the same Großer
   // Stern drive, with the ESDF capped, still fell to 0.73).
   bool scale_free_visibility = true;
+  // The landmark terms place every particle's landmarks with the set's weight-averaged odometry
+  // scale instead of the particle's own (beyond the paper; false: each its own). A landmark's
+  // position within a frame is a poor measure of scale (perception's point lies on the object's
+  // near side, meters short at 40 m; the map's click error is 3 m), yet with each particle's own
+  // scale in the projection the frame's range errors selected particles by scale: from a known
+  // start on a development drive (berlin-siegessaeule, seed 7) the set held a scale of 1.25 after
+  // 18 m and ran ahead of the truth at a tight spread. With the shared scale, the scale is chosen by
+  // what it really changes: where each particle has driven to.
+  bool shared_sensor_scale = true;
   bool negative_information = true;
   // MapLite's evidence per frame as this many independent points: the log-likelihood summed over
   // the n scored points is multiplied by maplite_effective_points / n. The points of one scan
@@ -172,6 +181,23 @@ struct ObservationOptions {
   // here) is hundreds of nats per frame and collapses the posterior onto one frame's noise.
   // 0 = the untempered sum; else (0, 100000].
   double maplite_effective_points = 8.0;
+  // Road evidence from both sides (beyond the paper; 0 = off): ALT-Pilot's yaw term asks only
+  // whether the map's road points near the particle fall on the road perception sees, so a
+  // particle whose map has no side street where the car passes one is not penalized, and the 32
+  // nearest points reach ±16 m along a street. With a weight w > 0 the altpilot models add w × the
+  // MapLite term (LiDAR ground points labelled road and not road, up to the scan's range, against
+  // the OSM road surface: maplite_sigma_m, maplite_outlier, maplite_effective_points), multiplied
+  // like every other term by the frame's evidence factor (evidence_length_m). [0, 100].
+  double road_edge_weight = 0.0;
+  // ... and how far (m) a labelled point may lie on the wrong side of the given road's edge at no
+  // cost in that term. The map a car is given is wrong by meters even at "0 % noise": OSM traces sit
+  // up to ~2 m beside the real road (smoothly, over ~100 m) and widths are guesses (±25 %). With
+  // MapLite's own model (σ = 1 m from the edge) a right pose paid for those errors on every frame,
+  // and on carla-town01/02 development drives (seed 7) the true pose scored below half the particles
+  // of a global start in 60 % of its first 200 m. Beyond the tolerance what remains is what map
+  // errors cannot explain: a road where the map has none (a side street), or none where it has one.
+  // [0, 50].
+  double road_edge_tolerance_m = 2.5;
 };
 
 // The localization methods, by name: "altpilot", "altpilot-l", "maplite", "deadreck", and the

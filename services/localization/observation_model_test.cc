@@ -238,9 +238,12 @@ TEST_F(ObservationModelTest, TheOdometryScaleDoesNotChooseWhichLandmarksAreInVie
   Particle low = At(0, 0, 0);
   low.scale = 0.85;
   const std::vector<Particle> ps = {At(0, 0, 0), low};
-  ObservationOptions scaled;
+  ObservationOptions own;  // each particle places landmarks with its own scale (not the set's)
+  own.shared_sensor_scale = false;
+  ObservationOptions scaled = own;
   scaled.scale_free_visibility = false;
-  const std::vector<double> map_scale = Weights("altpilot-l", ps, o), particle_scale = Weights("altpilot-l", ps, o, scaled);
+  const std::vector<double> map_scale = Weights("altpilot-l", ps, o, own),
+                            particle_scale = Weights("altpilot-l", ps, o, scaled);
   EXPECT_LT(map_scale[0], 0.0);  // both landmarks in view, neither explained: a cost
   EXPECT_DOUBLE_EQ(map_scale[1], map_scale[0]);
   EXPECT_DOUBLE_EQ(particle_scale[0], map_scale[0]);
@@ -249,7 +252,7 @@ TEST_F(ObservationModelTest, TheOdometryScaleDoesNotChooseWhichLandmarksAreInVie
   // low-scale particle (which puts it 15 % farther) gains less.
   Observation right = o;
   for (LandmarkObservation& l : right.landmarks) l.matched_point = (truth_.inverse() * l.map_position).cast<float>();
-  const std::vector<double> lw = Weights("altpilot-l", ps, right);
+  const std::vector<double> lw = Weights("altpilot-l", ps, right, own);
   EXPECT_GT(lw[0], lw[1] + 0.1);
 }
 
@@ -363,6 +366,74 @@ TEST_F(ObservationModelTest, MapLiteCountsAScanAsEffectivePointsWhateverItsSize)
   EXPECT_GT(drop(400, tempered), 0.5);  // still prefers the lane
   ObservationOptions bad;
   bad.maplite_effective_points = -1;
+  EXPECT_EQ(ValidateObservationOptions(bad).code(), absl::StatusCode::kInvalidArgument);
+}
+
+// Within one frame a particle's own odometry scale moves where it expects each landmark (1.25: a
+// landmark 30 m away on the map is expected at 24 m), so the frame's range errors choose among
+// scales. With shared_sensor_scale every particle places landmarks with the set's weight-averaged
+// scale, and particles that differ only in scale score alike.
+TEST_F(ObservationModelTest, SharedSensorScaleLeavesTheScaleToTheDistanceDriven) {
+  Particle base = At(0, 0, 0), fast = At(0, 0, 0);
+  base.weight = 0.75, fast.weight = 0.25;
+  fast.scale = 1.25;
+  const std::vector<Particle> ps = {base, fast};
+  Observation o = obs_;
+  o.esdf = nullptr;
+  ObservationOptions own, shared;
+  own.shared_sensor_scale = false;
+  shared.shared_sensor_scale = true;
+  const std::vector<double> each = Weights("altpilot", ps, o, own);
+  EXPECT_GT(each[0] - each[1], 1.0);  // the landmarks pick the scale
+  const std::vector<double> common = Weights("altpilot", ps, o, shared);
+  EXPECT_EQ(common[0], common[1]);
+  // ... placed at the mean scale 0.75·1 + 0.25·1.25 = 1.0625: a little worse than at scale 1.
+  EXPECT_LT(common[0], each[0]);
+  EXPECT_GT(common[0], each[1]);
+}
+
+// A car 15 m before a side street on its left, on a map that has the side street there and
+// nowhere else along the road. ALT-Pilot's yaw term only asks whether the map's road points fall
+// on the seen road, so without an ESDF it cannot tell the junction from a plain stretch; the
+// two-sided term (road_edge_weight) sees the side street's road points and prefers the junction.
+TEST(AltPilotRoadEdges, ASideStreetCountsOnlyWithTheTwoSidedTerm) {
+  OsmFixture f;
+  f.Road(-300, 0, 300, 0, {{"highway", "residential"}});
+  f.Road(0, 0, 0, 200, {{"highway", "residential"}});
+  const std::string path = map::testing::TempPath("obs_side_street.osm");
+  ASSERT_TRUE(f.Write(path).ok());
+  auto loaded = map::RoadMap::Load(path);
+  std::remove(path.c_str());
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  const std::shared_ptr<const map::RoadMap> map = *loaded;
+  const double half = 0.5 * map->graph().edges.front().width_m;
+  Observation o;  // vehicle frame of the car at (−15, 0) heading east
+  for (double x = -10; x < 30; x += 0.5) {
+    o.road_points.emplace_back(x, 0.8 * half * std::sin(x));
+    o.offroad_points.emplace_back(x, -(half + 3.0));
+    if (std::abs(x - 15.0) > half + 1.0) o.offroad_points.emplace_back(x, half + 3.0);
+  }
+  for (double y = half + 1.0; y < 25; y += 0.5) o.road_points.emplace_back(15.0 + 0.8 * half * std::sin(y), y);
+  const std::vector<Particle> ps = {Particle{-15, 0, 0, 1.0}, Particle{-150, 0, 0, 1.0}};
+  auto weights = [&](const std::string& name, double w) {
+    ObservationOptions opt;
+    opt.road_edge_weight = w;
+    auto model = MakeObservationModel(name, opt, map);
+    EXPECT_TRUE(model.ok()) << model.status();
+    std::vector<double> lw;
+    EXPECT_TRUE((*model)->LogWeights(ps, o, &lw).ok());
+    return lw;
+  };
+  const std::vector<double> one_sided = weights("altpilot", 0.0);
+  EXPECT_EQ(one_sided[0], one_sided[1]);
+  const std::vector<double> two_sided = weights("altpilot", 1.0);
+  EXPECT_GT(two_sided[0] - two_sided[1], 1.0);
+  const std::vector<double> doubled = weights("altpilot", 2.0);
+  EXPECT_NEAR(doubled[0] - doubled[1], 2.0 * (two_sided[0] - two_sided[1]), 1e-9);
+  const std::vector<double> landmarks_only = weights("altpilot-l", 1.0);  // ALT-Pilot(L) has no road term
+  EXPECT_EQ(landmarks_only[0], landmarks_only[1]);
+  ObservationOptions bad;
+  bad.road_edge_weight = -1;
   EXPECT_EQ(ValidateObservationOptions(bad).code(), absl::StatusCode::kInvalidArgument);
 }
 

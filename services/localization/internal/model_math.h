@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -29,6 +30,17 @@ struct ParticleFrame {
     return {c * dx + s * dy, -s * dx + c * dy};
   }
 };
+
+// The weight-averaged odometry scale of a set (weights as the filter left them; uniform when they
+// sum to nothing). ObservationOptions::shared_sensor_scale.
+inline double MeanScale(const std::vector<Particle>& particles) {
+  double w = 0.0, ws = 0.0;
+  for (const Particle& p : particles) w += p.weight, ws += p.weight * p.scale;
+  if (w > 0.0 && std::isfinite(ws)) return ws / w;
+  double sum = 0.0;
+  for (const Particle& p : particles) sum += p.scale;
+  return particles.empty() ? 1.0 : sum / static_cast<double>(particles.size());
+}
 
 // The camera view with its trigonometry evaluated once per frame.
 struct CameraFrame {

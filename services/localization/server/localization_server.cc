@@ -83,6 +83,8 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
            {"observation.lambda", &obs.lambda},
            {"observation.esdf_clamp_m", &obs.esdf_clamp_m},
            {"observation.esdf_road_cap_m", &obs.esdf_road_cap_m},
+           {"observation.road_edge_weight", &obs.road_edge_weight},
+           {"observation.road_edge_tolerance_m", &obs.road_edge_tolerance_m},
            {"observation.match_max_probability", &obs.match_max_probability},
            {"observation.match_logit_center", &obs.match_logit_center},
            {"observation.match_logit_slope", &obs.match_logit_slope},
@@ -97,6 +99,8 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
   ALTPILOT_ASSIGN_OR_RETURN(obs.mixture_landmarks, c.GetBool("observation.mixture_landmarks", obs.mixture_landmarks));
   ALTPILOT_ASSIGN_OR_RETURN(obs.scale_free_visibility,
                             c.GetBool("observation.scale_free_visibility", obs.scale_free_visibility));
+  ALTPILOT_ASSIGN_OR_RETURN(obs.shared_sensor_scale,
+                            c.GetBool("observation.shared_sensor_scale", obs.shared_sensor_scale));
   ALTPILOT_ASSIGN_OR_RETURN(filter.sequential_innovation,
                             c.GetBool("filter.sequential_innovation", filter.sequential_innovation));
   ALTPILOT_ASSIGN_OR_RETURN(filter.adaptive_global_count,
