@@ -27,7 +27,7 @@ observation:                        # thresholds on perception's match score (do
   esdf_clamp_m: 0                   # bound of each road point's ESDF value in the yaw term (m; 0: unbounded)
   esdf_road_cap_m: 3.5              # bound of its positive side: deeper inside the road says no more (m; 0: none)
   scale_free_visibility: true       # which landmarks a particle has in view, judged at map scale (false: scaled)
-  shared_sensor_scale: true         # landmarks placed with the set's mean odometry scale (false: each particle's own)
+  shared_sensor_scale: false        # landmarks placed with the set's mean odometry scale (false: each particle's own)
   road_edge_weight: 0               # weight of the two-sided road term (LiDAR road / not-road points vs the OSM surface; 0: off)
   road_edge_tolerance_m: 2.5        # ... a point this far on the wrong side of the given road's edge costs nothing (trace offset, width)
 filter:                             # services/localization/particle_filter.h

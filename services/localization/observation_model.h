@@ -172,8 +172,9 @@ struct ObservationOptions {
   // scale in the projection the frame's range errors selected particles by scale: from a known
   // start on a development drive (berlin-siegessaeule, seed 7) the set held a scale of 1.25 after
   // 18 m and ran ahead of the truth at a tight spread. With the shared scale, the scale is chosen by
-  // what it really changes: where each particle has driven to.
-  bool shared_sensor_scale = true;
+  // what it really changes: where each particle has driven to. Off by default: better on the
+  // development drives, no better on held-out ones (docs/localization.md, "The odometry scale").
+  bool shared_sensor_scale = false;
   bool negative_information = true;
   // MapLite's evidence per frame as this many independent points: the log-likelihood summed over
   // the n scored points is multiplied by maplite_effective_points / n. The points of one scan
