@@ -12,7 +12,7 @@ altpilot_library(altpilot_geo SRCS geo/geodesy.cc
 
 altpilot_library(altpilot_rpc
   SRCS rpc/status.cc rpc/client.cc rpc/bounded_executor.cc rpc/metrics.cc rpc/server_runner.cc rpc/reflection_v1.cc rpc/reactors.cc
-       rpc/tls.cc
+       rpc/tls.cc rpc/health_probe.cc
   DEPS gRPC::grpc++ gRPC::grpc++_reflection prometheus-cpp::pull prometheus-cpp::core
        absl::status absl::statusor absl::synchronization altpilot_common_proto altpilot_logging altpilot_config
   PRIVATE_DEPS absl::strings)

@@ -30,8 +30,9 @@ TEST_PACKAGES=(chromium docker-compose python3-yaml postgresql iproute2 nftables
 deps() {
   local missing=() wanted=("${PACKAGES[@]}")
   [[ ${WITH_TEST_PACKAGES:-0} == 1 ]] && wanted+=("${TEST_PACKAGES[@]}")
-  # The dashboard is built with Node.js and npm; Debian's own when the machine has none.
-  command -v npm > /dev/null || wanted+=(nodejs npm)
+  # The dashboard is built with Node.js and npm; Debian's own when the machine has none (not when
+  # ALTPILOT_WITHOUT_NPM=1: an image build given a dashboard built outside).
+  [[ ${ALTPILOT_WITHOUT_NPM:-0} == 1 ]] || command -v npm > /dev/null || wanted+=(nodejs npm)
   for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done

@@ -5,6 +5,10 @@
 #                                 TLS, landmark store, map, localization, pilot, gateway)
 # Extra arguments go to ctest (e.g. -R Pilot). A report fails the test it came from: ASan and
 # UBSan abort on the first error (-fno-sanitize-recover), TSan exits non-zero (halt_on_error).
+# TSan sees a lock only where the locking code is instrumented, and gRPC and our servers lock with
+# absl::Mutex: the thread kind first builds the installed abseil's own Debian source with TSan
+# (build-tsan/abseil/, about a minute, kept) and runs everything on it (LD_LIBRARY_PATH); Debian's
+# libabsl is the same version, options and symbols, built without it.
 # Logs: /tmp/altpilot-sanitize-KIND.log. 40–60 minutes per kind on 2 cores; run it on a tree that
 # does not change meanwhile (an edited header leaves objects of two layouts).
 set -euo pipefail
@@ -26,20 +30,52 @@ case "$KIND" in
   *) echo "unknown sanitizer kind: $KIND (address or thread)" >&2; exit 2 ;;
 esac
 LOG=/tmp/altpilot-sanitize-$KIND.log
+: > "$LOG"
+
+# The Debian source of the installed abseil (the exact version, Debian's patches applied) built as
+# Debian builds its shared libraries (C++17, shared), with -fsanitize=thread; apt's own state for
+# the source index lives beside it, the system's apt configuration is not touched.
+build_tsan_abseil() {
+  local root=$1 version
+  version=$(dpkg-query -W -f='${source:Version}' 'libabsl[0-9]*' | head -1)
+  [[ -n $version ]] || { echo "no libabsl package installed" >&2; return 1; }
+  [[ -f $root/lib/.built-$version ]] && return 0
+  command -v dpkg-source > /dev/null || apt-get install -y dpkg-dev >> "$LOG"
+  rm -rf "$root" && mkdir -p "$root/apt/lists/partial" "$root/src"
+  printf 'deb-src http://deb.debian.org/debian bookworm main\n%s\n' \
+    'deb-src http://deb.debian.org/debian-security bookworm-security main' > "$root/apt/sources.list"
+  local apt=(-o Dir::Etc::SourceList="$root/apt/sources.list" -o Dir::Etc::SourceParts=/dev/null
+             -o Dir::State::Lists="$root/apt/lists")
+  apt-get -q "${apt[@]}" update >> "$LOG" 2>&1
+  (cd "$root/src" && apt-get -q "${apt[@]}" source --download-only "abseil=$version" >> "$LOG" 2>&1 &&
+     dpkg-source -x ./*.dsc tree >> "$LOG")
+  cmake -S "$root/src/tree" -B "$root/src/tree/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS=-fsanitize=thread \
+    -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread -DCMAKE_CXX_STANDARD=17 -DBUILD_SHARED_LIBS=ON \
+    -DBUILD_TESTING=OFF -DCMAKE_INSTALL_PREFIX="$root" -DCMAKE_INSTALL_LIBDIR=lib >> "$LOG"
+  cmake --build "$root/src/tree/build" -j"${JOBS:-2}" --target install >> "$LOG" 2>&1
+  touch "$root/lib/.built-$version"
+}
+if [[ $KIND == thread ]]; then
+  build_tsan_abseil "$(pwd)/$DIR/abseil" || { tail -40 "$LOG"; exit 1; }
+  export LD_LIBRARY_PATH="$(pwd)/$DIR/abseil/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+fi
 # -O1 keeps the instrumented tests fast enough. Warnings are the normal build's to judge: with the
 # sanitizers GCC 12 warns falsely (maybe-uninitialized inside std::regex and std::function).
 cmake -S . -B "$DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
   -DCMAKE_CXX_FLAGS="${EXTRA_FLAGS:-}" \
-  -DALTPILOT_SANITIZE="$SAN" -DALTPILOT_BUILD_BENCHMARKS=OFF -DALTPILOT_WERROR=OFF > "$LOG"
+  -DALTPILOT_SANITIZE="$SAN" -DALTPILOT_BUILD_BENCHMARKS=OFF -DALTPILOT_WERROR=OFF >> "$LOG"
 # Test discovery runs each test binary at build time: under the same suppressions.
 for target in "${TARGETS[@]}"; do
   TSAN_OPTIONS="suppressions=$(pwd)/tests/tsan.supp" cmake --build "$DIR" -j"${JOBS:-2}" --target "$target" \
     >> "$LOG" 2>&1 || { tail -40 "$LOG"; exit 1; }
 done
+if [[ $KIND == thread ]] && ! ldd "$DIR/bin/altpilot" | grep -q "$(pwd)/$DIR/abseil/lib/libabsl_synchronization"; then
+  echo "the TSan build does not load build-tsan/abseil's abseil: its locks would be invisible" >&2; exit 1
+fi
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
 # tests/tsan.supp: reports in libraries linked but not built here (read in docs/reliability.md).
-# Debian's abseil is not built with TSan: every absl::Mutex-guarded access is reported (ibid.).
 export TSAN_OPTIONS=${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$(pwd)/tests/tsan.supp}
 cd "$DIR"
 ctest -j"${JOBS:-2}" --timeout 1800 --output-on-failure "${TESTS[@]}" "$@" 2>&1 | tee -a "$LOG" | tail -60

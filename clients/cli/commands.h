@@ -23,6 +23,7 @@ void RegisterDriveCommand(CLI::App& app);
 void RegisterEvalCommand(CLI::App& app);
 void RegisterReplayCommand(CLI::App& app);
 void RegisterGoalCommand(CLI::App& app);
+void RegisterHealthCommand(CLI::App& app);
 
 // Ends the command with `status`: prints "error: <message>" to stderr and exits 1 (2 for
 // INVALID_ARGUMENT, i.e. a usage problem) unless OK.

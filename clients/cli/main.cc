@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   altpilot::cli::RegisterReplayCommand(app);
   altpilot::cli::RegisterGoalCommand(app);
   altpilot::cli::RegisterUpCommand(app);
+  altpilot::cli::RegisterHealthCommand(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

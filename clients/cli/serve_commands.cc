@@ -1,4 +1,6 @@
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "absl/strings/str_cat.h"
@@ -7,6 +9,7 @@
 #include "common/logging.h"
 #include "common/rpc/tls.h"
 #include "services/map/server/map_server.h"
+#include "clients/cli/serving_file.h"
 #include "clients/cli/stack.h"
 #include "services/localization/server/localization_server.h"
 #include "services/perception/server/perception_server.h"
@@ -198,7 +201,11 @@ void RegisterUpCommand(CLI::App& app) {
                  "(deploy/config/altpilot.yaml)");
   up->add_option("--set", flags->overrides, "Config override key.path=value (repeatable), e.g. --set map.map.osm=town.osm");
   up->add_option("--map", *osm, "OSM file the map service loads at start");
-  up->callback([flags, osm] {
+  auto serving_file = std::make_shared<std::string>();
+  if (const char* env = std::getenv("ALTPILOT_SERVING_FILE")) *serving_file = env;
+  up->add_option("--serving-file", *serving_file,
+                 "Write what is served here (JSON) for `altpilot health` (default $ALTPILOT_SERVING_FILE)");
+  up->callback([flags, osm, serving_file] {
     auto config = LoadConfig(*flags);
     Exit(config.status());
     auto o = ConfiguredStack(*config);
@@ -209,11 +216,15 @@ void RegisterUpCommand(CLI::App& app) {
     auto stack = Stack::Start(*o);
     Exit(stack.status());
     for (const std::string& line : (*stack)->Describe()) std::cout << line << "\n";
+    if (!serving_file->empty()) {
+      Exit(WriteServingFile(*serving_file, {flags->config, flags->overrides, {(*stack)->Serving(), (*stack)->rest_url()}}));
+    }
     std::cout << "ready: Ctrl-C stops every service" << std::endl;
     int sig = 0;
     sigwait(&signals, &sig);
     ALTPILOT_LOG(INFO) << "signal " << sig << ": shutting down every service";
     (*stack)->Shutdown();
+    if (!serving_file->empty()) std::remove(serving_file->c_str());
   });
 }
 

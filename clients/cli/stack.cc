@@ -40,7 +40,7 @@ absl::StatusOr<StackOptions> ConfiguredStack(const Config& config) {
   return o;
 }
 
-absl::StatusOr<std::unique_ptr<Stack>> Stack::Start(const StackOptions& options) {
+absl::StatusOr<std::unique_ptr<Stack>> Stack::Configure(const StackOptions& options) {
   std::unique_ptr<Stack> s(new Stack());
   s->options_ = options;
   const Config& c = options.config;
@@ -79,9 +79,47 @@ absl::StatusOr<std::unique_ptr<Stack>> Stack::Start(const StackOptions& options)
     s->gateway_config_.gateway.store_path = ":memory:";
   }
   if (!options.goals_store_path.empty()) s->gateway_config_.gateway.store_path = options.goals_store_path;
+  return s;
+}
+
+namespace {
+
+constexpr const char* kStartOrder[] = {"map", "sim", "perception", "localization", "planner", "pilot", "goal_gateway"};
+
+}  // namespace
+
+absl::StatusOr<ConfiguredEndpoints> EndpointsOf(const StackOptions& options) {
+  auto configured = Stack::Configure(options);
+  if (!configured.ok()) return configured.status();
+  const Stack& s = **configured;
+  ConfiguredEndpoints out;
+  for (const char* name : kStartOrder) {
+    if (options.services.count(name) == 0) continue;
+    const std::string service = name;
+    const std::string address = service == "map"            ? s.map_config_.server.address
+                                : service == "sim"          ? s.sim_config_.address
+                                : service == "perception"   ? s.perception_config_.server.address
+                                : service == "localization" ? s.localization_config_.server.address
+                                : service == "planner"      ? s.planner_config_.server.address
+                                : service == "pilot"        ? s.pilot_config_.server.address
+                                                            : s.gateway_config_.server.address;
+    out.services.push_back({service, address});
+    if (service == "goal_gateway" && !s.gateway_config_.rest.address.empty()) {
+      const bool https = !s.gateway_config_.rest.tls_cert.empty();
+      out.rest_url = absl::StrCat(https ? "https://" : "http://", s.gateway_config_.rest.address, "/v1/");
+    }
+  }
+  return out;
+}
+
+absl::StatusOr<std::unique_ptr<Stack>> Stack::Start(const StackOptions& options) {
+  auto configured = Configure(options);
+  if (!configured.ok()) return configured.status();
+  std::unique_ptr<Stack> s = std::move(*configured);
+  const Config& c = options.config;
 
   // In dependency order: each service learns the addresses of those it calls (the ports they got).
-  for (const char* name : {"map", "sim", "perception", "localization", "planner", "pilot", "goal_gateway"}) {
+  for (const char* name : kStartOrder) {
     const std::string service = name;
     if (service == "localization") s->localization_config_.source.map_service = s->map_config_.server.address;
     if (service == "planner") s->planner_config_.source.map_service = s->map_config_.server.address;
@@ -209,6 +247,23 @@ absl::Status Stack::Restart(const std::string& service) {
 }
 
 std::vector<std::string> Stack::Describe() const { return describe_; }
+
+std::vector<ServiceEndpoint> Stack::Serving() const {
+  std::vector<ServiceEndpoint> out;
+  for (const char* name : kStartOrder) {
+    const std::string service = name;
+    if (options_.services.count(service) == 0 || !Running(service)) continue;
+    const std::string& address = service == "map"            ? map_address_
+                                 : service == "sim"          ? sim_address_
+                                 : service == "perception"   ? perception_address_
+                                 : service == "localization" ? localization_address_
+                                 : service == "planner"      ? planner_address_
+                                 : service == "pilot"        ? pilot_address_
+                                                             : goal_gateway_address_;
+    out.push_back({service, address});
+  }
+  return out;
+}
 
 std::string Stack::rider_token() const { return goal_gateway_ ? goal_gateway_->gateway().run_rider_token() : ""; }
 std::string Stack::operator_token() const {

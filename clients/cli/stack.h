@@ -48,6 +48,20 @@ absl::StatusOr<Config> LoadDeploymentConfig(const std::string& path, const std::
 // addresses, the others reached at theirs (`up`, `drive --config`).
 absl::StatusOr<StackOptions> ConfiguredStack(const Config& config);
 
+// A service of a deployment and the address it listens on ("map", "0.0.0.0:50051").
+struct ServiceEndpoint {
+  std::string name, address;
+};
+
+// The addresses a deployment config gives the services it runs here (its `services:` list, in
+// start order), and the gateway's REST API (`rest_url`, "http://host:port/v1/"; empty when the
+// gateway does not run here or has no REST address): what `altpilot health --config` checks.
+struct ConfiguredEndpoints {
+  std::vector<ServiceEndpoint> services;
+  std::string rest_url;
+};
+absl::StatusOr<ConfiguredEndpoints> EndpointsOf(const StackOptions& options);
+
 class Stack {
  public:
   static absl::StatusOr<std::unique_ptr<Stack>> Start(const StackOptions& options);
@@ -70,6 +84,8 @@ class Stack {
   std::string operator_token() const;
   // "name: host:port" lines (and metrics), in start order.
   std::vector<std::string> Describe() const;
+  // The services running here with the addresses they got, in start order.
+  std::vector<ServiceEndpoint> Serving() const;
 
   // Fault injection for the service-level tests: Stop shuts one service down (its port goes dark;
   // "map", "perception", "localization", "planner", "pilot" or "goal_gateway"), Restart starts it
@@ -88,7 +104,10 @@ class Stack {
   void Shutdown();
 
  private:
+  friend absl::StatusOr<ConfiguredEndpoints> EndpointsOf(const StackOptions& options);
   Stack() = default;
+  // Each service's config from options, the addresses of the others filled in as configured.
+  static absl::StatusOr<std::unique_ptr<Stack>> Configure(const StackOptions& options);
   // Starts one service from its config below, then pins that config to the ports it got.
   absl::Status Launch(const std::string& service);
   std::string DescribeService(const std::string& service) const;

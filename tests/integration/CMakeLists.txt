@@ -9,6 +9,12 @@ altpilot_test(map_process_test SRCS map_process_test.cc
 if(TARGET map_process_test)
   add_dependencies(map_process_test altpilot)
 endif()
+altpilot_test(health_command_test SRCS health_command_test.cc
+  DEPS altpilot_map_test_fixtures altpilot_test_probes LABELS integration)
+if(TARGET health_command_test)
+  add_dependencies(health_command_test altpilot)
+  target_compile_definitions(health_command_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
 altpilot_test(sim_service_test SRCS sim_service_test.cc
   DEPS altpilot_sim_server altpilot_town altpilot_map_test_fixtures LABELS integration)
 altpilot_test(perception_service_test SRCS perception_service_test.cc
