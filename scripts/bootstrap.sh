@@ -80,7 +80,8 @@ case "${1:-demo}" in
   test)
     WITH_TEST_PACKAGES=1 build
     cd "$BUILD"
-    ctest --output-on-failure -j"$JOBS" ${CTEST_ARGS:-}
+    # Not the container smoke test (label container): it builds the image (tests/deploy/).
+    ctest --output-on-failure -j"$JOBS" -LE container ${CTEST_ARGS:-}
     ;;
   *) echo "usage: $0 {demo|test|build|deps}" >&2; exit 2 ;;
 esac

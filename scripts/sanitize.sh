@@ -5,10 +5,9 @@
 #                                 TLS, landmark store, map, localization, pilot, gateway)
 # Extra arguments go to ctest (e.g. -R Pilot). A report fails the test it came from: ASan and
 # UBSan abort on the first error (-fno-sanitize-recover), TSan exits non-zero (halt_on_error).
-# TSan sees a lock only where the locking code is instrumented, and gRPC and our servers lock with
-# absl::Mutex: the thread kind first builds the installed abseil's own Debian source with TSan
-# (build-tsan/abseil/, about a minute, kept) and runs everything on it (LD_LIBRARY_PATH); Debian's
-# libabsl is the same version, options and symbols, built without it.
+# TSan sees synchronization only where the code doing it is instrumented: the thread kind first
+# builds abseil and gRPC from their Debian sources with TSan (build-tsan/abseil/, build-tsan/grpc/,
+# kept; see build_tsan_abseil below) and runs every test on them.
 # Logs: /tmp/altpilot-sanitize-KIND.log. 40–60 minutes per kind on 2 cores; run it on a tree that
 # does not change meanwhile (an edited header leaves objects of two layouts).
 set -euo pipefail
@@ -32,33 +31,60 @@ esac
 LOG=/tmp/altpilot-sanitize-$KIND.log
 : > "$LOG"
 
-# The Debian source of the installed abseil (the exact version, Debian's patches applied) built as
-# Debian builds its shared libraries (C++17, shared), with -fsanitize=thread; apt's own state for
-# the source index lives beside it, the system's apt configuration is not touched.
-build_tsan_abseil() {
-  local root=$1 version
-  version=$(dpkg-query -W -f='${source:Version}' 'libabsl[0-9]*' | head -1)
-  [[ -n $version ]] || { echo "no libabsl package installed" >&2; return 1; }
-  [[ -f $root/lib/.built-$version ]] && return 0
+# TSan judges a thread's accesses only against the synchronization it can see, so the threaded
+# libraries under our servers are built with it too, from the Debian sources of the installed
+# packages (the exact versions, Debian's patches applied), as Debian builds their shared libraries
+# (same sonames, options and symbols): abseil (every absl::Mutex: ours and gRPC's) and gRPC's core
+# and C++ libraries (it hands calls between its threads through atomics). The test binaries load
+# them through LD_LIBRARY_PATH. apt's state for the source index lives under build-tsan/, the
+# system's apt configuration is not touched. Built once per package version (~1 and ~35 minutes).
+fetch_source() {  # PACKAGE VERSION ROOT -> ROOT/src/tree
+  local package=$1 version=$2 root=$3
   command -v dpkg-source > /dev/null || apt-get install -y dpkg-dev >> "$LOG"
-  rm -rf "$root" && mkdir -p "$root/apt/lists/partial" "$root/src"
+  rm -rf "$root" && mkdir -p "$root/apt/lists/partial" "$root/src" "$root/lib"
   printf 'deb-src http://deb.debian.org/debian bookworm main\n%s\n' \
     'deb-src http://deb.debian.org/debian-security bookworm-security main' > "$root/apt/sources.list"
   local apt=(-o Dir::Etc::SourceList="$root/apt/sources.list" -o Dir::Etc::SourceParts=/dev/null
              -o Dir::State::Lists="$root/apt/lists")
   apt-get -q "${apt[@]}" update >> "$LOG" 2>&1
-  (cd "$root/src" && apt-get -q "${apt[@]}" source --download-only "abseil=$version" >> "$LOG" 2>&1 &&
+  (cd "$root/src" && apt-get -q "${apt[@]}" source --download-only "$package=$version" >> "$LOG" 2>&1 &&
      dpkg-source -x ./*.dsc tree >> "$LOG")
-  cmake -S "$root/src/tree" -B "$root/src/tree/build" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS=-fsanitize=thread \
-    -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread -DCMAKE_CXX_STANDARD=17 -DBUILD_SHARED_LIBS=ON \
+}
+TSAN_CMAKE=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
+            -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS=-fsanitize=thread
+            -DCMAKE_C_FLAGS=-fsanitize=thread -DCMAKE_SHARED_LINKER_FLAGS=-fsanitize=thread -DBUILD_SHARED_LIBS=ON)
+build_tsan_abseil() {
+  local root=$1 version
+  version=$(dpkg-query -W -f='${source:Version}' 'libabsl[0-9]*' | head -1)
+  [[ -n $version ]] || { echo "no libabsl package installed" >&2; return 1; }
+  [[ -f $root/lib/.built-$version ]] && return 0
+  fetch_source abseil "$version" "$root"
+  cmake -S "$root/src/tree" -B "$root/src/tree/build" "${TSAN_CMAKE[@]}" -DCMAKE_CXX_STANDARD=17 \
     -DBUILD_TESTING=OFF -DCMAKE_INSTALL_PREFIX="$root" -DCMAKE_INSTALL_LIBDIR=lib >> "$LOG"
   cmake --build "$root/src/tree/build" -j"${JOBS:-2}" --target install >> "$LOG" 2>&1
   touch "$root/lib/.built-$version"
 }
+build_tsan_grpc() {
+  local root=$1 version
+  version=$(dpkg-query -W -f='${source:Version}' 'libgrpc[0-9]*' | head -1)
+  [[ -n $version ]] || { echo "no libgrpc package installed" >&2; return 1; }
+  [[ -f $root/lib/.built-$version ]] && return 0
+  # gRPC's CMake files ask for libprotoc even when no code generator is built.
+  dpkg-query -W -f='${Status}' libprotoc-dev 2>/dev/null | grep -q "ok installed" ||
+    apt-get install -y libprotoc-dev >> "$LOG"
+  fetch_source grpc "$version" "$root"
+  local p
+  for p in absl cares protobuf re2 ssl zlib; do TSAN_CMAKE+=("-DgRPC_${p^^}_PROVIDER=package"); done
+  cmake -S "$root/src/tree" -B "$root/src/tree/build" "${TSAN_CMAKE[@]}" -DgRPC_BUILD_TESTS=OFF \
+    -DgRPC_BUILD_CODEGEN=OFF -DgRPC_INSTALL=OFF -DgRPC_BACKWARDS_COMPATIBILITY_MODE=OFF >> "$LOG"
+  cmake --build "$root/src/tree/build" -j"${JOBS:-2}" --target grpc++ grpc++_reflection >> "$LOG" 2>&1
+  cp -a "$root/src/tree/build/"lib*.so.* "$root/lib/"
+  touch "$root/lib/.built-$version"
+}
 if [[ $KIND == thread ]]; then
   build_tsan_abseil "$(pwd)/$DIR/abseil" || { tail -40 "$LOG"; exit 1; }
-  export LD_LIBRARY_PATH="$(pwd)/$DIR/abseil/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+  build_tsan_grpc "$(pwd)/$DIR/grpc" || { tail -40 "$LOG"; exit 1; }
+  export LD_LIBRARY_PATH="$(pwd)/$DIR/abseil/lib:$(pwd)/$DIR/grpc/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 fi
 # -O1 keeps the instrumented tests fast enough. Warnings are the normal build's to judge: with the
 # sanitizers GCC 12 warns falsely (maybe-uninitialized inside std::regex and std::function).
@@ -70,8 +96,12 @@ for target in "${TARGETS[@]}"; do
   TSAN_OPTIONS="suppressions=$(pwd)/tests/tsan.supp" cmake --build "$DIR" -j"${JOBS:-2}" --target "$target" \
     >> "$LOG" 2>&1 || { tail -40 "$LOG"; exit 1; }
 done
-if [[ $KIND == thread ]] && ! ldd "$DIR/bin/altpilot" | grep -q "$(pwd)/$DIR/abseil/lib/libabsl_synchronization"; then
-  echo "the TSan build does not load build-tsan/abseil's abseil: its locks would be invisible" >&2; exit 1
+if [[ $KIND == thread ]]; then
+  loaded=$(ldd "$DIR/bin/altpilot")
+  for lib in abseil/lib/libabsl_synchronization grpc/lib/libgrpc.so grpc/lib/libgrpc++.so; do
+    [[ $loaded == *"$(pwd)/$DIR/$lib"* ]] ||
+      { echo "the TSan build does not load $DIR/$lib: what it synchronizes would be invisible" >&2; exit 1; }
+  done
 fi
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -10,11 +10,13 @@
 FROM debian:12 AS build
 ARG DASHBOARD=build
 WORKDIR /src
-COPY . .
+# The packages first, in a layer of their own: a source change does not install them again.
+COPY scripts/bootstrap.sh scripts/
 RUN apt-get update -qq \
  && DEBIAN_FRONTEND=noninteractive ALTPILOT_WITHOUT_NPM=$([ "$DASHBOARD" = prebuilt ] && echo 1 || echo 0) \
-    scripts/bootstrap.sh deps \
- && cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DALTPILOT_BUILD_TESTS=OFF -DALTPILOT_BUILD_BENCHMARKS=OFF \
+    scripts/bootstrap.sh deps
+COPY . .
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DALTPILOT_BUILD_TESTS=OFF -DALTPILOT_BUILD_BENCHMARKS=OFF \
  && cmake --build /build -j"$(nproc)" --target altpilot \
  && if [ "$DASHBOARD" = build ]; then \
       cmake --build /build --target dashboard || echo "npm failed: the dashboard is not in the image"; fi \

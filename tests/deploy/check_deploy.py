@@ -165,6 +165,32 @@ else:
     if "eval merge --out" not in merge_text or env.get("SHARDS") != str(n) or "/results/shard-" not in merge_text:
         fail(f"eval-job.yaml: the merge must run `altpilot eval merge --out DIR` over the {n} shard directories")
 
+# 3c. One image everywhere: the tag scripts/build-image.sh always applies is the one compose and
+# every Kubernetes workload run; the Dockerfile's runtime stage is non-root, has a HEALTHCHECK on
+# `altpilot health` (a command the CLI has) and the version/commit labels the script fills in.
+script = (root / "scripts/build-image.sh").read_text()
+built = set(re.findall(r"-t (altpilot:[A-Za-z0-9._-]+)", script))
+if len(built) != 1:
+    fail(f"scripts/build-image.sh: want one fixed tag beside altpilot:$TAG, found {sorted(built)}")
+used = {s["image"] for s in services.values() if s.get("image", "").startswith("altpilot")}
+used |= {c["image"] for f, d in docs if d["kind"] in ("Deployment", "Job")
+         for c in d["spec"]["template"]["spec"]["containers"]}
+if used != built:
+    fail(f"images: compose and k8s run {sorted(used)}, scripts/build-image.sh tags {sorted(built)}")
+dockerfile = (root / "deploy/docker/Dockerfile").read_text()
+runtime = dockerfile[dockerfile.rfind("\nFROM "):]
+if not re.search(r"^USER (?!root|0\b)\S+", runtime, re.M):
+    fail("Dockerfile: the runtime stage does not run as a non-root user")
+hc = re.search(r"^HEALTHCHECK .*CMD \[\"[^\"]*altpilot\", \"(\w+)\"", runtime, re.M)
+if not hc or f'add_subcommand(\n      "{hc.group(1)}"' not in (root / "clients/cli/health_command.cc").read_text():
+    fail("Dockerfile: no HEALTHCHECK running `altpilot health`")
+for label in ("org.opencontainers.image.version", "org.opencontainers.image.revision"):
+    if label not in runtime:
+        fail(f"Dockerfile: no {label} label")
+for arg in ("VERSION", "COMMIT"):
+    if f"--build-arg {arg}=" not in script:
+        fail(f"scripts/build-image.sh: does not pass the {arg} build argument")
+
 # 4. Prometheus scrapes compose services; the Grafana dashboard queries metrics the code exports.
 prom = yaml.safe_load((root / "deploy/prometheus/prometheus.yml").read_text())
 for job in prom["scrape_configs"]:
@@ -184,4 +210,4 @@ for panel in dash["panels"]:
 if failures:
     print(f"{len(failures)} problem(s)")
     sys.exit(1)
-print("ok: compose (car, edge), configs, k8s manifests, the evaluation Job, prometheus, grafana")
+print("ok: compose (car, edge), configs, k8s manifests, the evaluation Job, the image, prometheus, grafana")

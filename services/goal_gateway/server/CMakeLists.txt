@@ -16,5 +16,7 @@ altpilot_test(rest_metrics_test SRCS rest_metrics_test.cc
   DEPS altpilot_goal_gateway_server PkgConfig::HTTPLIB prometheus-cpp::core)
 altpilot_test(openapi_test SRCS openapi_test.cc
   DEPS altpilot_goal_gateway_server PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
-target_compile_definitions(openapi_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(TARGET openapi_test)
+  target_compile_definitions(openapi_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
 altpilot_test(vehicle_history_test SRCS vehicle_history_test.cc DEPS altpilot_goal_gateway_server)
