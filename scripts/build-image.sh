@@ -52,28 +52,42 @@ have_image() { "$ENGINE" image inspect "$1" > /dev/null 2>&1; }
 # debian:12 and debian:12-slim, pulled or made.
 base_images() {
   have_image docker.io/library/debian:12 && have_image docker.io/library/debian:12-slim && return 0
-  have_image debian:12 && have_image debian:12-slim && return 0
   if timeout 120 "$ENGINE" pull docker.io/library/debian:12 > /dev/null 2>&1 &&
      timeout 120 "$ENGINE" pull docker.io/library/debian:12-slim > /dev/null 2>&1; then
     return 0
   fi
-  local cache=${XDG_CACHE_HOME:-$HOME/.cache}/altpilot tarball
+  local cache=${XDG_CACHE_HOME:-$HOME/.cache}/altpilot tarball rootfs
   tarball=$cache/debian-12-minbase.tar
+  mkdir -p "$cache"
   if [[ ! -s $tarball ]]; then
     echo "no registry answers: making debian:12 with debootstrap (once; kept in $cache)"
     command -v debootstrap > /dev/null || $sudo_ apt-get install -y -qq debootstrap > /dev/null
-    local mirror rootfs
+    local mirror
     mirror=$(apt-get indextargets --format '$(REPO_URI)' 'Created-By: Packages' 2>/dev/null |
              grep -m1 '/debian/$' || echo http://deb.debian.org/debian/)
     rootfs=$(mktemp -d)
-    mkdir -p "$cache"
     $sudo_ debootstrap --variant=minbase bookworm "$rootfs" "$mirror" > "$cache/debootstrap.log" 2>&1 ||
       { tail -20 "$cache/debootstrap.log"; exit 1; }
+    # As Debian's own images: no package lists or caches (every Dockerfile runs apt-get update).
+    $sudo_ sh -c "rm -rf '$rootfs'/var/lib/apt/lists/* '$rootfs'/var/cache/apt/*"
     $sudo_ tar -C "$rootfs" -c . > "$tarball.part" && mv "$tarball.part" "$tarball"
     $sudo_ rm -rf "$rootfs"
   fi
-  "$ENGINE" import "$tarball" docker.io/library/debian:12 > /dev/null
-  "$ENGINE" tag docker.io/library/debian:12 docker.io/library/debian:12-slim
+  have_image docker.io/library/debian:12 || "$ENGINE" import "$tarball" docker.io/library/debian:12 > /dev/null
+  if ! have_image docker.io/library/debian:12-slim; then
+    # -slim as Debian makes it: no documentation, manual pages or translations, now or from
+    # packages installed later (dpkg path excludes).
+    rootfs=$(mktemp -d)
+    $sudo_ tar -C "$rootfs" -xf "$tarball"
+    $sudo_ sh -c "rm -rf '$rootfs'/var/lib/apt/lists/* '$rootfs'/var/cache/apt/* '$rootfs'/usr/share/man/* \
+                  '$rootfs'/usr/share/info/* '$rootfs'/usr/share/locale/* &&
+                  find '$rootfs'/usr/share/doc -mindepth 1 ! -name copyright ! -type d -delete &&
+                  printf '%s\n' 'path-exclude /usr/share/doc/*' 'path-include /usr/share/doc/*/copyright' \
+                    'path-exclude /usr/share/man/*' 'path-exclude /usr/share/info/*' \
+                    'path-exclude /usr/share/locale/*' > '$rootfs'/etc/dpkg/dpkg.cfg.d/slim"
+    $sudo_ tar -C "$rootfs" -c . | "$ENGINE" import - docker.io/library/debian:12-slim > /dev/null
+    $sudo_ rm -rf "$rootfs"
+  fi
 }
 
 dashboard() {

@@ -23,9 +23,10 @@ case "$KIND" in
            TESTS=(-L "unit|integration") ;;
   thread)  DIR=build-tsan; SAN=thread
            TARGETS=(altpilot common_test tls_test elastic_task_queue_test landmark_store_test map_service_test
-                    localization_service_test pilot_service_test goal_gateway_test)
+                    localization_service_test pilot_service_test goal_gateway_test health_command_test)
            TESTS=(-L "unit|integration" -R "BoundedExecutor|Tls|ElasticTaskQueue|LandmarkStoreTest|MapServiceTest")
-           TESTS[3]+="|LocalizationServiceTest|GoalGatewayTest|ServiceFault.*(localization|planner)" ;;
+           TESTS[3]+="|LocalizationServiceTest|GoalGatewayTest|PilotServiceTest|HealthCommand"
+           TESTS[3]+="|ServiceFault.*(localization|planner)" ;;
   *) echo "unknown sanitizer kind: $KIND (address or thread)" >&2; exit 2 ;;
 esac
 LOG=/tmp/altpilot-sanitize-$KIND.log
@@ -37,7 +38,7 @@ LOG=/tmp/altpilot-sanitize-$KIND.log
 # (same sonames, options and symbols): abseil (every absl::Mutex: ours and gRPC's) and gRPC's core
 # and C++ libraries (it hands calls between its threads through atomics). The test binaries load
 # them through LD_LIBRARY_PATH. apt's state for the source index lives under build-tsan/, the
-# system's apt configuration is not touched. Built once per package version (~1 and ~35 minutes).
+# system's apt configuration is not touched. Built once per package version (~1 and ~20 minutes).
 fetch_source() {  # PACKAGE VERSION ROOT -> ROOT/src/tree
   local package=$1 version=$2 root=$3
   command -v dpkg-source > /dev/null || apt-get install -y dpkg-dev >> "$LOG"
@@ -77,7 +78,8 @@ build_tsan_grpc() {
   for p in absl cares protobuf re2 ssl zlib; do TSAN_CMAKE+=("-DgRPC_${p^^}_PROVIDER=package"); done
   cmake -S "$root/src/tree" -B "$root/src/tree/build" "${TSAN_CMAKE[@]}" -DgRPC_BUILD_TESTS=OFF \
     -DgRPC_BUILD_CODEGEN=OFF -DgRPC_INSTALL=OFF -DgRPC_BACKWARDS_COMPATIBILITY_MODE=OFF >> "$LOG"
-  cmake --build "$root/src/tree/build" -j"${JOBS:-2}" --target grpc++ grpc++_reflection >> "$LOG" 2>&1
+  # libgrpc++_reflection stays Debian's: gRPC defines its target only with the code generators.
+  cmake --build "$root/src/tree/build" -j"${JOBS:-2}" --target grpc++ >> "$LOG" 2>&1
   cp -a "$root/src/tree/build/"lib*.so.* "$root/lib/"
   touch "$root/lib/.built-$version"
 }

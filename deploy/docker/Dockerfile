@@ -17,6 +17,7 @@ RUN apt-get update -qq \
     scripts/bootstrap.sh deps
 COPY . .
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DALTPILOT_BUILD_TESTS=OFF -DALTPILOT_BUILD_BENCHMARKS=OFF \
+      -DALTPILOT_DASHBOARD_DIR=/opt/altpilot/dashboard \
  && cmake --build /build -j"$(nproc)" --target altpilot \
  && if [ "$DASHBOARD" = build ]; then \
       cmake --build /build --target dashboard || echo "npm failed: the dashboard is not in the image"; fi \
@@ -32,14 +33,10 @@ FROM debian:12-slim AS runtime
 ARG VERSION=dev
 ARG COMMIT=unknown
 ARG CREATED=unknown
-LABEL org.opencontainers.image.title="altpilot" \
-      org.opencontainers.image.description="Autonomous navigation on OpenStreetMap with language landmarks: every service in one image" \
-      org.opencontainers.image.version="$VERSION" \
-      org.opencontainers.image.revision="$COMMIT" \
-      org.opencontainers.image.created="$CREATED"
+# useradd --no-log-init: with a high uid /var/log/lastlog becomes a sparse file a layer stores whole.
 RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
- && useradd --system --uid 10001 --home-dir /var/lib/altpilot altpilot \
+ && useradd --system --no-log-init --uid 10001 --home-dir /var/lib/altpilot altpilot \
  && mkdir -p /var/lib/altpilot && chown altpilot /var/lib/altpilot
 COPY --from=build /out/bin/altpilot /usr/local/bin/altpilot
 COPY --from=build /out/lib/ /opt/altpilot/lib/
@@ -54,3 +51,9 @@ WORKDIR /var/lib/altpilot
 HEALTHCHECK --interval=15s --timeout=10s --start-period=60s --retries=3 CMD ["/usr/local/bin/altpilot", "health"]
 ENTRYPOINT ["/usr/local/bin/altpilot"]
 CMD ["--help"]
+# Last: the build time changes every build, and nothing after it is rebuilt for it.
+LABEL org.opencontainers.image.title="altpilot" \
+      org.opencontainers.image.description="Autonomous navigation on OpenStreetMap with language landmarks: every service in one image" \
+      org.opencontainers.image.version="$VERSION" \
+      org.opencontainers.image.revision="$COMMIT" \
+      org.opencontainers.image.created="$CREATED"

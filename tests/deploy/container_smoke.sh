@@ -104,7 +104,8 @@ stop_cleanly "$current"
 "$ROOT/scripts/make-test-certs.sh" "$WORK/certs" > /dev/null
 chmod -R a+rX "$WORK/certs"
 tls() { echo --set "tls.ca=/work/certs/ca.pem" --set "tls.cert=/work/certs/$1.pem" --set "tls.key=/work/certs/$1.key"; }
-E network create --subnet 10.200.0.0/24 "$PREFIX-net" > /dev/null
+# The gateway (the host's end) off the addresses the configs give the edge (.1) and the car (.2).
+E network create --subnet 10.200.0.0/24 --gateway 10.200.0.254 "$PREFIX-net" > /dev/null 2>&1
 current=$PREFIX-edge
 # shellcheck disable=SC2046
 E run -d --name "$current" --network "$PREFIX-net" --ip 10.200.0.1 -v "$ROOT/deploy:/etc/altpilot:ro" \

@@ -6,9 +6,12 @@ altpilot_library(altpilot_goal_gateway_server
        altpilot_auth altpilot_rpc altpilot_config
   PRIVATE_DEPS altpilot_map_server PkgConfig::HTTPLIB nlohmann_json::nlohmann_json yaml-cpp altpilot_logging absl::strings
                absl::hash absl::flat_hash_map absl::synchronization)
-# Where `npm run build` puts the dashboard (served at "/" by the REST server unless configured).
+# The dashboard the REST server serves at "/" unless rest.dashboard_dir says otherwise: where
+# `npm run build` puts it, or where an installation keeps it (the image: /opt/altpilot/dashboard).
+set(ALTPILOT_DASHBOARD_DIR "${CMAKE_SOURCE_DIR}/clients/dashboard/dist" CACHE PATH
+    "Default goal_gateway.rest.dashboard_dir: the built dashboard")
 target_compile_definitions(altpilot_goal_gateway_server PRIVATE
-  ALTPILOT_DEFAULT_DASHBOARD_DIR="${CMAKE_SOURCE_DIR}/clients/dashboard/dist")
+  ALTPILOT_DEFAULT_DASHBOARD_DIR="${ALTPILOT_DASHBOARD_DIR}")
 
 altpilot_test(elastic_task_queue_test SRCS elastic_task_queue_test.cc
   DEPS altpilot_goal_gateway_server PkgConfig::HTTPLIB absl::synchronization)
