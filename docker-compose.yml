@@ -1,4 +1,4 @@
-# altpilot in containers (images not built on the development machines: no Docker engine there).
+# altpilot in containers: the image is altpilot:latest, built by scripts/build-image.sh (docker or podman).
 #   docker compose --profile edge up     map service, goal gateway + dashboard, PostgreSQL,
 #                                        Prometheus, Grafana (http://localhost:3000)
 #   docker compose --profile car up      sim, perception, localization, planner, pilot

@@ -35,7 +35,7 @@ ARG COMMIT=unknown
 ARG CREATED=unknown
 # useradd --no-log-init: with a high uid /var/log/lastlog becomes a sparse file a layer stores whole.
 RUN apt-get update -qq && apt-get install -y -qq --no-install-recommends ca-certificates \
- && rm -rf /var/lib/apt/lists/* \
+ && apt-get clean && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin \
  && useradd --system --no-log-init --uid 10001 --home-dir /var/lib/altpilot altpilot \
  && mkdir -p /var/lib/altpilot && chown altpilot /var/lib/altpilot
 COPY --from=build /out/bin/altpilot /usr/local/bin/altpilot
