@@ -217,7 +217,8 @@ void RegisterUpCommand(CLI::App& app) {
     Exit(stack.status());
     for (const std::string& line : (*stack)->Describe()) std::cout << line << "\n";
     if (!serving_file->empty()) {
-      Exit(WriteServingFile(*serving_file, {flags->config, flags->overrides, {(*stack)->Serving(), (*stack)->rest_url()}}));
+      const ServingFile serving{flags->config, flags->overrides, {(*stack)->Serving(), (*stack)->rest_url()}};
+      Exit(WriteServingFile(*serving_file, serving));
     }
     std::cout << "ready: Ctrl-C stops every service" << std::endl;
     int sig = 0;

@@ -96,13 +96,7 @@ absl::StatusOr<ConfiguredEndpoints> EndpointsOf(const StackOptions& options) {
   for (const char* name : kStartOrder) {
     if (options.services.count(name) == 0) continue;
     const std::string service = name;
-    const std::string address = service == "map"            ? s.map_config_.server.address
-                                : service == "sim"          ? s.sim_config_.address
-                                : service == "perception"   ? s.perception_config_.server.address
-                                : service == "localization" ? s.localization_config_.server.address
-                                : service == "planner"      ? s.planner_config_.server.address
-                                : service == "pilot"        ? s.pilot_config_.server.address
-                                                            : s.gateway_config_.server.address;
+    const std::string address = s.ConfiguredAddress(service);
     out.services.push_back({service, address});
     if (service == "goal_gateway" && !s.gateway_config_.rest.address.empty()) {
       const bool https = !s.gateway_config_.rest.tls_cert.empty();
@@ -204,6 +198,16 @@ absl::Status Stack::Launch(const std::string& service) {
   return absl::InvalidArgumentError(absl::StrCat("unknown service '", service, "'"));
 }
 
+const std::string& Stack::ConfiguredAddress(const std::string& service) const {
+  if (service == "map") return map_config_.server.address;
+  if (service == "sim") return sim_config_.address;
+  if (service == "perception") return perception_config_.server.address;
+  if (service == "localization") return localization_config_.server.address;
+  if (service == "planner") return planner_config_.server.address;
+  if (service == "pilot") return pilot_config_.server.address;
+  return gateway_config_.server.address;
+}
+
 std::string Stack::DescribeService(const std::string& service) const {
   if (service == "map") return Line("map", *map_);
   if (service == "sim") return Line("sim", *sim_);
@@ -253,14 +257,7 @@ std::vector<ServiceEndpoint> Stack::Serving() const {
   for (const char* name : kStartOrder) {
     const std::string service = name;
     if (options_.services.count(service) == 0 || !Running(service)) continue;
-    const std::string& address = service == "map"            ? map_address_
-                                 : service == "sim"          ? sim_address_
-                                 : service == "perception"   ? perception_address_
-                                 : service == "localization" ? localization_address_
-                                 : service == "planner"      ? planner_address_
-                                 : service == "pilot"        ? pilot_address_
-                                                             : goal_gateway_address_;
-    out.push_back({service, address});
+    out.push_back({service, ConfiguredAddress(service)});
   }
   return out;
 }

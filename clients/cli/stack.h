@@ -111,6 +111,8 @@ class Stack {
   // Starts one service from its config below, then pins that config to the ports it got.
   absl::Status Launch(const std::string& service);
   std::string DescribeService(const std::string& service) const;
+  // A service's listen address from its config (after Launch: the port it got).
+  const std::string& ConfiguredAddress(const std::string& service) const;
   bool Running(const std::string& service) const;
 
   StackOptions options_;
