@@ -1,5 +1,5 @@
 altpilot_library(altpilot_test_probes SRCS grpc_probe.cc child_process.cc
-  DEPS gRPC::grpc++ PRIVATE_DEPS PkgConfig::HTTPLIB)
+  DEPS gRPC::grpc++ PRIVATE_DEPS PkgConfig::HTTPLIB altpilot_rpc)
 
 altpilot_test(map_service_test SRCS map_service_test.cc
   DEPS altpilot_map_server altpilot_map_test_fixtures altpilot_test_probes LABELS integration)

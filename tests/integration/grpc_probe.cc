@@ -7,11 +7,12 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <future>
 
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/support/byte_buffer.h>
 #include <httplib.h>
+
+#include "common/rpc/health_probe.h"
 
 namespace altpilot::testing {
 namespace {
@@ -40,18 +41,8 @@ std::string StringField(int field, const std::string& value) {
 }  // namespace
 
 int HealthCheck(const std::shared_ptr<grpc::Channel>& channel, const std::string& service) {
-  grpc::GenericStub stub(channel);
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
-  const grpc::ByteBuffer request = FromString(service.empty() ? std::string() : StringField(1, service));
-  grpc::ByteBuffer response;
-  std::promise<grpc::Status> done;
-  stub.UnaryCall(&ctx, "/grpc.health.v1.Health/Check", grpc::StubOptions(), &request, &response,
-                 [&done](grpc::Status s) { done.set_value(std::move(s)); });
-  if (!done.get_future().get().ok()) return -1;
-  const std::string bytes = ToString(response);
-  // HealthCheckResponse { ServingStatus status = 1; } -> 0x08 <varint>; absent = 0 (UNKNOWN).
-  return bytes.size() >= 2 && bytes[0] == 0x08 ? bytes[1] : 0;
+  auto status = rpc::CheckHealth(channel, service, std::chrono::seconds(5));
+  return status.ok() ? static_cast<int>(*status) : -1;
 }
 
 std::string ReflectionListServices(const std::shared_ptr<grpc::Channel>& channel, const std::string& version) {

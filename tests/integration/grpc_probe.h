@@ -11,8 +11,9 @@
 // a second generated copy of them into one binary conflicts with libgrpc++'s own).
 namespace altpilot::testing {
 
-// grpc.health.v1.Health/Check for `service` ("" = the server as a whole). Returns the
-// ServingStatus number (1 = SERVING, 2 = NOT_SERVING) or -1 on an RPC error.
+// grpc.health.v1.Health/Check for `service` ("" = the server as a whole), by the product's own
+// client (common/rpc/health_probe.h). Returns the ServingStatus number (1 = SERVING,
+// 2 = NOT_SERVING) or -1 on an RPC error.
 int HealthCheck(const std::shared_ptr<grpc::Channel>& channel, const std::string& service);
 
 // grpc.reflection.<version>.ServerReflection list_services ("v1alpha" or "v1"): the raw response
