@@ -2,7 +2,6 @@
 // runs, and the REST API's /v1/healthz when the goal gateway serves one. The image's HEALTHCHECK
 // runs it with no arguments: `altpilot up` wrote what it serves to $ALTPILOT_SERVING_FILE.
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
