@@ -492,14 +492,23 @@ components:
       additionalProperties: false
       description: protobuf message altpilot.v1.MissionSummary (JSON mapping)
       properties:
+        description:
+          type: string
         distanceM:
           $ref: "#/components/schemas/Number"
+        goalId:
+          type: string
+        kept:
+          type: boolean
         missionId:
           type: string
         samples:
           format: uint32
           minimum: 0
           type: integer
+        started:
+          format: date-time
+          type: string
         state:
           $ref: "#/components/schemas/MissionState"
         timeS:

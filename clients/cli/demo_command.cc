@@ -234,7 +234,9 @@ absl::Status RunDemo(const DemoFlags& f) {
   if (f.wait_for_goal) {
     Stack* st = stack->get();
     const std::string open = (*stack)->dashboard_url().empty() ? (*stack)->rest_url() : (*stack)->dashboard_url();
-    spec.start_mission = [st, open, &interrupts](const v1::StartMissionRequest&) {
+    spec.start_mission = [st, open, &interrupts](const v1::StartMissionRequest& prepared) {
+      // The rider's goal starts the mission the demo prepared (its start, method, seed, truth).
+      if (auto* gateway = st->gateway_instance()) gateway->SetMissionOptions(prepared.options());
       std::cout << "waiting  for a goal from the dashboard or any gateway client: " << open
                 << "?token=" << st->rider_token() << std::endl;
       return WaitForMission(*st, interrupts);

@@ -100,6 +100,8 @@ class Stack {
   // The pilot running in this process (null when it runs elsewhere): for in-process observers
   // such as the drive recorder.
   pilot::server::Pilot* pilot_instance() { return pilot_ ? &pilot_->pilot() : nullptr; }
+  // The goal gateway running in this process (null when it runs elsewhere).
+  goal_gateway::server::GoalGateway* gateway_instance() { return goal_gateway_ ? &goal_gateway_->gateway() : nullptr; }
 
   void Shutdown();
 

@@ -27,6 +27,38 @@ constexpr char kSchema[] =
     "CREATE TABLE IF NOT EXISTS goals ("
     " id TEXT PRIMARY KEY, vehicle_id TEXT NOT NULL, mission_id TEXT NOT NULL, state INTEGER NOT NULL,"
     " created_ms INTEGER NOT NULL, payload BLOB NOT NULL)";
+constexpr char kGoalsIndex[] = "CREATE INDEX IF NOT EXISTS goals_by_vehicle ON goals (vehicle_id, created_ms)";
+constexpr char kMissionsSchema[] =
+    "CREATE TABLE IF NOT EXISTS missions ("
+    " vehicle_id TEXT NOT NULL, mission_id TEXT NOT NULL, ended_ms INTEGER NOT NULL, summary BLOB NOT NULL,"
+    " history BLOB NOT NULL, PRIMARY KEY (vehicle_id, mission_id))";
+constexpr char kMissionsIndex[] = "CREATE INDEX IF NOT EXISTS missions_by_end ON missions (vehicle_id, ended_ms)";
+
+void BindText(sqlite3_stmt* s, int i, const std::string& v) {
+  sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+}
+void BindBlob(sqlite3_stmt* s, int i, const std::string& v) {
+  sqlite3_bind_blob(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+}
+std::string Text(sqlite3_stmt* s, int col) {
+  const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s, col));
+  return p ? std::string(p, sqlite3_column_bytes(s, col)) : std::string();
+}
+std::string Blob(sqlite3_stmt* s, int col) {
+  const auto* p = static_cast<const char*>(sqlite3_column_blob(s, col));
+  return p ? std::string(p, sqlite3_column_bytes(s, col)) : std::string();
+}
+
+StoredGoal GoalRow(sqlite3_stmt* s) {
+  StoredGoal g;
+  g.id = Text(s, 0);
+  g.vehicle_id = Text(s, 1);
+  g.mission_id = Text(s, 2);
+  g.state = sqlite3_column_int(s, 3);
+  g.created_ms = sqlite3_column_int64(s, 4);
+  g.payload = Blob(s, 5);
+  return g;
+}
 
 }  // namespace
 
@@ -44,7 +76,8 @@ absl::StatusOr<std::unique_ptr<GoalStore>> GoalStore::Open(const std::string& pa
     return absl::UnavailableError(absl::StrCat("cannot open the goal store ", path, ": ", msg));
   }
   sqlite3_busy_timeout(db, 5000);
-  for (const char* sql : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", kSchema}) {
+  for (const char* sql : {"PRAGMA journal_mode=WAL", "PRAGMA synchronous=FULL", kSchema, kGoalsIndex, kMissionsSchema,
+                          kMissionsIndex}) {
     if (sqlite3_exec(db, sql, nullptr, nullptr, nullptr) != SQLITE_OK) {
       auto s = Error(db, absl::StrCat("opening ", path));
       sqlite3_close(db);
@@ -65,12 +98,12 @@ absl::Status GoalStore::Put(const StoredGoal& g) {
   if (sqlite3_prepare_v2(db_, "INSERT OR REPLACE INTO goals VALUES (?, ?, ?, ?, ?, ?)", -1, &st.s, nullptr) != SQLITE_OK) {
     return Error(db_, "prepare");
   }
-  sqlite3_bind_text(st.s, 1, g.id.data(), static_cast<int>(g.id.size()), SQLITE_TRANSIENT);
-  sqlite3_bind_text(st.s, 2, g.vehicle_id.data(), static_cast<int>(g.vehicle_id.size()), SQLITE_TRANSIENT);
-  sqlite3_bind_text(st.s, 3, g.mission_id.data(), static_cast<int>(g.mission_id.size()), SQLITE_TRANSIENT);
+  BindText(st.s, 1, g.id);
+  BindText(st.s, 2, g.vehicle_id);
+  BindText(st.s, 3, g.mission_id);
   sqlite3_bind_int(st.s, 4, g.state);
   sqlite3_bind_int64(st.s, 5, g.created_ms);
-  sqlite3_bind_blob(st.s, 6, g.payload.data(), static_cast<int>(g.payload.size()), SQLITE_TRANSIENT);
+  BindBlob(st.s, 6, g.payload);
   if (sqlite3_step(st.s) != SQLITE_DONE) return Error(db_, absl::StrCat("writing goal ", g.id));
   return absl::OkStatus();
 }
@@ -82,21 +115,11 @@ absl::StatusOr<StoredGoal> GoalStore::Get(const std::string& id) const {
                          &st.s, nullptr) != SQLITE_OK) {
     return Error(db_, "prepare");
   }
-  sqlite3_bind_text(st.s, 1, id.data(), static_cast<int>(id.size()), SQLITE_TRANSIENT);
+  BindText(st.s, 1, id);
   const int rc = sqlite3_step(st.s);
   if (rc == SQLITE_DONE) return absl::NotFoundError(absl::StrCat("unknown goal '", id, "'"));
   if (rc != SQLITE_ROW) return Error(db_, absl::StrCat("reading goal ", id));
-  const auto text = [&](int col) {
-    return std::string(reinterpret_cast<const char*>(sqlite3_column_text(st.s, col)), sqlite3_column_bytes(st.s, col));
-  };
-  StoredGoal g;
-  g.id = text(0);
-  g.vehicle_id = text(1);
-  g.mission_id = text(2);
-  g.state = sqlite3_column_int(st.s, 3);
-  g.created_ms = sqlite3_column_int64(st.s, 4);
-  g.payload.assign(static_cast<const char*>(sqlite3_column_blob(st.s, 5)), sqlite3_column_bytes(st.s, 5));
-  return g;
+  return GoalRow(st.s);
 }
 
 absl::StatusOr<int64_t> GoalStore::Count() const {
@@ -105,6 +128,98 @@ absl::StatusOr<int64_t> GoalStore::Count() const {
   if (sqlite3_prepare_v2(db_, "SELECT COUNT(*) FROM goals", -1, &st.s, nullptr) != SQLITE_OK) return Error(db_, "prepare");
   if (sqlite3_step(st.s) != SQLITE_ROW) return Error(db_, "count");
   return sqlite3_column_int64(st.s, 0);
+}
+
+absl::StatusOr<std::vector<StoredGoal>> GoalStore::GoalsOf(const std::string& vehicle_id, int limit) const {
+  absl::MutexLock lock(&mu_);
+  Stmt st;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT id, vehicle_id, mission_id, state, created_ms, payload FROM goals"
+                         " WHERE vehicle_id = ? AND mission_id != '' ORDER BY created_ms DESC, rowid DESC LIMIT ?",
+                         -1, &st.s, nullptr) != SQLITE_OK) {
+    return Error(db_, "prepare");
+  }
+  BindText(st.s, 1, vehicle_id);
+  sqlite3_bind_int(st.s, 2, limit);
+  std::vector<StoredGoal> out;
+  int rc;
+  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) out.push_back(GoalRow(st.s));
+  if (rc != SQLITE_DONE) return Error(db_, absl::StrCat("listing the goals of ", vehicle_id));
+  return out;
+}
+
+absl::Status GoalStore::PutMission(const StoredMission& m) {
+  absl::MutexLock lock(&mu_);
+  if (sqlite3_exec(db_, "BEGIN IMMEDIATE", nullptr, nullptr, nullptr) != SQLITE_OK) return Error(db_, "begin");
+  const auto fail = [&](const std::string& what) {
+    auto s = Error(db_, what);
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    return s;
+  };
+  {
+    Stmt st;
+    if (sqlite3_prepare_v2(db_, "INSERT OR REPLACE INTO missions VALUES (?, ?, ?, ?, ?)", -1, &st.s, nullptr) !=
+        SQLITE_OK) {
+      return fail("prepare");
+    }
+    BindText(st.s, 1, m.vehicle_id);
+    BindText(st.s, 2, m.mission_id);
+    sqlite3_bind_int64(st.s, 3, m.ended_ms);
+    BindBlob(st.s, 4, m.summary);
+    BindBlob(st.s, 5, m.history);
+    if (sqlite3_step(st.s) != SQLITE_DONE) return fail(absl::StrCat("writing mission ", m.mission_id));
+  }
+  {
+    Stmt st;
+    if (sqlite3_prepare_v2(db_,
+                           "DELETE FROM missions WHERE vehicle_id = ?1 AND mission_id NOT IN (SELECT mission_id FROM"
+                           " missions WHERE vehicle_id = ?1 ORDER BY ended_ms DESC, rowid DESC LIMIT ?2)",
+                           -1, &st.s, nullptr) != SQLITE_OK) {
+      return fail("prepare");
+    }
+    BindText(st.s, 1, m.vehicle_id);
+    sqlite3_bind_int(st.s, 2, kKeptMissions);
+    if (sqlite3_step(st.s) != SQLITE_DONE) return fail(absl::StrCat("trimming the missions of ", m.vehicle_id));
+  }
+  if (sqlite3_exec(db_, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) return fail("commit");
+  return absl::OkStatus();
+}
+
+absl::StatusOr<StoredMission> GoalStore::GetMission(const std::string& vehicle_id,
+                                                    const std::string& mission_id) const {
+  absl::MutexLock lock(&mu_);
+  Stmt st;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT ended_ms, summary, history FROM missions WHERE vehicle_id = ? AND mission_id = ?", -1,
+                         &st.s, nullptr) != SQLITE_OK) {
+    return Error(db_, "prepare");
+  }
+  BindText(st.s, 1, vehicle_id);
+  BindText(st.s, 2, mission_id);
+  const int rc = sqlite3_step(st.s);
+  if (rc == SQLITE_DONE) return absl::NotFoundError(absl::StrCat("no mission '", mission_id, "' kept for ", vehicle_id));
+  if (rc != SQLITE_ROW) return Error(db_, absl::StrCat("reading mission ", mission_id));
+  return StoredMission{vehicle_id, mission_id, sqlite3_column_int64(st.s, 0), Blob(st.s, 1), Blob(st.s, 2)};
+}
+
+absl::StatusOr<std::vector<StoredMission>> GoalStore::MissionsOf(const std::string& vehicle_id, int limit) const {
+  absl::MutexLock lock(&mu_);
+  Stmt st;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT mission_id, ended_ms, summary FROM missions WHERE vehicle_id = ?"
+                         " ORDER BY ended_ms DESC, rowid DESC LIMIT ?",
+                         -1, &st.s, nullptr) != SQLITE_OK) {
+    return Error(db_, "prepare");
+  }
+  BindText(st.s, 1, vehicle_id);
+  sqlite3_bind_int(st.s, 2, limit);
+  std::vector<StoredMission> out;
+  int rc;
+  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
+    out.push_back(StoredMission{vehicle_id, Text(st.s, 0), sqlite3_column_int64(st.s, 1), Blob(st.s, 2), {}});
+  }
+  if (rc != SQLITE_DONE) return Error(db_, absl::StrCat("listing the missions of ", vehicle_id));
+  return out;
 }
 
 }  // namespace altpilot::goal_gateway

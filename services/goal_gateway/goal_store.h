@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
@@ -24,6 +25,16 @@ struct StoredGoal {
   std::string payload;
 };
 
+// What was kept of one ended mission: `summary` is small (listed), `history` the whole record
+// (fetched by id). Both are the caller's serialized messages.
+struct StoredMission {
+  std::string vehicle_id;
+  std::string mission_id;
+  int64_t ended_ms = 0;
+  std::string summary;
+  std::string history;
+};
+
 // Durable goal records in SQLite (WAL, synchronous=FULL: a Put that returned OK survives a crash
 // of the process or the machine). Thread-safe.
 class GoalStore {
@@ -41,6 +52,17 @@ class GoalStore {
   // NOT_FOUND for an unknown id.
   absl::StatusOr<StoredGoal> Get(const std::string& id) const;
   absl::StatusOr<int64_t> Count() const;
+  // The vehicle's goals that started a mission, newest first, at most `limit`.
+  absl::StatusOr<std::vector<StoredGoal>> GoalsOf(const std::string& vehicle_id, int limit) const;
+
+  // Ended missions: Put inserts or replaces by (vehicle, mission) and then keeps only the
+  // vehicle's newest kKeptMissions (by ended_ms), so the store stays bounded.
+  static constexpr int kKeptMissions = 100;
+  absl::Status PutMission(const StoredMission& mission);
+  // NOT_FOUND when not kept.
+  absl::StatusOr<StoredMission> GetMission(const std::string& vehicle_id, const std::string& mission_id) const;
+  // Newest first, at most `limit`, without `history`.
+  absl::StatusOr<std::vector<StoredMission>> MissionsOf(const std::string& vehicle_id, int limit) const;
 
  private:
   explicit GoalStore(sqlite3* db) : db_(db) {}

@@ -5,11 +5,14 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <thread>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "altpilot/v1/goal.grpc.pb.h"
+#include "altpilot/v1/pilot.grpc.pb.h"
+#include "altpilot/v1/sim.grpc.pb.h"
 #include "clients/cli/stack.h"
 #include "common/rpc/client.h"
 #include "services/map/testing/osm_fixtures.h"
@@ -310,6 +313,82 @@ TEST_F(GoalGatewayTest, SubmittedGoalsBecomeMissionsAndSurviveARestart) {
   EXPECT_EQ(Body(got)["missionId"], mission);
   // A new pilot does not know the old mission: said, not hidden.
   EXPECT_FALSE(Body(got)["missionError"].get<std::string>().empty()) << got->body;
+}
+
+// An ended mission's history is written to the goal store: after a restart of the gateway (and
+// the pilot, which forgets its missions) the page still lists it, with its goal, and can show it.
+TEST_F(GoalGatewayTest, AnEndedMissionsHistoryOutlivesTheGateway) {
+  auto sim = v1::SimService::NewStub(rpc::MakeChannel(stack_->sim()));
+  // On the longest road (the 600 m one along the fixture's x axis), at its start, along it.
+  auto roads = Get("/v1/map/roads", kRider);
+  ASSERT_EQ(roads->status, 200) << roads->body;
+  const json network = Body(roads);
+  json longest;
+  for (const json& e : network["edges"]) {
+    if (longest.is_null() || e["lengthM"].get<double>() > longest["lengthM"].get<double>()) longest = e;
+  }
+  ASSERT_GE(longest["polyline"].size(), 2u) << roads->body;
+  const json &p0 = longest["polyline"][0], &p1 = longest["polyline"][1];
+  const double x0 = p0.value("x", 0.0), y0 = p0.value("y", 0.0);
+  v1::ResetRequest reset;
+  reset.set_map_path(*osm_);
+  reset.mutable_start_pose()->set_x(x0);
+  reset.mutable_start_pose()->set_y(y0);
+  reset.mutable_start_pose()->set_theta(std::atan2(p1.value("y", 0.0) - y0, p1.value("x", 0.0) - x0));
+  reset.set_seed(1);
+  v1::ResetResponse world;
+  auto reset_ctx = rpc::MakeClientContext(std::chrono::milliseconds(60000));
+  const grpc::Status reset_status = sim->Reset(reset_ctx.get(), reset, &world);
+  ASSERT_TRUE(reset_status.ok()) << reset_status.error_message();
+  auto r = Post("/v1/goals", R"({"text": "somewhere to eat", "vehicleId": "car-1"})", kRider);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const std::string goal = Body(r)["id"], mission = Body(r)["missionId"];
+  const std::string description = Body(r)["resolution"]["description"];
+  const auto history = [&](const std::string& query) {
+    auto h = Get("/v1/vehicles/car-1/history" + query, kRider);
+    EXPECT_EQ(h->status, 200) << h->body;
+    return h->status == 200 ? Body(h) : json::object();
+  };
+  json h;
+  for (int i = 0; i < 600; ++i) {  // 60 s
+    h = history("");
+    if (h.value("missionId", "") == mission && h.value("samples", json::array()).size() >= 10) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_GE(h.value("samples", json::array()).size(), 10u) << h.dump();
+  auto pilot = v1::PilotService::NewStub(rpc::MakeChannel(stack_->pilot()));
+  v1::CancelMissionRequest cancel;
+  cancel.set_mission_id(mission);
+  v1::MissionStatus cancelled;
+  auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(5000));
+  ASSERT_TRUE(pilot->CancelMission(ctx.get(), cancel, &cancelled).ok());
+  for (int i = 0; i < 100 && h.value("state", "") != "MISSION_STATE_CANCELLED"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    h = history("");
+  }
+  ASSERT_EQ(h["state"], "MISSION_STATE_CANCELLED") << h.dump();
+  const size_t samples = h["samples"].size();
+
+  stack_.reset();
+  Start();
+  for (const std::string& query : {std::string(), "?mission=" + mission}) {
+    SCOPED_TRACE(query);
+    json back = history(query);
+    EXPECT_EQ(back["missionId"], mission);
+    EXPECT_EQ(back["state"], "MISSION_STATE_CANCELLED");
+    EXPECT_GE(back["samples"].size(), samples);
+    EXPECT_GE(back.value("truthTrack", json::array()).size(), 1u) << back.dump();
+    ASSERT_GE(back["missions"].size(), 1u) << back.dump();
+    const json& listed = back["missions"][0];
+    EXPECT_EQ(listed["missionId"], mission);
+    EXPECT_EQ(listed["goalId"], goal);
+    EXPECT_EQ(listed["description"], description);
+    EXPECT_EQ(listed["state"], "MISSION_STATE_CANCELLED");
+    EXPECT_TRUE(listed.value("kept", false));
+    EXPECT_FALSE(listed.value("started", "").empty());
+  }
+  auto unknown = Get("/v1/vehicles/car-1/history?mission=m-never", kRider);
+  EXPECT_EQ(unknown->status, 404) << unknown->body;
 }
 
 // Idle sockets, clients that send their request a byte at a time, and open event streams each

@@ -17,7 +17,10 @@ export class Fleet {
     this.draw = throttle(() => this.drawAll(), DRAW_MS);
     this.select.addEventListener('change', () => this.choose(this.select.value));
     this.missionSelect?.addEventListener('change', () => this.showMission(this.missionSelect.value));
+    // What the plots show (`past`: a past mission's id, null = the current one) and the mission
+    // asked for last (`wanted`), which a slower answer for an earlier choice must not replace.
     this.state.history = { vehicle: null, missionId: null, samples: 0, track: 0, past: null };
+    this.wanted = null;
   }
 
   setVehicles(vehicles) {
@@ -49,6 +52,7 @@ export class Fleet {
     this.uncertainty.reset();
     this.latency.reset();
     this.state.history.past = null;
+    this.wanted = null;
     const v = this.state.vehicles[id];
     this.panel.setStream(v ? v.stream : 'no vehicle');
     if (id) this.loadHistory(id, '');
@@ -81,7 +85,7 @@ export class Fleet {
     }
     if (id !== this.state.selected) return;
     const past = missionId || null;
-    if (past !== this.state.history.past) return;  // another mission was chosen meanwhile
+    if (past !== this.wanted) return;  // another mission was chosen meanwhile
     const v = this.state.vehicles[id];
     if (!past && v?.missionId && h.missionId && v.missionId !== h.missionId) return;
     this.uncertainty.load(h.samples ?? []);
@@ -98,21 +102,41 @@ export class Fleet {
     const current = document.createElement('option');
     current.value = '';
     current.textContent = 'the current mission';
+    // The newest is "the current mission"; the others are past ones (from the gateway's memory or
+    // its goal store), labelled by their goal when they had one. A mission the store only lists
+    // (its track was not kept) is shown but cannot be chosen.
     const options = [current, ...missions.slice(1).map((m) => {
       const o = document.createElement('option');
       o.value = m.missionId;
-      o.textContent = `${m.missionId} · ${String(m.state ?? '').replace('MISSION_STATE_', '')} · `
-        + `${num(m.distanceM, 0).toFixed(0)} m`;
+      const started = m.started ? new Date(m.started) : null;
+      const when = started && !Number.isNaN(started.getTime())
+        ? started.toLocaleString([], { month: 'short', day: 'numeric', hour: '2-digit', minute: '2-digit' }) : '';
+      o.textContent = [when, m.description || m.missionId, String(m.state ?? '').replace('MISSION_STATE_', ''),
+                       `${num(m.distanceM, 0).toFixed(0)} m`, m.kept ? '' : 'no track kept']
+        .filter(Boolean).join(' · ');
+      o.title = m.goalId ? `${m.missionId} (goal ${m.goalId})` : m.missionId;
+      o.disabled = !m.kept;
+      o.dataset.missionId = m.missionId;
       return o;
     })];
     this.missionSelect.replaceChildren(...options);
     this.missionSelect.value = chosen ?? '';
   }
 
+  // The mission select's list again (a mission started or ended), keeping what is shown.
+  async refreshMissions(id) {
+    try {
+      const h = await this.api.history(id);
+      if (id === this.state.selected) this.fillMissions(h.missions ?? [], this.wanted);
+    } catch (e) {
+      this.say?.(`the missions of ${id} did not load: ${e.message}`, 'error');
+    }
+  }
+
   showMission(missionId) {
     const id = this.state.selected;
     if (!id) return;
-    this.state.history.past = missionId || null;
+    this.wanted = missionId || null;
     this.loadHistory(id, missionId);
   }
 
@@ -144,6 +168,7 @@ export class Fleet {
       v.missionId = status.missionId;
       v.seen = [];
       if (!first && !showingPast) entry?.layer.setTrack([]);
+      if (!first && id === this.state.selected) this.refreshMissions(id);  // the last one is past now
     }
     if (!v.seen.includes(status.state)) v.seen.push(status.state);
     v.status = status;

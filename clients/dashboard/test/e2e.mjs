@@ -162,6 +162,53 @@ async function drive(page, record, reopen) {
   step(`ARRIVED after ${Number(arrived.status.distanceM).toFixed(0)} m; the uncertainty plot has ${points} points`);
 }
 
+// A second mission is started (through the REST API, as an app would); the first is now a past
+// mission: the select lists it under its goal, and choosing it draws its track and whole plots.
+async function pastMission(page, first) {
+  const vehicleId = first.vehicleId || 'car-1';
+  const res = await fetch(new URL('/v1/goals', URL_), {
+    method: 'POST', headers: { Authorization: `Bearer ${env.OPERATOR_TOKEN}`, 'Content-Type': 'application/json' },
+    body: JSON.stringify({ text: GOAL_TEXT, vehicleId, acceptAmbiguous: true }),
+  });
+  const body = await res.text();
+  if (!res.ok) throw new Failure(`POST /v1/goals for a second mission answered ${res.status}: ${body.slice(0, 300)}`);
+  const second = JSON.parse(body);
+  if (!second.missionId) throw new Failure(`the second goal started no mission: ${body.slice(0, 300)}`);
+  await waitFor('the page to follow the second mission', async () => {
+    const v = await vehicleStatus(page, vehicleId);
+    return { done: v?.missionId === second.missionId, detail: `mission "${v?.missionId}"` };
+  }, 30);
+  const option = await waitFor('the first mission in the mission select', async () => {
+    const options = await page.getByTestId('mission-select').evaluate((select) => [...select.options]
+      .map((o) => ({ value: o.value, label: o.textContent, disabled: o.disabled })));
+    const o = options.find((x) => x.value === first.missionId);
+    return { done: Boolean(o) && !o.disabled, o, detail: JSON.stringify(options) };
+  }, 20).then((r) => r.o);
+  const description = first.resolution?.description;
+  if (description && !option.label.includes(description)) {
+    throw new Failure(`the past mission is listed as "${option.label}", not by its goal "${description}"`);
+  }
+  await page.getByTestId('mission-select').selectOption(first.missionId);
+  const loaded = await waitFor('the past mission in the plots', async () => {
+    const h = await page.evaluate(() => window.__dashboard.state.history);
+    return { done: h?.past === first.missionId && h.missionId === first.missionId && h.samples >= 30 && h.track >= 5,
+             h, detail: JSON.stringify(h) };
+  }, 20);
+  const plotted = await page.evaluate(() => window.__dashboard.plots.uncertainty.data[0].length);
+  const points = await page.evaluate((id) => window.__dashboard.fleet.entries.get(id)?.layer.trackPoints.length ?? 0,
+                                     vehicleId);
+  if (plotted < loaded.h.samples * 0.9) {
+    throw new Failure(`the past mission's plot has ${plotted} points; its history had ${loaded.h.samples}`);
+  }
+  if (points < 5) throw new Failure(`the past mission's track on the map has ${points} points`);
+  step(`past mission "${option.label}": ${loaded.h.samples} samples (${plotted} plotted), a track of ${points} points`);
+  await page.getByTestId('mission-select').selectOption('');
+  await waitFor('the current mission shown again', async () => {
+    const h = await page.evaluate(() => window.__dashboard.state.history);
+    return { done: h?.past === null && h.missionId === second.missionId, detail: JSON.stringify(h) };
+  }, 20);
+}
+
 // Annotate mode, a click on a road's midpoint, the tag typed and saved; the message it shows.
 async function annotate(page, skip, tag = TAG) {
   if ((await page.getByTestId('annotate').getAttribute('aria-pressed')) !== 'true') await page.getByTestId('annotate').click();
@@ -190,6 +237,7 @@ async function full() {
       await mapLoaded(page);
     });
     await page.screenshot({ path: shotBeside('arrived') });
+    if (EXPECT_ARRIVED) await pastMission(page, record);
 
     const before = await landmarksTagged(URL_, env.OPERATOR_TOKEN, TAG);
     const { point, message } = await annotate(page, 0);

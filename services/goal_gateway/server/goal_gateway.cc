@@ -17,6 +17,64 @@ namespace {
 
 constexpr uint32_t kMaxSearchK = 100;
 constexpr uint32_t kMaxListLimit = 10000;
+// Past missions listed in a vehicle's history.
+constexpr int kListedMissions = 50;
+
+// An ended mission's history into the goal store, so that it outlives the gateway's memory.
+void KeepEnded(GoalStore* goals, const std::string& vehicle, const VehicleHistoryStore::Ended& ended) {
+  const StoredMission row{vehicle, ended.summary.mission_id(), absl::ToUnixMillis(absl::Now()),
+                          ended.summary.SerializeAsString(), ended.history.SerializeAsString()};
+  if (auto s = goals->PutMission(row); !s.ok()) {
+    ALTPILOT_LOG(WARNING) << "the history of mission " << row.mission_id << " of " << vehicle
+                          << " was not kept: " << s;
+  }
+}
+
+int64_t MillisOf(const google::protobuf::Timestamp& t) {
+  return google::protobuf::util::TimeUtil::TimestampToMilliseconds(t);
+}
+
+// The vehicle's missions newest first: those in memory (current), then those the goal store kept
+// when they ended, then those its goals started (listed only); the goals give each its goal id,
+// description and submission time.
+absl::StatusOr<std::vector<v1::MissionSummary>> MissionList(const VehicleHistoryStore& memory, const GoalStore& store,
+                                                            const std::string& vehicle) {
+  std::vector<v1::MissionSummary> out = memory.Summaries(vehicle);
+  const auto find = [&](const std::string& id) -> v1::MissionSummary* {
+    for (auto& m : out) {
+      if (m.mission_id() == id) return &m;
+    }
+    return nullptr;
+  };
+  auto kept = store.MissionsOf(vehicle, kListedMissions);
+  if (!kept.ok()) return kept.status();
+  for (const StoredMission& k : *kept) {
+    v1::MissionSummary s;
+    if (find(k.mission_id) != nullptr || !s.ParseFromString(k.summary)) continue;
+    s.set_kept(true);
+    out.push_back(std::move(s));
+  }
+  auto goals = store.GoalsOf(vehicle, kListedMissions);
+  if (!goals.ok()) return goals.status();
+  for (const StoredGoal& g : *goals) {
+    v1::GoalRecord record;
+    if (!record.ParseFromString(g.payload)) continue;
+    v1::MissionSummary* s = find(g.mission_id);
+    if (s == nullptr) {
+      s = &out.emplace_back();
+      s->set_mission_id(g.mission_id);
+      s->set_state(record.mission().state());
+    }
+    s->set_goal_id(record.id());
+    s->set_description(record.resolution().description());
+    *s->mutable_started() = record.created();
+  }
+  std::stable_sort(out.begin(), out.end(), [](const v1::MissionSummary& a, const v1::MissionSummary& b) {
+    return MillisOf(a.started()) > MillisOf(b.started());
+  });
+  if (out.size() > kListedMissions) out.resize(kListedMissions);
+  return out;
+}
 
 template <typename Response, typename Call>
 absl::StatusOr<Response> CallMap(Call call, std::chrono::milliseconds deadline, const std::string& address) {
@@ -31,6 +89,7 @@ absl::StatusOr<Response> CallMap(Call call, std::chrono::milliseconds deadline, 
 absl::StatusOr<std::unique_ptr<GoalGateway>> GoalGateway::Create(const GatewayOptions& options) {
   std::unique_ptr<GoalGateway> g(new GoalGateway());
   g->options_ = options;
+  g->mission_options_ = options.mission;
   if (options.vehicles.empty()) return absl::InvalidArgumentError("goal_gateway.vehicles is empty: give at least one");
   if (!options.vehicles.count(options.default_vehicle)) {
     return absl::InvalidArgumentError(
@@ -59,11 +118,21 @@ absl::StatusOr<std::unique_ptr<GoalGateway>> GoalGateway::Create(const GatewayOp
   }
   for (const auto& [id, stub] : g->pilots_) {
     VehicleHistoryStore* history = g->history_.get();
+    GoalStore* goals = g->store_.get();
     const std::string vehicle = id;
     g->history_watches_.push_back(std::make_unique<VehicleWatch>(
-        stub.get(), [history, vehicle](const v1::MissionStatus& s) { history->Add(vehicle, s); }, 1));
+        stub.get(),
+        [history, goals, vehicle](const v1::MissionStatus& s) {
+          if (auto ended = history->Add(vehicle, s)) KeepEnded(goals, vehicle, *ended);
+        },
+        1));
   }
   return g;
+}
+
+void GoalGateway::SetMissionOptions(const v1::MissionOptions& options) {
+  absl::MutexLock lock(&mission_mu_);
+  mission_options_ = options;
 }
 
 absl::StatusOr<v1::PilotService::Stub*> GoalGateway::PilotOf(const std::string& vehicle_id) {
@@ -132,7 +201,12 @@ absl::StatusOr<v1::GoalRecord> GoalGateway::Submit(std::string_view authorizatio
     *start.mutable_goal()->mutable_xy() = resolution->goal_xy();
     start.mutable_goal()->set_description(resolution->description());
     start.mutable_goal()->set_landmark_id(resolution->landmark().landmark().id());
-    *start.mutable_options() = request.has_options() ? request.options() : options_.mission;
+    if (request.has_options()) {
+      *start.mutable_options() = request.options();
+    } else {
+      absl::MutexLock lock(&mission_mu_);
+      *start.mutable_options() = mission_options_;
+    }
     v1::MissionStatus status;
     auto ctx = rpc::MakeClientContext(options_.deadline);
     if (auto s = rpc::FromGrpcStatus((*pilot)->StartMission(ctx.get(), start, &status),
@@ -272,7 +346,39 @@ absl::StatusOr<v1::VehicleHistory> GoalGateway::GetVehicleHistory(std::string_vi
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
   });
   if (!plain) return absl::InvalidArgumentError("mission_id: at most 64 of A-Z, a-z, 0-9, '_' and '-'");
-  return history_->Get(request.vehicle_id(), m);
+  const std::string vehicle = request.vehicle_id().empty() ? options_.default_vehicle : request.vehicle_id();
+  auto missions = MissionList(*history_, *store_, vehicle);
+  if (!missions.ok()) return missions.status();
+  auto out = history_->Get(vehicle, m);
+  if (!out.ok() && !absl::IsNotFound(out.status())) return out.status();
+  // Not in memory (an older mission, or one before the gateway started): the goal store's.
+  std::string wanted = m;
+  if (out.ok() && m.empty() && out->mission_id().empty() && !missions->empty()) wanted = missions->front().mission_id();
+  if (!out.ok() || wanted != m) {
+    const v1::MissionSummary* listed = nullptr;
+    for (const auto& s : *missions) {
+      if (s.mission_id() == wanted) listed = &s;
+    }
+    if (listed == nullptr) {
+      return absl::NotFoundError(
+          absl::StrCat("no mission '", wanted, "' listed for ", vehicle, " (the last ", kListedMissions, " are)"));
+    }
+    out = v1::VehicleHistory();
+    if (auto row = store_->GetMission(vehicle, wanted); row.ok()) {
+      if (!out->ParseFromString(row->history)) {
+        return absl::DataLossError(absl::StrCat("the kept history of mission ", wanted, " cannot be read"));
+      }
+    } else if (!absl::IsNotFound(row.status())) {
+      return row.status();
+    } else {  // listed by its goal only: its state, no track
+      out->set_mission_id(wanted);
+      out->set_state(listed->state());
+    }
+    out->set_vehicle_id(vehicle);
+  }
+  out->clear_missions();
+  for (auto& s : *missions) *out->add_missions() = std::move(s);
+  return out;
 }
 
 absl::StatusOr<std::unique_ptr<VehicleWatch>> GoalGateway::WatchVehicle(

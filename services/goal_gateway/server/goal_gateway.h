@@ -9,6 +9,7 @@
 #include <string_view>
 
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "altpilot/v1/goal.pb.h"
 #include "altpilot/v1/map.grpc.pb.h"
 #include "altpilot/v1/pilot.grpc.pb.h"
@@ -72,6 +73,11 @@ class GoalGateway {
   absl::StatusOr<v1::VehicleHistory> GetVehicleHistory(std::string_view authorization,
                                                        const v1::GetVehicleHistoryRequest& request);
 
+  // The options of the missions riders start from now on (operators may give their own): what
+  // `goal_gateway.mission` configured until this is called (`demo --wait-for-goal` passes the
+  // start it prepared, so a dashboard's goal drives from the known start it was asked for).
+  void SetMissionOptions(const v1::MissionOptions& options);
+
   // The tokens made for this run when no tokens file is configured (else empty).
   const std::string& run_rider_token() const { return run_rider_token_; }
   const std::string& run_operator_token() const { return run_operator_token_; }
@@ -84,6 +90,8 @@ class GoalGateway {
   std::optional<geo::LatLon> CarPosition(const std::string& vehicle_id);
 
   GatewayOptions options_;
+  absl::Mutex mission_mu_;
+  v1::MissionOptions mission_options_ ABSL_GUARDED_BY(mission_mu_);
   std::unique_ptr<auth::TokenAuthenticator> auth_;
   std::string run_rider_token_, run_operator_token_;
   std::unique_ptr<MapServiceGoalWorld> world_;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "google/protobuf/util/time_util.h"
 
 namespace altpilot::goal_gateway::server {
 namespace {
@@ -24,16 +25,30 @@ void Bound(Field* field, size_t max) {
 
 }  // namespace
 
-void VehicleHistoryStore::Add(const std::string& vehicle_id, const v1::MissionStatus& status) {
-  if (status.mission_id().empty()) return;
+v1::MissionSummary VehicleHistoryStore::SummaryOf(const Mission& m) {
+  v1::MissionSummary s;
+  s.set_mission_id(m.history.mission_id());
+  s.set_state(m.history.state());
+  s.set_time_s(m.time_s);
+  s.set_distance_m(m.distance_m);
+  s.set_samples(static_cast<uint32_t>(m.history.samples_size()));
+  *s.mutable_started() = google::protobuf::util::TimeUtil::MillisecondsToTimestamp(absl::ToUnixMillis(m.started));
+  s.set_kept(true);
+  return s;
+}
+
+std::optional<VehicleHistoryStore::Ended> VehicleHistoryStore::Add(const std::string& vehicle_id,
+                                                                   const v1::MissionStatus& status, absl::Time now) {
+  if (status.mission_id().empty()) return std::nullopt;
   absl::MutexLock lock(&mu_);
   std::deque<Mission>& missions = vehicles_[vehicle_id];
   if (missions.empty() || missions.back().history.mission_id() != status.mission_id()) {
     // A mission seen again after a newer one (a stale stream) is not reopened.
     for (const Mission& m : missions) {
-      if (m.history.mission_id() == status.mission_id()) return;
+      if (m.history.mission_id() == status.mission_id()) return std::nullopt;
     }
     missions.emplace_back();
+    missions.back().started = now;
     missions.back().history.set_vehicle_id(vehicle_id);
     missions.back().history.set_mission_id(status.mission_id());
     if (missions.size() > kMaxMissions) missions.pop_front();
@@ -53,7 +68,15 @@ void VehicleHistoryStore::Add(const std::string& vehicle_id, const v1::MissionSt
     Bound(h.mutable_states(), kMaxStates);
   }
   h.set_state(status.state());
-  if (status.tick() == 0 || status.tick() <= m.last_tick) return;  // the first status, or one seen already
+  std::optional<Ended> ended;
+  const bool terminal = status.state() == v1::MISSION_STATE_ARRIVED || status.state() == v1::MISSION_STATE_FAILED ||
+                        status.state() == v1::MISSION_STATE_CANCELLED;
+  if (terminal && !m.ended) {
+    m.ended = true;
+    ended = Ended{h, SummaryOf(m)};
+  }
+  // The first status, or one seen already.
+  if (status.tick() == 0 || status.tick() <= m.last_tick) return ended;
   m.last_tick = status.tick();
   const auto& e = status.estimate().pose().pose();
   // The track only where the estimate is a claim (LOCALIZED): the mean of a set spread over the
@@ -85,6 +108,11 @@ void VehicleHistoryStore::Add(const std::string& vehicle_id, const v1::MissionSt
   }
   *s->mutable_latency() = status.latency();
   Bound(h.mutable_samples(), kMaxSamples);
+  if (ended) {  // with the final sample
+    ended->history = h;
+    ended->summary = SummaryOf(m);
+  }
+  return ended;
 }
 
 absl::StatusOr<v1::VehicleHistory> VehicleHistoryStore::Get(const std::string& vehicle_id,
@@ -107,14 +135,16 @@ absl::StatusOr<v1::VehicleHistory> VehicleHistoryStore::Get(const std::string& v
         absl::StrCat("no mission '", mission_id, "' kept for ", vehicle_id, " (the last ", kMaxMissions, " are)"));
   }
   out = chosen->history;
-  for (auto m = it->second.rbegin(); m != it->second.rend(); ++m) {
-    v1::MissionSummary* s = out.add_missions();
-    s->set_mission_id(m->history.mission_id());
-    s->set_state(m->history.state());
-    s->set_time_s(m->time_s);
-    s->set_distance_m(m->distance_m);
-    s->set_samples(static_cast<uint32_t>(m->history.samples_size()));
-  }
+  for (auto m = it->second.rbegin(); m != it->second.rend(); ++m) *out.add_missions() = SummaryOf(*m);
+  return out;
+}
+
+std::vector<v1::MissionSummary> VehicleHistoryStore::Summaries(const std::string& vehicle_id) const {
+  absl::MutexLock lock(&mu_);
+  std::vector<v1::MissionSummary> out;
+  auto it = vehicles_.find(vehicle_id);
+  if (it == vehicles_.end()) return out;
+  for (auto m = it->second.rbegin(); m != it->second.rend(); ++m) out.push_back(SummaryOf(*m));
   return out;
 }
 

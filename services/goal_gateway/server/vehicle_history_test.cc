@@ -53,6 +53,33 @@ TEST(VehicleHistoryTest, KeepsTheTrackByDistanceAndEverySampleOfTheMission) {
   EXPECT_EQ(h->missions(0).samples(), 100u);
 }
 
+TEST(VehicleHistoryTest, AnEndedMissionIsHandedOverOnceWithItsLastSample) {
+  VehicleHistoryStore store;
+  const absl::Time t0 = absl::FromUnixMillis(1700000000000);
+  EXPECT_FALSE(store.Add("car-1", Status("m-1", 0, 0, v1::MISSION_STATE_LOCALIZING), t0).has_value());
+  for (uint64_t t = 1; t <= 20; ++t) EXPECT_FALSE(store.Add("car-1", Status("m-1", t, 1.0 * t)).has_value());
+  auto ended = store.Add("car-1", Status("m-1", 21, 21.0, v1::MISSION_STATE_ARRIVED));
+  ASSERT_TRUE(ended.has_value());
+  EXPECT_EQ(ended->history.mission_id(), "m-1");
+  EXPECT_EQ(ended->history.samples_size(), 21);
+  EXPECT_EQ(ended->history.state(), v1::MISSION_STATE_ARRIVED);
+  EXPECT_EQ(ended->summary.state(), v1::MISSION_STATE_ARRIVED);
+  EXPECT_EQ(ended->summary.samples(), 21u);
+  EXPECT_DOUBLE_EQ(ended->summary.distance_m(), 21.0);
+  EXPECT_EQ(ended->summary.started().seconds(), 1700000000);
+  EXPECT_TRUE(ended->summary.kept());
+  // The pilot keeps streaming the ended mission's status: handed over once only.
+  EXPECT_FALSE(store.Add("car-1", Status("m-1", 22, 21.0, v1::MISSION_STATE_ARRIVED)).has_value());
+  EXPECT_FALSE(store.Add("car-1", Status("m-1", 22, 21.0, v1::MISSION_STATE_ARRIVED)).has_value());
+  auto next = store.Add("car-1", Status("m-2", 1, 0.0, v1::MISSION_STATE_CANCELLED));
+  ASSERT_TRUE(next.has_value());
+  EXPECT_EQ(next->summary.mission_id(), "m-2");
+  const auto summaries = store.Summaries("car-1");
+  ASSERT_EQ(summaries.size(), 2u);
+  EXPECT_EQ(summaries[0].mission_id(), "m-2");
+  EXPECT_TRUE(store.Summaries("car-9").empty());
+}
+
 TEST(VehicleHistoryTest, ALongMissionIsThinnedButStillCoversItsWholeLength) {
   VehicleHistoryStore store;
   const uint64_t n = 3 * VehicleHistoryStore::kMaxSamples;

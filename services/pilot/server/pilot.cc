@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 #include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "common/logging.h"
 #include "common/rpc/client.h"
 #include "common/rpc/status.h"
@@ -129,7 +131,10 @@ struct Pilot::Clients {
   std::unique_ptr<v1::PlannerService::Stub> planner;
 };
 
-Pilot::Pilot(PilotConfig config) : config_(std::move(config)), clients_(std::make_unique<Clients>()) {
+Pilot::Pilot(PilotConfig config)
+    : config_(std::move(config)),
+      clients_(std::make_unique<Clients>()),
+      run_id_(absl::StrFormat("%06x", std::random_device{}() & 0xffffffu)) {
   clients_->sim = v1::SimService::NewStub(rpc::MakeChannel(config_.sim));
   clients_->perception = v1::PerceptionService::NewStub(rpc::MakeChannel(config_.perception));
   clients_->localization = v1::LocalizationService::NewStub(rpc::MakeChannel(config_.localization));
@@ -170,7 +175,7 @@ absl::StatusOr<v1::MissionStatus> Pilot::Start(const v1::StartMissionRequest& re
   }
   if (thread_.joinable()) thread_.join();  // the previous mission's thread has finished
   absl::MutexLock lock(&mu_);
-  const std::string id = absl::StrCat("mission-", next_mission_++);
+  const std::string id = absl::StrCat("mission-", run_id_, "-", next_mission_++);
   current_.Clear();
   current_.set_mission_id(id);
   current_.set_state(v1::MISSION_STATE_LOCALIZING);

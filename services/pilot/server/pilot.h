@@ -88,6 +88,9 @@ class Pilot {
   bool cancel_ ABSL_GUARDED_BY(mu_) = false;
   bool shutdown_ ABSL_GUARDED_BY(mu_) = false;
   uint64_t next_mission_ ABSL_GUARDED_BY(mu_) = 1;
+  // Mission ids are "mission-<this pilot's run>-<n>": unique across restarts of the pilot, so the
+  // gateway's goal store never mixes up two pilots' "mission-1".
+  const std::string run_id_;
   std::map<int, Listener> listeners_ ABSL_GUARDED_BY(mu_);
   TickObserver tick_observer_ ABSL_GUARDED_BY(mu_);
   int next_token_ ABSL_GUARDED_BY(mu_) = 1;
