@@ -178,13 +178,38 @@ absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
     r.description = parsed->description;
     r.backend = parsed->backend;
     r.rule = parsed->rule;
-    auto hits = world_->Search(r.description, options_.search_k);
-    if (!hits.ok()) return hits.status();
-    for (const auto& h : *hits) pool.push_back(Candidate{h.landmark, road.projection().ToMap(h.landmark.position), h.score, -1.0});
-    if (pool.empty() || pool.front().score < options_.min_score) {
-      return absl::NotFoundError(absl::StrFormat(
-          "no landmark matches '%s' (asked: '%s'); the closest are %s, all below the match threshold %.2f",
-          r.description, q.text, Describe(Diverse(pool, 3), 3), options_.min_score));
+    const auto search = [&](const std::string& description) -> absl::Status {
+      auto hits = world_->Search(description, options_.search_k);
+      if (!hits.ok()) return hits.status();
+      pool.clear();
+      for (const auto& h : *hits) {
+        pool.push_back(Candidate{h.landmark, road.projection().ToMap(h.landmark.position), h.score, -1.0});
+      }
+      return absl::OkStatus();
+    };
+    const auto matched = [&] { return !pool.empty() && pool.front().score >= options_.min_score; };
+    if (auto s = search(r.description); !s.ok()) return s;
+    if (!matched()) {
+      // The description matches nothing: another word group of the request may ("pull over at
+      // the next traffic lights": the description "pull", then "traffic lights").
+      std::vector<Candidate> first = pool;
+      for (const std::string& alt : parsed->alternatives) {
+        if (auto s = search(alt); !s.ok()) return s;
+        if (matched()) {
+          r.rule = absl::StrCat(r.rule, "; '", r.description, "' matched nothing, '", alt, "' did");
+          r.description = alt;
+          break;
+        }
+      }
+      if (!matched()) {
+        return absl::NotFoundError(absl::StrFormat(
+            "no landmark matches '%s' (asked: '%s'%s); the closest are %s, all below the match threshold %.2f",
+            r.description, q.text,
+            parsed->alternatives.empty() ? ""
+                                         : absl::StrCat("; also tried '", absl::StrJoin(parsed->alternatives, "', '"),
+                                                        "'"),
+            Describe(Diverse(first, 3), 3), options_.min_score));
+      }
     }
   }
 

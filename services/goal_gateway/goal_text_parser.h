@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "services/goal_gateway/language/offline_goal_parser.h"
@@ -16,6 +17,7 @@ struct ParsedText {
   std::string description;
   std::string backend;  // "offline", "llm:<model>", "offline (llm …: why)"
   std::string rule;     // the offline parser's rule; empty for the LLM
+  std::vector<std::string> alternatives;  // the offline parser's (ParsedGoal::alternatives)
 };
 
 // A rider's sentence → goal(description): the LLM when one is configured, else (and whenever the

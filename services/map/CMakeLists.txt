@@ -13,6 +13,7 @@ altpilot_test(osm_tag_mapping_test SRCS osm_tag_mapping_test.cc DEPS altpilot_os
 # Test fixtures (OSM files written by tests), shared with the integration tests.
 altpilot_library(altpilot_map_test_fixtures SRCS testing/osm_fixtures.cc
   DEPS absl::status PRIVATE_DEPS altpilot_osmium absl::strings absl::str_format)
+altpilot_library(altpilot_map_test_catalog SRCS testing/search_catalog.cc DEPS altpilot_map absl::statusor)
 
 # A throwaway PostgreSQL server (Debian's binaries) for the landmark store tests.
 altpilot_library(altpilot_postgres_test_server SRCS testing/postgres_server.cc

@@ -44,12 +44,22 @@ TEST(LandmarkTagForOsmTest, NodesWithoutALandmarkReturnNullopt) {
   EXPECT_EQ(TagFor({}), std::nullopt);
   EXPECT_EQ(TagFor({{"name", "Marktplatz"}}), std::nullopt);
   EXPECT_EQ(TagFor({{"created_by", "JOSM"}}), std::nullopt);
-  EXPECT_EQ(TagFor({{"highway", "turning_circle"}}), std::nullopt);
   EXPECT_EQ(TagFor({{"highway", "motorway_junction"}, {"ref", "12"}}), std::nullopt);
   EXPECT_EQ(TagFor({{"historic", "archaeological_site"}}), std::nullopt);
   EXPECT_EQ(TagFor({{"crossing", "unmarked"}}), std::nullopt);
   EXPECT_EQ(TagFor({{"amenity", "yes"}}), std::nullopt);
   EXPECT_EQ(TagFor({{"place", "village"}, {"name", "Au"}}), std::nullopt);
+}
+
+// Places riders name as destinations though OSM keeps them as road features or under keys of
+// their own: a turning circle, a rest area, a spring, a pharmacy tagged healthcare=* only.
+TEST(LandmarkTagForOsmTest, RoadFeaturesAndHealthcarePlacesRidersName) {
+  EXPECT_THAT(TagFor({{"highway", "turning_circle"}}), Optional(Eq("turning circle")));
+  EXPECT_THAT(TagFor({{"highway", "rest_area"}}), Optional(Eq("rest area")));
+  EXPECT_THAT(TagFor({{"natural", "spring"}}), Optional(Eq("spring")));
+  EXPECT_THAT(TagFor({{"waterway", "waterfall"}}), Optional(Eq("waterfall")));
+  EXPECT_THAT(TagFor({{"healthcare", "pharmacy"}}), Optional(Eq("pharmacy")));
+  EXPECT_THAT(TagFor({{"healthcare", "doctor"}, {"amenity", "clinic"}}), Optional(Eq("clinic")));
 }
 
 TEST(LandmarkTagForOsmTest, AbsentValuesNeverMatchNotEvenTheFallback) {

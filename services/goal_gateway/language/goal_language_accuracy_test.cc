@@ -15,8 +15,8 @@
 #include "services/goal_gateway/language/testing/accuracy_tables.h"
 #include "services/map/landmark_catalog.h"
 #include "services/map/road_map.h"
-#include "services/map/sqlite_landmark_store.h"
 #include "services/map/testing/osm_fixtures.h"
+#include "services/map/testing/search_catalog.h"
 
 namespace altpilot::goal_gateway {
 namespace {
@@ -44,16 +44,10 @@ class GoalLanguageAccuracy : public ::testing::Test {
     auto road_map = map::RoadMap::Load(path);
     std::remove(path.c_str());
     ASSERT_TRUE(road_map.ok()) << road_map.status();
-    auto store = map::SqliteLandmarkStore::Open(":memory:");
-    ASSERT_TRUE(store.ok()) << store.status();
-    auto encoder = text::MakeTextEncoder(text::TextEncoderOptions{});
-    ASSERT_TRUE(encoder.ok()) << encoder.status();
-    auto catalog = map::LandmarkCatalog::Create(
-        std::move(*store), std::shared_ptr<const text::TextEncoder>(std::move(*encoder)));
-    ASSERT_TRUE(catalog.ok()) << catalog.status();
     std::vector<map::Landmark> landmarks = (*road_map)->osm_landmarks();
     for (map::Landmark& l : landmarks) l.id = l.osm_ref;
-    ASSERT_TRUE((*catalog)->Import(landmarks).ok());
+    auto catalog = map::testing::InMemoryCatalog(landmarks);
+    ASSERT_TRUE(catalog.ok()) << catalog.status();
     catalog_ = std::move(*catalog).release();
     auto parser = OfflineGoalParser::Create();
     ASSERT_TRUE(parser.ok()) << parser.status();

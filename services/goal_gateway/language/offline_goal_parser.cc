@@ -86,6 +86,12 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
         "the request names no place or need: say what to look for, e.g. \"a bench\", \"the "
         "station\" or \"I need cash\"");
   }
+  std::vector<std::string> corrections;
+  for (const auto& t : tokens) {
+    if (!t.corrected_from.empty()) corrections.push_back(absl::StrCat(t.corrected_from, "->", t.surface));
+  }
+  const std::string spelled =
+      corrections.empty() ? std::string() : absl::StrCat("; spelling ", absl::StrJoin(corrections, ", "));
   std::optional<internal::CueMatch> best;
   for (const internal::Cue& cue : cues_) {
     const std::optional<internal::CueMatch> m = internal::MatchCue(cue, tokens);
@@ -94,10 +100,25 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
   if (best) {
     const internal::IntentEntry& entry = internal::IntentTable()[best->entry];
     return ParsedGoal{.description = std::string(entry.description),
-                      .rule = absl::StrCat("intent:", View(entry.intent))};
+                        .rule = absl::StrCat("intent:", View(entry.intent), spelled),
+                      .alternatives = {}};
   }
-  return ParsedGoal{.description = PhraseDescription(internal::PhraseWords(tokens), options_.max_phrase_words),
-                    .rule = "phrase"};
+  ParsedGoal goal{.description = PhraseDescription(internal::PhraseWords(tokens), options_.max_phrase_words),
+                  .rule = absl::StrCat("phrase", spelled),
+                  .alternatives = {}};
+  // Each other word group, then its last two words and its last word (the head noun in English).
+  for (const std::vector<std::string>& group : internal::ContentGroups(tokens)) {
+    for (size_t keep : {group.size(), size_t{2}, size_t{1}}) {
+      if (keep > group.size()) continue;
+      const std::vector<std::string> tail(group.end() - static_cast<ptrdiff_t>(keep), group.end());
+      std::string alt = PhraseDescription(tail, options_.max_phrase_words);
+      if (alt != goal.description &&
+          std::find(goal.alternatives.begin(), goal.alternatives.end(), alt) == goal.alternatives.end()) {
+        goal.alternatives.push_back(std::move(alt));
+      }
+    }
+  }
+  return goal;
 }
 
 }  // namespace altpilot::goal_gateway

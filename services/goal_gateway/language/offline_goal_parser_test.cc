@@ -1,5 +1,6 @@
 #include "services/goal_gateway/language/offline_goal_parser.h"
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <thread>
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "absl/status/status.h"
+#include "services/goal_gateway/language/internal/spelling.h"
 
 namespace altpilot::goal_gateway {
 namespace {
@@ -203,6 +205,36 @@ TEST_F(OfflineGoalParserTest, ConcurrentParsesAgree) {
   }
   for (auto& th : threads) th.join();
   for (int m : mismatches) EXPECT_EQ(m, 0);
+}
+
+// Misspelled place words are corrected toward the words of the landmark tags and the cues, and
+// the rule says so; a word WordNet knows, or one two vocabulary words are equally near, is not.
+TEST_F(OfflineGoalParserTest, MisspelledPlaceWordsAreCorrected) {
+  EXPECT_EQ(Description("pharmcy near me"), "pharmacy");
+  EXPECT_EQ(Description("musuem"), "museum");
+  EXPECT_EQ(Description("restaraunt"), "restaurant");
+  const ParsedGoal g = Parse("nearest hospitol");
+  EXPECT_EQ(g.description, "hospital");
+  EXPECT_NE(g.rule.find("spelling hospitol->hospital"), std::string::npos) << g.rule;
+  EXPECT_EQ(Parse("bakery").rule.find("spelling"), std::string::npos);
+  auto* lexicon = *text::internal::WordNetLexicon::Get();
+  EXPECT_EQ(internal::CorrectSpelling("toilette", *lexicon), std::nullopt);  // a WordNet word
+  EXPECT_EQ(internal::CorrectSpelling("zzzzzzzz", *lexicon), std::nullopt);
+  EXPECT_EQ(internal::CorrectSpelling("atm", *lexicon), std::nullopt);  // too short to guess
+  EXPECT_EQ(internal::EditDistance("musuem", "museum", 2), 1);  // a swap of neighbours
+  EXPECT_EQ(internal::EditDistance("bakry", "bakery", 2), 1);
+  EXPECT_EQ(internal::EditDistance("kitten", "sitting", 1), 2);  // stops past the limit
+  EXPECT_EQ(internal::EditDistance("", "abc", 5), 3);
+}
+
+// A phrase description comes with the request's other word groups and their heads, for the
+// resolver to try when the description matches nothing.
+TEST_F(OfflineGoalParserTest, PhraseDescriptionsCarryTheOtherWordGroups) {
+  const ParsedGoal g = Parse("pull over at the next traffic lights");
+  EXPECT_EQ(g.rule, "phrase");
+  EXPECT_NE(std::find(g.alternatives.begin(), g.alternatives.end(), "traffic lights"), g.alternatives.end())
+      << testing::PrintToString(g.alternatives);
+  EXPECT_EQ(std::find(g.alternatives.begin(), g.alternatives.end(), g.description), g.alternatives.end());
 }
 
 }  // namespace

@@ -19,6 +19,10 @@ constexpr TagMappingEntry kTable[] = {
     {"highway", "toll_gantry", "toll gantry"},
     {"highway", "traffic_mirror", "traffic mirror"},
     {"highway", "speed_display", "speed display"},
+    {"highway", "turning_circle", "turning circle"},
+    {"highway", "turning_loop", "turning circle"},
+    {"highway", "services", "service area"},
+    {"highway", "rest_area", "rest area"},
 
     {"station", "subway", "subway station"},
 
@@ -241,6 +245,19 @@ constexpr TagMappingEntry kTable[] = {
     {"amenity", "marketplace", "marketplace"},
     {"amenity", "bbq", "barbecue grill"},
     {"amenity", "hunting_stand", "hunting stand"},
+    {"amenity", "food_court", "food court"},
+    {"amenity", "water_point", "water point"},
+    {"amenity", "device_charging_station", "phone charging"},
+
+    // The healthcare key alone (amenity=* ranks above it when both are given).
+    {"healthcare", "pharmacy", "pharmacy"},
+    {"healthcare", "hospital", "hospital"},
+    {"healthcare", "clinic", "clinic"},
+    {"healthcare", "doctor", "doctors office"},
+    {"healthcare", "dentist", "dentist"},
+
+    {"public_transport", "station", "station"},
+    {"public_transport", "platform", "platform"},
 
     {"memorial", "statue", "statue"},
     {"memorial", "bust", "bust"},
@@ -338,6 +355,7 @@ constexpr TagMappingEntry kTable[] = {
     {"tourism", "guest_house", "guest house"},
     {"tourism", "chalet", "chalet"},
     {"tourism", "alpine_hut", "mountain hut"},
+    {"tourism", "wilderness_hut", "hut"},
     {"tourism", "camp_site", "campground"},
     {"tourism", "caravan_site", "rv park"},
     {"tourism", "picnic_site", "picnic table"},
@@ -467,6 +485,10 @@ constexpr TagMappingEntry kTable[] = {
     {"natural", "rock", "rock"},
     {"natural", "stone", "boulder"},
     {"natural", "cave_entrance", "cave entrance"},
+    {"natural", "spring", "spring"},
+    {"natural", "peak", "peak"},
+
+    {"waterway", "waterfall", "waterfall"},
 };
 
 }  // namespace

@@ -25,6 +25,7 @@ struct RequestToken {
   bool after_destination = false;  // right after "take me to"-like framing: names a place
   bool content = false;            // neither framing nor a stop word
   bool in_compound = false;  // forms a WordNet compound noun with a neighbour ("fire hydrant")
+  std::string corrected_from;  // the rider's spelling, when `surface` is its correction
 };
 
 struct CueWord {

@@ -7,6 +7,7 @@
 #include "common/text/internal/tokenizer.h"
 #include "common/text/utf8.h"
 #include "services/goal_gateway/language/internal/intent_table.h"
+#include "services/goal_gateway/language/internal/spelling.h"
 
 namespace altpilot::goal_gateway::internal {
 namespace {
@@ -166,6 +167,12 @@ std::vector<RequestToken> AnalyzeRequest(std::string_view normalized, WordNetLex
   }
   CutLocative(tokens);
   for (RequestToken& t : tokens) {
+    if (t.content) {
+      if (auto fixed = CorrectSpelling(t.surface, lexicon)) {
+        t.corrected_from = std::move(t.surface);
+        t.surface = std::move(*fixed);
+      }
+    }
     t.lemmas = {t.surface};
     if (!t.content || t.surface.size() > kMaxLookupBytes || !IsAscii(t.surface)) continue;
     for (std::string& lemma : lexicon.BaseForms(t.surface)) {
@@ -194,6 +201,21 @@ std::vector<std::string> PhraseWords(const std::vector<RequestToken>& tokens) {
     if (t.content) words.push_back(t.surface);
   }
   return words;
+}
+
+std::vector<std::vector<std::string>> ContentGroups(const std::vector<RequestToken>& tokens) {
+  std::vector<std::vector<std::string>> groups;
+  bool open = false;
+  for (const RequestToken& t : tokens) {
+    if (!t.content) {
+      open = false;
+      continue;
+    }
+    if (!open) groups.emplace_back();
+    groups.back().push_back(t.surface);
+    open = true;
+  }
+  return groups;
 }
 
 }  // namespace altpilot::goal_gateway::internal

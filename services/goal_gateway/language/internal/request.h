@@ -26,7 +26,8 @@ std::optional<NormalizedText> NormalizeText(std::string_view text);
 
 // Tokens of normalized text (common/text/internal/tokenizer.h) with request framing marked
 // (FramingTable), cut before a location qualifier that follows the first content word ("a cafe |
-// near the station"), and, for content tokens, WordNet base forms, ancestors and compounds.
+// near the station"), and, for content tokens, a spelling correction (spelling.h), WordNet base
+// forms, ancestors and compounds.
 // Tokens longer than any English word or not ASCII are not looked up. Thread-safe.
 std::vector<RequestToken> AnalyzeRequest(std::string_view normalized,
                                          text::internal::WordNetLexicon& lexicon);
@@ -34,6 +35,10 @@ std::vector<RequestToken> AnalyzeRequest(std::string_view normalized,
 // The content words of a phrase description: those before a preposition that follows the first
 // of them ("lighthouse | on the hill", "statue | in the park").
 std::vector<std::string> PhraseWords(const std::vector<RequestToken>& tokens);
+
+// The runs of adjacent content words, in order ("pull over at the next traffic lights" ->
+// {pull}, {next, traffic, lights}).
+std::vector<std::vector<std::string>> ContentGroups(const std::vector<RequestToken>& tokens);
 
 }  // namespace altpilot::goal_gateway::internal
 
