@@ -12,6 +12,8 @@ altpilot_library(altpilot_stack SRCS stack.cc mission_runner.cc drive_recorder.c
 altpilot_executable(altpilot
   SRCS main.cc exit.cc map_commands.cc landmark_commands.cc serve_commands.cc town_command.cc demo_command.cc
        sim_commands.cc perception_commands.cc bench_commands.cc drive_command.cc eval_command.cc
-       goal_command.cc map_catalog.cc flag_parsing.cc replay_command.cc health_command.cc serving_file.cc
+       goal_command.cc goal_bench.cc map_catalog.cc flag_parsing.cc replay_command.cc health_command.cc serving_file.cc
   DEPS altpilot_map_server altpilot_sim_server altpilot_perception_server altpilot_localization altpilot_localization_server altpilot_stack altpilot_eval altpilot_goal_gateway altpilot_sensor_files altpilot_map altpilot_town altpilot_logging
        CLI11::CLI11 nlohmann_json::nlohmann_json absl::strings absl::time PkgConfig::HTTPLIB)
+# `bench goals` reads the frozen request table from the source tree by default.
+set_source_files_properties(goal_bench.cc PROPERTIES COMPILE_DEFINITIONS ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -141,6 +141,7 @@ void RegisterBenchCommands(CLI::App& app) {
                  "One JSON object: in_process / grpc {stage: {p50, p90, p99, max}} (ms), bytes_per_tick, "
                  "sim_to_wall_in_process, sim_to_wall_grpc");
   tick->callback([tf] { Exit(RunTick(*tf)); });
+  AddGoalsBench(*bench);
 }
 
 }  // namespace altpilot::cli

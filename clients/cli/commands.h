@@ -18,6 +18,8 @@ void RegisterDemoCommand(CLI::App& app);
 void RegisterSimCommands(CLI::App& app);
 void RegisterPerceptionCommands(CLI::App& app);
 void RegisterBenchCommands(CLI::App& app);
+// `bench goals` (goal_bench.cc), added under `bench`.
+void AddGoalsBench(CLI::App& bench);
 void RegisterUpCommand(CLI::App& app);
 void RegisterDriveCommand(CLI::App& app);
 void RegisterEvalCommand(CLI::App& app);

@@ -28,6 +28,10 @@ llm:
   deadline_ms: 4000                 # then the offline parser answers (the reply says so in "backend")
 resolver:
   min_score: 0.2                    # below: "no landmark matches", with the closest candidates
+  intent_min_score: 0.45            # a recognized need ("I have a fever": doctors office) takes another
+                                    #   kind only at this score; else NOT_FOUND names the missing kind
+  fallback_min_score: 0.3           # another word group of the request, tried when the description
+                                    #   matches nothing ("pull over at the traffic lights")
   tie_margin: 0.02                  # scores this close compete on route distance from the rider
   ambiguity_margin: 0.05            # another kind of place this close: "ambiguous", the app asks the rider
   same_kind_similarity: 0.8         # ... unless the two tags mean the same (atm / cash machine 0.97)

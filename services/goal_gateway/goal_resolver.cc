@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/match.h"
 
 namespace altpilot::goal_gateway {
 namespace {
@@ -51,6 +52,12 @@ std::vector<Candidate> Diverse(std::vector<Candidate> all, size_t n, std::set<st
 absl::Status ValidateResolverOptions(const ResolverOptions& o) {
   if (o.search_k <= 0 || o.search_k > 10000) return absl::InvalidArgumentError("search_k must be in [1, 10000]");
   if (!(o.min_score >= 0 && o.min_score <= 1)) return absl::InvalidArgumentError("min_score must be in [0, 1]");
+  if (!(o.intent_min_score >= o.min_score && o.intent_min_score <= 1)) {
+    return absl::InvalidArgumentError("intent_min_score must be in [min_score, 1]");
+  }
+  if (!(o.fallback_min_score >= o.min_score && o.fallback_min_score <= 1)) {
+    return absl::InvalidArgumentError("fallback_min_score must be in [min_score, 1]");
+  }
   if (!(o.tie_margin >= 0 && o.tie_margin <= 1)) return absl::InvalidArgumentError("tie_margin must be in [0, 1]");
   if (!(o.ambiguity_margin >= 0 && o.ambiguity_margin <= 1)) {
     return absl::InvalidArgumentError("ambiguity_margin must be in [0, 1]");
@@ -187,9 +194,20 @@ absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
       }
       return absl::OkStatus();
     };
-    const auto matched = [&] { return !pool.empty() && pool.front().score >= options_.min_score; };
+    float floor = options_.min_score;
+    const auto matched = [&] { return !pool.empty() && pool.front().score >= floor; };
     if (auto s = search(r.description); !s.ok()) return s;
-    if (!matched()) {
+    if (absl::StartsWith(r.rule, "intent:")) {
+      // A recognized need: its own kind, or one that means nearly the same.
+      const bool own_kind = !pool.empty() && pool.front().landmark.tag == r.description;
+      if (pool.empty() || (!own_kind && pool.front().score < options_.intent_min_score)) {
+        return absl::NotFoundError(absl::StrFormat(
+            "'%s' (asked: '%s') is what the request needs, and the map has none; the closest kinds are %s, below "
+            "the %.2f a stand-in needs",
+            r.description, q.text, Describe(Diverse(pool, 3), 3), options_.intent_min_score));
+      }
+    } else if (!matched()) {
+      floor = options_.fallback_min_score;
       // The description matches nothing: another word group of the request may ("pull over at
       // the next traffic lights": the description "pull", then "traffic lights").
       std::vector<Candidate> first = pool;

@@ -18,6 +18,14 @@ struct ResolverOptions {
   // Below this cosine similarity nothing matches: NOT_FOUND with the closest candidates, never a
   // goal the rider did not ask for. In [0, 1].
   float min_score = 0.2f;
+  // When the parser recognized a need ("intent:…" rules: the description is the kind of place
+  // that meets it), another kind must score at least this to stand in for it; below, the answer
+  // is NOT_FOUND naming the kind that is missing from the map ("my kid has a fever" on a map
+  // without a doctor must not drive to a post office). In [min_score, 1].
+  float intent_min_score = 0.45f;
+  // A word group tried because the description matched nothing (ParsedGoal::alternatives) must
+  // score at least this: it is a guess at what the request names. In [min_score, 1].
+  float fallback_min_score = 0.3f;
   // Landmarks within this much of the best score are near-ties, decided by route distance from the
   // rider when `from` is given (in [0, 1]).
   float tie_margin = 0.02f;

@@ -42,9 +42,29 @@ class ExtractHandler : public osmium::handler::Handler {
     if (node.tags().empty() || !node.location().valid()) return;
     tags_.clear();
     for (const auto& t : node.tags()) tags_.push_back({t.key(), t.value()});
+    const OsmTag* place = nullptr;
+    for (const OsmTag& t : tags_) {
+      for (std::string_view key : kPlaceKeys) {
+        if (t.key == key && (place == nullptr || KeyRank(key) < KeyRank(place->key))) place = &t;
+      }
+    }
+    if (place != nullptr) ++out_->place_nodes;
     if (auto tag = LandmarkTagForOsm(tags_)) {
       out_->landmarks.push_back({node.id(), {node.location().lat(), node.location().lon()}, std::move(*tag)});
+      if (place != nullptr) ++out_->place_nodes_imported;
+    } else if (place != nullptr) {
+      auto& kinds = out_->unmapped_place_kinds;
+      std::string kind = std::string(place->key) + "=" + std::string(place->value).substr(0, 64);
+      if (kinds.size() >= kMaxUnmappedKinds && !kinds.count(kind)) kind = "(other)";
+      ++kinds[kind];
     }
+  }
+
+  static size_t KeyRank(std::string_view key) {
+    for (size_t i = 0; i < std::size(kPlaceKeys); ++i) {
+      if (kPlaceKeys[i] == key) return i;
+    }
+    return std::size(kPlaceKeys);
   }
 
   void way(const osmium::Way& way) {

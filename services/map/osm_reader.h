@@ -2,7 +2,9 @@
 #define ALTPILOT_SERVICES_MAP_OSM_READER_H_
 
 #include <cstdint>
+#include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -40,7 +42,19 @@ struct OsmExtract {
   // Way node references that had no (valid) location in the file: dropped from their ways.
   int64_t missing_locations = 0;
   int64_t nodes_read = 0;
+  // Nodes with a key that names a place or a street object (kPlaceKeys: amenity, shop, highway,
+  // ...), those of them imported as a landmark, and the "key=value" of the others by count (the
+  // tag table's gaps; at most kMaxUnmappedKinds distinct, the rest under "(other)").
+  int64_t place_nodes = 0;
+  int64_t place_nodes_imported = 0;
+  std::map<std::string, int64_t> unmapped_place_kinds;
 };
+
+inline constexpr std::string_view kPlaceKeys[] = {
+    "amenity",  "shop",      "tourism", "leisure",   "historic",         "memorial", "man_made",
+    "natural",  "emergency", "healthcare", "office", "craft",            "barrier",  "highway",
+    "railway",  "public_transport", "aeroway", "waterway", "artwork_type"};
+inline constexpr size_t kMaxUnmappedKinds = 10000;
 
 // Reads .osm, .osm.gz, .osm.bz2 or .osm.pbf. Errors: NOT_FOUND (no such file), PERMISSION_DENIED
 // (unreadable), INVALID_ARGUMENT (unknown format, malformed or truncated data; the message says

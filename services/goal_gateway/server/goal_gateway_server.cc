@@ -19,6 +19,10 @@ absl::Status ReadResolver(const Config& c, ResolverOptions* r) {
   int64_t n = 0;
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetDouble("resolver.min_score", r->min_score));
   r->min_score = static_cast<float>(v);
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetDouble("resolver.intent_min_score", r->intent_min_score));
+  r->intent_min_score = static_cast<float>(v);
+  ALTPILOT_ASSIGN_OR_RETURN(v, c.GetDouble("resolver.fallback_min_score", r->fallback_min_score));
+  r->fallback_min_score = static_cast<float>(v);
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetDouble("resolver.tie_margin", r->tie_margin));
   r->tie_margin = static_cast<float>(v);
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetDouble("resolver.ambiguity_margin", r->ambiguity_margin));
