@@ -10,6 +10,9 @@ altpilot_library(altpilot_map
                nlohmann_json::nlohmann_json altpilot_untrusted_json absl::strings absl::str_format)
 
 altpilot_test(osm_tag_mapping_test SRCS osm_tag_mapping_test.cc DEPS altpilot_osm_tags)
+if(TARGET osm_tag_mapping_test)
+  target_compile_definitions(osm_tag_mapping_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
 # Test fixtures (OSM files written by tests), shared with the integration tests.
 altpilot_library(altpilot_map_test_fixtures SRCS testing/osm_fixtures.cc
   DEPS absl::status PRIVATE_DEPS altpilot_osmium absl::strings absl::str_format)

@@ -1,5 +1,6 @@
 #include "services/map/osm_tag_mapping.h"
 
+#include <fstream>
 #include <initializer_list>
 #include <optional>
 #include <set>
@@ -340,4 +341,19 @@ TEST(LandmarkTagTableTest, HigherGroupsBeatLowerGroups) {
 }
 
 }  // namespace
+// docs/landmark_tags.md lists the table's rows in the table's order (its "| `value` | tag |" lines).
+TEST(LandmarkTagTableTest, TheDocumentListsEveryRowInOrder) {
+  std::ifstream in(std::string(ALTPILOT_SOURCE_DIR) + "/docs/landmark_tags.md");
+  ASSERT_TRUE(in) << "docs/landmark_tags.md is missing";
+  std::vector<std::string> documented;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| `", 0) == 0) documented.push_back(line);
+  }
+  std::vector<std::string> rows;
+  for (const TagMappingEntry& e : LandmarkTagTable()) {
+    rows.push_back("| `" + std::string(e.value) + "` | " + std::string(e.tag) + " |");
+  }
+  EXPECT_EQ(documented, rows);
+}
+
 }  // namespace altpilot::map

@@ -23,6 +23,7 @@ constexpr TagMappingEntry kTable[] = {
     {"highway", "turning_loop", "turning circle"},
     {"highway", "services", "service area"},
     {"highway", "rest_area", "rest area"},
+    {"highway", "elevator", "elevator"},
 
     {"station", "subway", "subway station"},
 
@@ -246,6 +247,7 @@ constexpr TagMappingEntry kTable[] = {
     {"amenity", "bbq", "barbecue grill"},
     {"amenity", "hunting_stand", "hunting stand"},
     {"amenity", "food_court", "food court"},
+    {"amenity", "emergency_phone", "emergency phone"},
     {"amenity", "water_point", "water point"},
     {"amenity", "device_charging_station", "phone charging"},
 
@@ -466,6 +468,7 @@ constexpr TagMappingEntry kTable[] = {
 
     {"barrier", "bollard", "bollard"},
     {"barrier", "gate", "gate"},
+    {"barrier", "entrance", "entrance"},
     {"barrier", "swing_gate", "gate"},
     {"barrier", "sliding_gate", "gate"},
     {"barrier", "kissing_gate", "gate"},
@@ -489,6 +492,8 @@ constexpr TagMappingEntry kTable[] = {
     {"natural", "peak", "peak"},
 
     {"waterway", "waterfall", "waterfall"},
+
+    {"aeroway", "helipad", "helipad"},
 };
 
 }  // namespace
