@@ -23,7 +23,7 @@ namespace altpilot::goal_gateway {
 namespace {
 
 // Measured at the commit that froze them; a change that lowers either fails.
-constexpr double kTop1Floor = 0.87;
+constexpr double kTop1Floor = 0.88;
 constexpr double kTop3Floor = 0.89;
 
 TEST(FrozenRequestTable, AccuracyThroughTheResolver) {
@@ -77,6 +77,7 @@ TEST(FrozenRequestTable, AccuracyThroughTheResolver) {
                 j.description.substr(0, 22).c_str(), (j.not_found ? "NOT_FOUND" : j.chosen_tag).c_str(),
                 j.top1 ? "ok" : (j.top3 ? "top3" : "MISS"),
                 absl::StrJoin(r.accepted_tags, " / ").c_str(), j.ambiguous ? " (ambiguous)" : "");
+    if (!j.rule.empty()) std::printf("    rule: %s\n", j.rule.substr(0, 160).c_str());
     if (!j.error.empty()) std::printf("    %s\n", j.error.substr(0, 160).c_str());
   }
   std::printf("\n%-12s %4s %14s %14s %9s %9s\n", "class", "n", "top-1", "top-3", "not found", "ambiguous");

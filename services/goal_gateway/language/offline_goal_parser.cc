@@ -99,6 +99,16 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
   }
   if (best) {
     const internal::IntentEntry& entry = internal::IntentTable()[best->entry];
+    // A request that names a kind of place outright, in a name of two or more words, gets it
+    // over a need read from one of those words or elsewhere ("the parcel lockers" are not the
+    // post office). One-word names are left to the need: the word may be read as a verb ("to
+    // shop for medicine") or be part of the need's own cue ("the lookout tower" is a viewpoint).
+    const std::optional<internal::NamedTag> named = internal::FindNamedTag(tokens);
+    if (named && named->words > 1 && named->tag != entry.description) {
+      return ParsedGoal{.description = named->tag,
+                        .rule = absl::StrCat("named:", named->tag, " (over intent:", View(entry.intent), ")", spelled),
+                        .alternatives = {}};
+    }
     return ParsedGoal{.description = std::string(entry.description),
                         .rule = absl::StrCat("intent:", View(entry.intent), spelled),
                       .alternatives = {}};

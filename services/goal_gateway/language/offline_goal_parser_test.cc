@@ -227,6 +227,15 @@ TEST_F(OfflineGoalParserTest, MisspelledPlaceWordsAreCorrected) {
   EXPECT_EQ(internal::EditDistance("", "abc", 5), 3);
 }
 
+// A kind of place named outright in two or more words wins over a need read from the request;
+// a one-word name does not (it may be the need's own word, or a verb).
+TEST_F(OfflineGoalParserTest, AKindNamedInSeveralWordsWinsOverANeed) {
+  const ParsedGoal g = Parse("the parcel lockers");
+  EXPECT_EQ(g.description, "parcel locker");
+  EXPECT_EQ(g.rule.rfind("named:parcel locker (over intent:", 0), 0u) << g.rule;
+  EXPECT_EQ(Parse("find me a place to park").rule.rfind("intent:", 0), 0u);
+}
+
 // A phrase description comes with the request's other word groups and their heads, for the
 // resolver to try when the description matches nothing.
 TEST_F(OfflineGoalParserTest, PhraseDescriptionsCarryTheOtherWordGroups) {

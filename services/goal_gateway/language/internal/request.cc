@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <utility>
 
+#include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "common/text/internal/tokenizer.h"
 #include "common/text/utf8.h"
 #include "services/goal_gateway/language/internal/intent_table.h"
 #include "services/goal_gateway/language/internal/spelling.h"
+#include "services/map/osm_tag_mapping.h"
 
 namespace altpilot::goal_gateway::internal {
 namespace {
@@ -201,6 +203,32 @@ std::vector<std::string> PhraseWords(const std::vector<RequestToken>& tokens) {
     if (t.content) words.push_back(t.surface);
   }
   return words;
+}
+
+std::optional<NamedTag> FindNamedTag(const std::vector<RequestToken>& tokens) {
+  static const std::vector<std::vector<std::string>>* const tags = [] {
+    auto* out = new std::vector<std::vector<std::string>>();
+    for (const map::TagMappingEntry& e : map::LandmarkTagTable()) {
+      std::vector<std::string> words = absl::StrSplit(View(e.tag), ' ');
+      if (std::find(out->begin(), out->end(), words) == out->end()) out->push_back(std::move(words));
+    }
+    return out;
+  }();
+  const auto is = [&](const RequestToken& t, const std::string& word) {
+    return t.content && (t.surface == word ||
+                         std::find(t.noun_lemmas.begin(), t.noun_lemmas.end(), word) != t.noun_lemmas.end());
+  };
+  std::optional<NamedTag> best;
+  for (const auto& words : *tags) {
+    for (size_t i = 0; i + words.size() <= tokens.size(); ++i) {
+      bool all = true;
+      for (size_t k = 0; k < words.size() && all; ++k) all = is(tokens[i + k], words[k]);
+      if (all && (!best || words.size() > best->words)) {
+        best = NamedTag{absl::StrJoin(words, " "), i, words.size()};
+      }
+    }
+  }
+  return best;
 }
 
 std::vector<std::vector<std::string>> ContentGroups(const std::vector<RequestToken>& tokens) {

@@ -36,6 +36,16 @@ std::vector<RequestToken> AnalyzeRequest(std::string_view normalized,
 // of them ("lighthouse | on the hill", "statue | in the park").
 std::vector<std::string> PhraseWords(const std::vector<RequestToken>& tokens);
 
+// A landmark tag (map::LandmarkTagTable) the request names outright: its words as adjacent
+// content tokens, each the token itself or one of its noun base forms ("the parcel lockers" ->
+// "parcel locker"); the one with the most words, the first of those. `first` is its first token.
+struct NamedTag {
+  std::string tag;
+  size_t first = 0;
+  size_t words = 0;
+};
+std::optional<NamedTag> FindNamedTag(const std::vector<RequestToken>& tokens);
+
 // The runs of adjacent content words, in order ("pull over at the next traffic lights" ->
 // {pull}, {next, traffic, lights}).
 std::vector<std::vector<std::string>> ContentGroups(const std::vector<RequestToken>& tokens);
