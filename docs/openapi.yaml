@@ -97,6 +97,8 @@ components:
       properties:
         latlon:
           $ref: "#/components/schemas/LatLon"
+        via:
+          type: string
         walkM:
           $ref: "#/components/schemas/Number"
         xy:

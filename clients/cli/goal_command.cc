@@ -72,7 +72,8 @@ absl::Status Run(const GoalFlags& f) {
                  {"snap_m", r->goal_snap_m}};
   out["dropoff"] = r->dropoff ? json{{"lat", r->dropoff->latlon.lat},
                                      {"lon", r->dropoff->latlon.lon},
-                                     {"walk_m", r->dropoff->walk_m}}
+                                     {"walk_m", r->dropoff->walk_m},
+                                     {"via", r->dropoff->via}}
                               : json(nullptr);
   std::cout << out.dump() << std::endl;
   return absl::OkStatus();

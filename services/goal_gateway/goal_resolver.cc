@@ -13,6 +13,9 @@
 namespace altpilot::goal_gateway {
 namespace {
 
+// A walk to a place off the road may join a footway this far from it.
+constexpr double kFootwayEntryM = 40.0;
+
 bool Finite(const geo::LatLon& ll) { return std::isfinite(ll.lat) && std::isfinite(ll.lon); }
 
 absl::Status CheckLatLon(const geo::LatLon& ll, const char* what) {
@@ -330,12 +333,26 @@ absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
   r.goal_on_road = rp->point;
   r.goal_snap_m = rp->distance_m;
   r.goal_latlon = r.landmark->landmark.position;
-  r.dropoff = Dropoff{rp->point, road.projection().ToLatLon(rp->point), rp->distance_m};
+  r.dropoff = Dropoff{rp->point, road.projection().ToLatLon(rp->point), rp->distance_m, "straight line"};
   if (rp->distance_m > options_.max_snap_m) {
-    const std::string walk = absl::StrFormat(
-        "'%s' is %.0f m from the nearest road: the car stops at the road point nearest to it (a %.0f m walk, "
-        "straight line)",
-        r.landmark->landmark.tag, rp->distance_m, rp->distance_m);
+    // Off the road: where the walk along the map's footways, paths and streets meets the road
+    // (the straight line may cross a fence, a river or a building), when there is one.
+    std::string walk;
+    if (auto w = road.walks().WalkToRoad(r.landmark->xy, kFootwayEntryM, options_.max_walk_m)) {
+      r.dropoff = Dropoff{w->road_point, road.projection().ToLatLon(w->road_point), w->walk_m, "footway"};
+      r.goal_xy = w->road_point;  // where the car goes
+      r.goal_on_road = w->road_point;
+      r.goal_snap_m = 0.0;
+      walk = absl::StrFormat(
+          "'%s' is %.0f m from the nearest road: the car stops where the footway to it meets the road (a %.0f m "
+          "walk)",
+          r.landmark->landmark.tag, rp->distance_m, w->walk_m);
+    } else {
+      walk = absl::StrFormat(
+          "'%s' is %.0f m from the nearest road: the car stops at the road point nearest to it (a %.0f m walk, "
+          "straight line: no footway near it on the map)",
+          r.landmark->landmark.tag, rp->distance_m, rp->distance_m);
+    }
     r.note = r.note.empty() ? walk : r.note + "; " + walk;
   }
   return r;

@@ -66,6 +66,8 @@ class ResolverTest : public ::testing::Test {
     auto a = joined.Road(0, 0, 400, 0, {{"highway", "residential"}});
     auto b = joined.Road(400, 20, 400, 300, {{"highway", "residential"}});
     joined.Way({a.back(), b.front()}, {{"highway", "residential"}});
+    // South of the street, a park: its footway leaves the street at (300, 0) and runs to (110, -150).
+    joined.Way({a[15], joined.Node(300, -150), joined.Node(110, -150)}, {{"highway", "footway"}});
     ASSERT_TRUE(joined.Write(path).ok());
     auto m = map::RoadMap::Load(path);
     ASSERT_TRUE(m.ok()) << m.status();
@@ -177,6 +179,21 @@ TEST_F(ResolverTest, ANearTieBesideARoadBeatsOneFarFromIt) {
   EXPECT_NEAR(r->dropoff->walk_m, 4, 1);
 }
 
+TEST_F(ResolverTest, APlaceInAParkIsDroppedOffWhereItsFootwayMeetsTheRoad) {
+  world_->Add("statue", "statue", 100, -150, 0.95f);  // 150 m from the street in a straight line
+  auto r = resolver_->Resolve(Text("the statue"));
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_TRUE(r->dropoff);
+  EXPECT_EQ(r->dropoff->via, "footway");
+  // Onto the footway's end 10 m away, 190 m along it, 150 m to the street.
+  EXPECT_NEAR(r->dropoff->walk_m, 10 + 190 + 150, 8);
+  const Eigen::Vector2d gate = r->map->projection().ToMap(world_->At(300, 0));
+  EXPECT_NEAR((r->dropoff->xy - gate).norm(), 0, 6);
+  EXPECT_NEAR((r->goal_xy - r->dropoff->xy).norm(), 0, 1e-9) << "the car goes to the drop-off";
+  EXPECT_NEAR(r->goal_latlon.lat, world_->At(100, -150).lat, 1e-7) << "the goal is the place";
+  EXPECT_NE(r->note.find("footway"), std::string::npos) << r->note;
+}
+
 TEST_F(ResolverTest, APlaceOffTheRoadIsDroppedOffAtTheNearestRoadPointNotSwappedForAnotherKind) {
   world_->Add("memorial", "memorial", 200, 120, 0.90f);  // in a park, 120 m from the road
   world_->Add("pub", "pub", 100, 4, 0.26f);              // beside the road, barely a match
@@ -186,6 +203,7 @@ TEST_F(ResolverTest, APlaceOffTheRoadIsDroppedOffAtTheNearestRoadPointNotSwapped
   EXPECT_NEAR(r->landmark->off_road_m, 120, 2);
   ASSERT_TRUE(r->dropoff);
   EXPECT_NEAR(r->dropoff->walk_m, 120, 2);
+  EXPECT_EQ(r->dropoff->via, "straight line");  // no footway near it
   EXPECT_NEAR(r->dropoff->xy.x(), r->landmark->xy.x(), 3);  // the road point beside it (a sample of the road)
   EXPECT_NEAR(r->dropoff->xy.y(), r->landmark->xy.y() - 120, 2);
   EXPECT_NEAR((r->goal_on_road - r->dropoff->xy).norm(), 0, 1e-9);

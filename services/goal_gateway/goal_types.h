@@ -32,12 +32,13 @@ struct Candidate {
   double off_road_m = -1.0;  // from the landmark to the nearest drivable road; -1 when not computed
 };
 
-// Where the rider gets out for a landmark goal: the road point nearest to the landmark, and the
-// walk from there (straight line: the map has no footway network).
+// Where the rider gets out for a landmark goal (see GoalResolver: along the footways for a place
+// off the road, else the nearest road point) and the walk from there.
 struct Dropoff {
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();
   geo::LatLon latlon;
   double walk_m = 0.0;
+  std::string via = "straight line";  // or "footway"
 };
 
 enum class GoalKind { kLandmark, kLatLon, kXy };

@@ -99,6 +99,7 @@ absl::StatusOr<std::shared_ptr<const RoadMap>> RoadMap::Load(const std::string& 
     m->osm_landmarks_.push_back(std::move(lm));
     st.landmark_tags[l.tag]++;
   }
+  m->walks_ = WalkNetwork::Build(extract->highway_ways, m->projection_, drivable);
   st.ways = build_stats.drivable_ways;
   st.edges = static_cast<int>(m->graph_.edges.size());
   st.nodes = static_cast<int>(m->graph_.nodes.size());

@@ -14,6 +14,7 @@
 #include "services/map/road_graph.h"
 #include "services/map/road_graph_builder.h"
 #include "services/map/road_index.h"
+#include "services/map/walk_network.h"
 
 namespace altpilot::map {
 
@@ -66,6 +67,8 @@ class RoadMap {
   const std::vector<Building>& buildings() const { return buildings_; }
   // The file's tagged nodes as landmarks (source osm, osm_ref "node/<id>", no store id).
   const std::vector<Landmark>& osm_landmarks() const { return osm_landmarks_; }
+  // The ways a rider can walk (footways, paths, streets), for drop-offs at places off the road.
+  const WalkNetwork& walks() const { return walks_; }
 
   // `count` poses drawn uniformly on the road surface (see RoadIndex::SamplePose); deterministic
   // for a seed.
@@ -78,6 +81,7 @@ class RoadMap {
   geo::MapProjection projection_;
   RoadGraph graph_;
   std::unique_ptr<RoadIndex> index_;
+  WalkNetwork walks_;
   MapStats stats_;
   std::vector<Building> buildings_;
   std::vector<Landmark> osm_landmarks_;

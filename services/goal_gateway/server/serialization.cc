@@ -77,6 +77,7 @@ v1::GoalResolution ToProto(const Resolution& r, const geo::MapProjection& projec
     *p.mutable_dropoff()->mutable_latlon() = map::server::ToProto(r.dropoff->latlon);
     *p.mutable_dropoff()->mutable_xy() = map::server::ToProto(r.dropoff->xy);
     p.mutable_dropoff()->set_walk_m(r.dropoff->walk_m);
+    p.mutable_dropoff()->set_via(r.dropoff->via);
   }
   return p;
 }
