@@ -359,17 +359,16 @@ absl::StatusOr<v1::VehicleHistory> GoalGateway::GetVehicleHistory(std::string_vi
     for (const auto& s : *missions) {
       if (s.mission_id() == wanted) listed = &s;
     }
-    if (listed == nullptr) {
-      return absl::NotFoundError(
-          absl::StrCat("no mission '", wanted, "' listed for ", vehicle, " (the last ", kListedMissions, " are)"));
-    }
     out = v1::VehicleHistory();
-    if (auto row = store_->GetMission(vehicle, wanted); row.ok()) {
+    if (auto row = store_->GetMission(vehicle, wanted); row.ok()) {  // kept, listed or older
       if (!out->ParseFromString(row->history)) {
         return absl::DataLossError(absl::StrCat("the kept history of mission ", wanted, " cannot be read"));
       }
     } else if (!absl::IsNotFound(row.status())) {
       return row.status();
+    } else if (listed == nullptr) {
+      return absl::NotFoundError(absl::StrCat("no mission '", wanted, "' kept or listed for ", vehicle, " (the last ",
+                                              kListedMissions, " are listed)"));
     } else {  // listed by its goal only: its state, no track
       out->set_mission_id(wanted);
       out->set_state(listed->state());
