@@ -38,6 +38,9 @@ json CountJson(const goal_gateway::AccuracyCount& c) {
           {"not_found", c.not_found}, {"ambiguous", c.ambiguous}};
 }
 
+// A map's tag values and a table's requests may hold invalid UTF-8: replaced, never a throw.
+std::string Dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
 double Percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -126,13 +129,13 @@ absl::Status Run(const GoalBenchFlags& f) {
                 << " %, top-3 " << 100 * a["top3"].get<double>() << " %, not found " << a["not_found"]
                 << "; resolve p50 " << std::setprecision(2) << (*j)["resolve_ms"]["p50"].get<double>() << " ms; "
                 << "place nodes imported " << c["imported"] << " / " << c["place_nodes"] << "\n";
-      for (const auto& m : (*j)["misses"]) std::cout << "  miss: " << m.dump() << "\n";
+      for (const auto& m : (*j)["misses"]) std::cout << "  miss: " << Dump(m) << "\n";
     }
     out["maps"].push_back(std::move(*j));
   }
   out["all"] = CountJson(total);
   if (f.json) {
-    std::cout << out.dump() << std::endl;
+    std::cout << Dump(out) << std::endl;
   } else {
     std::cout << std::fixed << std::setprecision(1) << "all maps: " << total.n << " answerable requests, top-1 "
               << 100.0 * total.top1 / std::max(1, total.n) << " %, top-3 " << 100.0 * total.top3 / std::max(1, total.n)
