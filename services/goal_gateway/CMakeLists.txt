@@ -11,7 +11,7 @@ altpilot_library(altpilot_goal_gateway
   PRIVATE_DEPS altpilot_logging SQLite::SQLite3 absl::strings absl::str_format)
 
 altpilot_test(goal_resolver_test SRCS goal_resolver_test.cc goal_store_test.cc request_table_test.cc
-  DEPS altpilot_goal_gateway altpilot_map altpilot_map_test_fixtures)
+  DEPS altpilot_goal_gateway altpilot_map altpilot_map_test_fixtures altpilot_map_test_catalog)
 # The frozen table of riders' requests through the whole resolver (testdata/frozen_requests.tsv).
 altpilot_test(frozen_table_accuracy_test SRCS frozen_table_accuracy_test.cc
   DEPS altpilot_goal_gateway altpilot_map altpilot_map_test_fixtures altpilot_map_test_catalog)

@@ -202,12 +202,32 @@ absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
     if (auto s = search(r.description); !s.ok()) return s;
     if (absl::StartsWith(r.rule, "intent:")) {
       // A recognized need: its own kind, or one that means nearly the same.
-      const bool own_kind = !pool.empty() && pool.front().landmark.tag == r.description;
-      if (pool.empty() || (!own_kind && pool.front().score < options_.intent_min_score)) {
-        return absl::NotFoundError(absl::StrFormat(
-            "'%s' (asked: '%s') is what the request needs, and the map has none; the closest kinds are %s, below "
-            "the %.2f a stand-in needs",
-            r.description, q.text, Describe(Diverse(pool, 3), 3), options_.intent_min_score));
+      const auto own_kind = [&](const std::string& kind) {
+        return !pool.empty() && (pool.front().landmark.tag == kind || pool.front().score >= options_.intent_min_score);
+      };
+      if (!own_kind(r.description)) {
+        // The kinds that also meet the need, each only as itself (a clinic for a doctor).
+        std::vector<Candidate> first = pool;
+        bool found = false;
+        for (const std::string& kind : parsed->alternatives) {
+          if (auto s = search(kind); !s.ok()) return s;
+          if (!pool.empty() && pool.front().landmark.tag == kind) {
+            r.rule = absl::StrCat(r.rule, "; no '", r.description, "' on the map, '", kind, "' stands in");
+            r.description = kind;
+            found = true;
+            break;
+          }
+        }
+        if (!found) {
+          return absl::NotFoundError(absl::StrFormat(
+              "'%s' (asked: '%s') is what the request needs, and the map has none%s; the closest kinds are %s, "
+              "below the %.2f another kind needs",
+              r.description, q.text,
+              parsed->alternatives.empty()
+                  ? ""
+                  : absl::StrCat(" (nor '", absl::StrJoin(parsed->alternatives, "', '"), "')"),
+              Describe(Diverse(first, 3), 3), options_.intent_min_score));
+        }
       }
     } else if (!matched()) {
       floor = options_.fallback_min_score;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "services/map/testing/osm_fixtures.h"
+#include "services/map/testing/search_catalog.h"
 
 namespace altpilot::goal_gateway {
 namespace {
@@ -276,6 +277,44 @@ TEST_F(ResolverTest, AChosenLandmarkIdIsTheGoal) {
   EXPECT_FALSE(r->ambiguous);
   q.landmark_id = "nope";
   EXPECT_EQ(resolver_->Resolve(q).status().code(), absl::StatusCode::kNotFound);
+}
+
+// A need whose own kind the map lacks goes to a kind that also meets it (a clinic for a fever
+// without a doctor), never to whatever scores best (the post office shares "office"), and is
+// NOT_FOUND naming them when none is there either.
+TEST(StandInKinds, ANeedWithoutItsOwnKindGoesToOneThatAlsoMeetsIt) {
+  for (const bool with_clinic : {true, false}) {
+    SCOPED_TRACE(with_clinic ? "a clinic on the map" : "no clinic");
+    OsmFixture f;
+    f.Road(0, 0, 400, 0, {{"highway", "residential"}});
+    f.Node(100, 8, {{"amenity", "post_office"}});
+    f.Node(200, 8, {{"amenity", "bench"}});
+    if (with_clinic) f.Node(300, 8, {{"amenity", "clinic"}});
+    const std::string path = map::testing::TempPath("stand_in.osm");
+    ASSERT_TRUE(f.Write(path).ok());
+    auto m = map::RoadMap::Load(path);
+    std::remove(path.c_str());
+    ASSERT_TRUE(m.ok()) << m.status();
+    auto catalog = map::testing::InMemoryCatalog((*m)->osm_landmarks());
+    ASSERT_TRUE(catalog.ok()) << catalog.status();
+    auto parser = GoalTextParser::Create({}, std::nullopt);
+    ASSERT_TRUE(parser.ok());
+    InProcessGoalWorld world(*m, catalog->get());
+    auto resolver = GoalResolver::Create(&world, parser->get(), {});
+    ASSERT_TRUE(resolver.ok());
+    GoalRequest q;
+    q.text = "I have a fever and need to see a doctor";
+    auto r = (*resolver)->Resolve(q);
+    if (with_clinic) {
+      ASSERT_TRUE(r.ok()) << r.status();
+      EXPECT_EQ(r->landmark->landmark.tag, "clinic");
+      EXPECT_NE(r->rule.find("no 'doctors office' on the map, 'clinic' stands in"), std::string::npos) << r->rule;
+    } else {
+      ASSERT_EQ(r.status().code(), absl::StatusCode::kNotFound) << (r.ok() ? r->landmark->landmark.tag : "");
+      EXPECT_NE(r.status().message().find("doctors office"), std::string::npos) << r.status();
+      EXPECT_NE(r.status().message().find("clinic"), std::string::npos) << r.status();
+    }
+  }
 }
 
 }  // namespace

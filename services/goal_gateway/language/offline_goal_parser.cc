@@ -109,9 +109,11 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
                         .rule = absl::StrCat("named:", named->tag, " (over intent:", View(entry.intent), ")", spelled),
                         .alternatives = {}};
     }
-    return ParsedGoal{.description = std::string(entry.description),
-                        .rule = absl::StrCat("intent:", View(entry.intent), spelled),
-                      .alternatives = {}};
+    ParsedGoal goal{.description = std::string(entry.description),
+                    .rule = absl::StrCat("intent:", View(entry.intent), spelled),
+                    .alternatives = {}};
+    for (std::string_view kind : internal::StandInKinds(entry.intent)) goal.alternatives.emplace_back(kind);
+    return goal;
   }
   ParsedGoal goal{.description = PhraseDescription(internal::PhraseWords(tokens), options_.max_phrase_words),
                   .rule = absl::StrCat("phrase", spelled),

@@ -45,9 +45,10 @@ struct ParsedGoal {
   // Why: "intent:<need>" when an intent cue matched ("intent:cash"), "phrase" when the
   // description is the request's own content words.
   std::string rule;
-  // For a "phrase" description: other word groups of the request to look for when the
-  // description matches nothing, in order ("pull over at the next traffic lights": "pull" first,
-  // then "next traffic lights", "traffic lights", "lights").
+  // What to look for when the description finds nothing, in order. For a "phrase": the
+  // request's other word groups ("pull over at the next traffic lights": "pull" first, then "next
+  // traffic lights", "traffic lights", "lights"). For an intent: the kinds that stand in for its
+  // own (a doctors office: clinic, hospital, pharmacy).
   std::vector<std::string> alternatives;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <utility>
 
 namespace altpilot::goal_gateway::internal {
 namespace {
@@ -159,9 +160,45 @@ constexpr std::string_view kLocatives[] = {
 
 constexpr std::string_view kPhraseEnds[] = {"in", "on", "at", "by", "along", "with", "for"};
 
+// Intent name, then its stand-ins ('|'-separated tag texts).
+constexpr std::pair<std::string_view, std::string_view> kStandIns[] = {
+    {"cash", "bank"},
+    {"currency", "bank"},
+    {"hunger", "fast food restaurant|food court|cafe"},
+    {"fast_food", "restaurant|food court"},
+    {"beer", "bar|beer garden"},
+    {"drinks", "pub|beer garden"},
+    {"thirst", "water point|cafe"},
+    {"groceries", "convenience store|greengrocer"},
+    {"convenience", "supermarket"},
+    {"medicine", "drugstore"},
+    {"illness", "clinic|hospital|pharmacy"},
+    {"emergency", "clinic"},
+    {"lodging", "motel|hostel|guest house"},
+    {"rest", "picnic table"},
+    {"mail", "parcel locker"},
+    {"exercise", "sports center"},
+    {"bus", "bus station"},
+    {"play", "park"},
+    {"outdoors", "playground"},
+};
+
 }  // namespace
 
 std::span<const IntentEntry> IntentTable() { return kIntents; }
+
+std::vector<std::string_view> StandInKinds(std::string_view intent) {
+  std::vector<std::string_view> out;
+  for (const auto& [name, kinds] : kStandIns) {
+    if (name != intent) continue;
+    for (size_t start = 0; start <= kinds.size();) {
+      const size_t bar = std::min(kinds.find('|', start), kinds.size());
+      out.push_back(kinds.substr(start, bar - start));
+      start = bar + 1;
+    }
+  }
+  return out;
+}
 
 std::span<const FramingEntry> FramingTable() { return kFraming; }
 

@@ -2,6 +2,7 @@
 #define ALTPILOT_SERVICES_GOAL_GATEWAY_LANGUAGE_INTERNAL_INTENT_TABLE_H_
 
 #include <span>
+#include <vector>
 #include <string_view>
 
 // The data of the offline goal parser (offline_goal_parser.h): which words of a request say what
@@ -31,6 +32,11 @@ struct IntentEntry {
 };
 
 std::span<const IntentEntry> IntentTable();
+
+// The kinds of place that also meet a need, in order, for a map without the need's own kind
+// ("illness": clinic, hospital, pharmacy when there is no doctors office). Tag texts, as the
+// descriptions; empty for a need only its own kind meets (a dentist, the police).
+std::vector<std::string_view> StandInKinds(std::string_view intent);
 
 // A phrase that frames a request ("take me to", "where can i") rather than saying what is wanted.
 // Its tokens never match a cue. After a destination framing the next word names a place, so it is
