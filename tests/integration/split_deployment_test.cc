@@ -626,10 +626,14 @@ TEST_F(SplitDeploymentTest, OverASlowLossyLinkTheCarDrivesOnAndLandmarksStillArr
   ASSERT_GT(added, 0u) << why;
   const auto added_at = Clock::now();
   bool stopped_for_link = false;
+  std::string stop_reason;  // the first such stop's, to say which service and why
   const bool arrived_on_car = WaitFor(
       seen,
       [&](const v1::MissionStatus& s) {
-        stopped_for_link |= s.safe_stop() && s.reason().find("did not answer") != std::string::npos;
+        if (s.safe_stop() && s.reason().find("did not answer") != std::string::npos) {
+          if (!stopped_for_link) stop_reason = s.reason();
+          stopped_for_link = true;
+        }
         return s.estimate().landmark_revision() >= added;
       },
       seconds(120));
@@ -642,9 +646,12 @@ TEST_F(SplitDeploymentTest, OverASlowLossyLinkTheCarDrivesOnAndLandmarksStillArr
   (void)car.Wait(seconds(60));
   {
     absl::MutexLock l(&seen.mu);
-    stopped_for_link |= seen.latest.safe_stop() && seen.latest.reason().find("did not answer") != std::string::npos;
+    if (seen.latest.safe_stop() && seen.latest.reason().find("did not answer") != std::string::npos) {
+      if (!stopped_for_link) stop_reason = seen.latest.reason();
+      stopped_for_link = true;
+    }
   }
-  EXPECT_FALSE(stopped_for_link) << "the car held a safe stop because a service across the link did not answer";
+  EXPECT_FALSE(stopped_for_link) << "the car held a safe stop because a service did not answer: " << stop_reason;
   EXPECT_EQ(result.find("did not answer"), std::string::npos) << result;
 
   nlohmann::json numbers = {
