@@ -14,7 +14,6 @@
 #include "clients/cli/map_catalog.h"
 #include "services/goal_gateway/goal_resolver.h"
 #include "services/goal_gateway/request_table.h"
-#include "services/map/osm_reader.h"
 
 #ifndef ALTPILOT_SOURCE_DIR
 #define ALTPILOT_SOURCE_DIR "."
@@ -49,8 +48,6 @@ double Percentile(std::vector<double> v, double p) {
 
 absl::StatusOr<json> BenchMap(const std::string& path, const std::vector<goal_gateway::TableRequest>& table,
                               int max_misses) {
-  auto extract = map::ReadOsmFile(path);
-  if (!extract.ok()) return extract.status();
   auto m = map::RoadMap::Load(path);
   if (!m.ok()) return m.status();
   auto catalog = OpenSearchCatalog(**m, "", "wordnet");
@@ -88,7 +85,8 @@ absl::StatusOr<json> BenchMap(const std::string& path, const std::vector<goal_ga
   for (const auto& [cls, c] : report.by_class) by_class[cls] = CountJson(c);
   json unmapped = json::array();
   std::vector<std::pair<int64_t, std::string>> gaps;
-  for (const auto& [kind, n] : extract->unmapped_place_kinds) gaps.emplace_back(n, kind);
+  const map::MapStats& stats = (*m)->stats();
+  for (const auto& [kind, n] : stats.unmapped_place_kinds) gaps.emplace_back(n, kind);
   std::sort(gaps.rbegin(), gaps.rend());
   for (size_t i = 0; i < gaps.size() && i < 15; ++i) unmapped.push_back({{"kind", gaps[i].second}, {"nodes", gaps[i].first}});
   return json{{"map", path},
@@ -99,11 +97,10 @@ absl::StatusOr<json> BenchMap(const std::string& path, const std::vector<goal_ga
               {"by_class", by_class},
               {"resolve_ms", {{"p50", Percentile(ms, 0.5)}, {"p90", Percentile(ms, 0.9)}, {"max", Percentile(ms, 1.0)}}},
               {"coverage",
-               {{"place_nodes", extract->place_nodes},
-                {"imported", extract->place_nodes_imported},
-                {"share", extract->place_nodes > 0
-                              ? static_cast<double>(extract->place_nodes_imported) / extract->place_nodes
-                              : 0.0},
+               {{"place_nodes", stats.place_nodes},
+                {"imported", stats.place_nodes_imported},
+                {"share", stats.place_nodes > 0 ? static_cast<double>(stats.place_nodes_imported) / stats.place_nodes
+                                                : 0.0},
                 {"top_unmapped", unmapped}}},
               {"misses", misses}};
 }

@@ -60,6 +60,21 @@ StoredGoal GoalRow(sqlite3_stmt* s) {
   return g;
 }
 
+// The rows `sql` selects with (vehicle_id, limit) bound, each read by `row`.
+template <typename T, typename Row>
+absl::StatusOr<std::vector<T>> RowsOfVehicle(sqlite3* db, const char* sql, const std::string& vehicle_id, int limit,
+                                             Row row, const char* what) {
+  Stmt st;
+  if (sqlite3_prepare_v2(db, sql, -1, &st.s, nullptr) != SQLITE_OK) return Error(db, "prepare");
+  BindText(st.s, 1, vehicle_id);
+  sqlite3_bind_int(st.s, 2, limit);
+  std::vector<T> out;
+  int rc;
+  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) out.push_back(row(st.s));
+  if (rc != SQLITE_DONE) return Error(db, absl::StrCat(what, vehicle_id));
+  return out;
+}
+
 }  // namespace
 
 std::string GoalStore::NewId() {
@@ -132,20 +147,11 @@ absl::StatusOr<int64_t> GoalStore::Count() const {
 
 absl::StatusOr<std::vector<StoredGoal>> GoalStore::GoalsOf(const std::string& vehicle_id, int limit) const {
   absl::MutexLock lock(&mu_);
-  Stmt st;
-  if (sqlite3_prepare_v2(db_,
-                         "SELECT id, vehicle_id, mission_id, state, created_ms, payload FROM goals"
-                         " WHERE vehicle_id = ? AND mission_id != '' ORDER BY created_ms DESC, rowid DESC LIMIT ?",
-                         -1, &st.s, nullptr) != SQLITE_OK) {
-    return Error(db_, "prepare");
-  }
-  BindText(st.s, 1, vehicle_id);
-  sqlite3_bind_int(st.s, 2, limit);
-  std::vector<StoredGoal> out;
-  int rc;
-  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) out.push_back(GoalRow(st.s));
-  if (rc != SQLITE_DONE) return Error(db_, absl::StrCat("listing the goals of ", vehicle_id));
-  return out;
+  return RowsOfVehicle<StoredGoal>(db_,
+                                   "SELECT id, vehicle_id, mission_id, state, created_ms, payload FROM goals"
+                                   " WHERE vehicle_id = ? AND mission_id != '' ORDER BY created_ms DESC, rowid DESC"
+                                   " LIMIT ?",
+                                   vehicle_id, limit, GoalRow, "listing the goals of ");
 }
 
 absl::Status GoalStore::PutMission(const StoredMission& m) {
@@ -204,22 +210,14 @@ absl::StatusOr<StoredMission> GoalStore::GetMission(const std::string& vehicle_i
 
 absl::StatusOr<std::vector<StoredMission>> GoalStore::MissionsOf(const std::string& vehicle_id, int limit) const {
   absl::MutexLock lock(&mu_);
-  Stmt st;
-  if (sqlite3_prepare_v2(db_,
-                         "SELECT mission_id, ended_ms, summary FROM missions WHERE vehicle_id = ?"
-                         " ORDER BY ended_ms DESC, rowid DESC LIMIT ?",
-                         -1, &st.s, nullptr) != SQLITE_OK) {
-    return Error(db_, "prepare");
-  }
-  BindText(st.s, 1, vehicle_id);
-  sqlite3_bind_int(st.s, 2, limit);
-  std::vector<StoredMission> out;
-  int rc;
-  while ((rc = sqlite3_step(st.s)) == SQLITE_ROW) {
-    out.push_back(StoredMission{vehicle_id, Text(st.s, 0), sqlite3_column_int64(st.s, 1), Blob(st.s, 2), {}});
-  }
-  if (rc != SQLITE_DONE) return Error(db_, absl::StrCat("listing the missions of ", vehicle_id));
-  return out;
+  return RowsOfVehicle<StoredMission>(
+      db_, "SELECT mission_id, ended_ms, summary FROM missions WHERE vehicle_id = ? ORDER BY ended_ms DESC, rowid DESC"
+           " LIMIT ?",
+      vehicle_id, limit,
+      [&](sqlite3_stmt* st) {
+        return StoredMission{vehicle_id, Text(st, 0), sqlite3_column_int64(st, 1), Blob(st, 2), {}};
+      },
+      "listing the missions of ");
 }
 
 }  // namespace altpilot::goal_gateway

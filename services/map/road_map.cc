@@ -110,6 +110,9 @@ absl::StatusOr<std::shared_ptr<const RoadMap>> RoadMap::Load(const std::string& 
   st.osm_landmarks = static_cast<int>(m->osm_landmarks_.size());
   st.buildings = static_cast<int>(m->buildings_.size());
   st.missing_locations = extract->missing_locations;
+  st.place_nodes = extract->place_nodes;
+  st.place_nodes_imported = extract->place_nodes_imported;
+  st.unmapped_place_kinds = std::move(extract->unmapped_place_kinds);
   st.load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return std::shared_ptr<const RoadMap>(std::move(m));
 }

@@ -50,6 +50,10 @@ struct MapStats {
   std::map<std::string, int> landmark_tags;  // tag -> count among the OSM landmarks
   int buildings = 0;
   int64_t missing_locations = 0;
+  // Nodes with a place key and how many became landmarks; the others by "key=value" (OsmExtract).
+  int64_t place_nodes = 0;
+  int64_t place_nodes_imported = 0;
+  std::map<std::string, int64_t> unmapped_place_kinds;
   double load_ms = 0.0;
 };
 
