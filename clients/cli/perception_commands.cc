@@ -70,7 +70,7 @@ absl::Status Show(const ShowFlags& f) {
   const std::vector<std::string> tags = QueryTags(**simulator, f.radius_m);
   Eigen::MatrixXf queries(shared_text->dimension(), static_cast<Eigen::Index>(tags.size()));
   for (size_t k = 0; k < tags.size(); ++k) queries.col(k) = *shared_text->Encode(tags[k]);
-  auto matches = (*perception)->Match(*out, queries);
+  auto matches = (*perception)->Match(*input, *out, queries);
   if (!matches.ok()) return matches.status();
 
   std::error_code ec;

@@ -25,10 +25,19 @@ class FeatureImageEncoder : public ImageFeatureEncoder {
   std::string name() const override { return "feature_image"; }
   int dimension() const override { return dimension_; }
 
-  // INVALID_ARGUMENT when the image fails ValidateFeatureImage, its dimension differs from
-  // dimension(), or a pixel lies outside the image.
+  // INVALID_ARGUMENT when the image fails ValidateFeatureImage or its dimension differs from
+  // dimension().
+  absl::Status Validate(const CameraImage& image) const override;
+  // INVALID_ARGUMENT as Validate, or when a pixel lies outside the image.
   absl::StatusOr<Eigen::MatrixXf> EncodePixels(const CameraImage& image, const std::vector<Eigen::Vector2i>& pixels,
                                                uint64_t frame_seed) const override;
+  // Scored on the patch grid, not per pixel: the interpolated feature is a weighted sum of four
+  // patch features, so its dot product with a query is the same sum of the patches' dot products,
+  // and its norm follows from the patches' pairwise dot products (the four of a patch's quad).
+  // One K × cells product and 5 dot products per cell instead of a D-vector per pixel and a
+  // K × pixels product; the errors of EncodePixels.
+  absl::StatusOr<PixelSimilarities> Similarities(const CameraImage& image, const std::vector<Eigen::Vector2i>& pixels,
+                                                 const Eigen::MatrixXf& queries, uint64_t frame_seed) const override;
 
  private:
   int dimension_;

@@ -3,7 +3,10 @@
 #include "services/perception/feature_image_encoder.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -114,6 +117,67 @@ TEST(FeatureImageEncoder, ReadsWhatTheSimulatorDelivers) {
   auto center = enc.EncodePixels(image, {{3 * q.patch_px + q.patch_px / 2, 2 * q.patch_px + q.patch_px / 2}}, 0);
   ASSERT_TRUE(center.ok());
   EXPECT_GT(center->col(0).dot(patch), 0.97f);
+}
+
+// The patch-grid cosines equal the product with the sampled features: random int8 patches (some
+// zero, some exact negatives of their neighbour so a blend cancels), grids of one column or row,
+// every pixel of the image including the clamped border ones.
+TEST(FeatureImageEncoder, SimilaritiesOnThePatchGridEqualTheSampledFeatures) {
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> value(-127, 127);
+  int without = 0;
+  for (const auto& [w, h, patch, dim] : {std::array{37, 23, 5, 16}, std::array{8, 30, 10, 8}, std::array{30, 4, 6, 5}}) {
+    CameraImage img;
+    img.width = w;
+    img.height = h;
+    const int gw = (w + patch - 1) / patch, gh = (h + patch - 1) / patch;
+    img.features = {gw, gh, patch, dim, 0.01f, {}};
+    for (int c = 0; c < gw * gh; ++c) {
+      for (int k = 0; k < dim; ++k) {
+        const bool zero = c % 7 == 3, negated = c % 5 == 1 && c > 0;
+        const int8_t v = zero ? 0 : negated ? static_cast<int8_t>(-img.features.values[(c - 1) * dim + k])
+                                            : static_cast<int8_t>(value(rng));
+        img.features.values.push_back(v);
+      }
+    }
+    std::vector<Eigen::Vector2i> pixels;
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) pixels.emplace_back(u, v);
+    }
+    Eigen::MatrixXf queries = Eigen::MatrixXf::Random(dim, 6);
+    queries.colwise().normalize();
+    const FeatureImageEncoder enc(dim);
+    auto features = enc.EncodePixels(img, pixels, 0);
+    ASSERT_TRUE(features.ok()) << features.status();
+    auto fast = enc.Similarities(img, pixels, queries, 0);
+    ASSERT_TRUE(fast.ok()) << fast.status();
+    const Eigen::MatrixXf direct = queries.transpose() * *features;
+    ASSERT_EQ(fast->cosines.rows(), 6);
+    ASSERT_EQ(fast->cosines.cols(), static_cast<Eigen::Index>(pixels.size()));
+    for (size_t n = 0; n < pixels.size(); ++n) {
+      const bool has = features->col(static_cast<Eigen::Index>(n)).norm() > 1e-4f;
+      if (!has) ++without;
+      if (has) {
+        EXPECT_TRUE(fast->has_feature[n]) << n;
+      }
+      for (int k = 0; k < 6; ++k) {
+        EXPECT_NEAR(fast->cosines(k, static_cast<Eigen::Index>(n)), direct(k, static_cast<Eigen::Index>(n)), 2e-4f)
+            << "image " << w << " x " << h << ", pixel " << n << ", query " << k;
+      }
+    }
+    // The base class's generic path (what an encoder without a patch grid gets) agrees too.
+    auto generic = enc.ImageFeatureEncoder::Similarities(img, pixels, queries, 0);
+    ASSERT_TRUE(generic.ok());
+    EXPECT_LT((generic->cosines - fast->cosines).cwiseAbs().maxCoeff(), 2e-4f);
+  }
+  EXPECT_GT(without, 0) << "the fixtures should hold pixels whose feature is zero";
+  const FeatureImageEncoder enc(4);
+  EXPECT_EQ(enc.Similarities(Basis(), {{40, 0}}, Eigen::MatrixXf::Identity(4, 2), 0).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(enc.Similarities(Basis(), {{0, 0}}, Eigen::MatrixXf::Identity(5, 2), 0).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_TRUE(enc.Validate(Basis()).ok());
+  EXPECT_FALSE(FeatureImageEncoder(8).Validate(Basis()).ok());
 }
 
 }  // namespace

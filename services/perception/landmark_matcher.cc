@@ -61,18 +61,27 @@ absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarks(const std::vector<Feat
                                                           const Eigen::MatrixXf& point_features,
                                                           const Eigen::MatrixXf& landmarks) {
   if (absl::Status s = ValidateInputs(points, point_features, landmarks); !s.ok()) return s;
-  const Eigen::Index k = landmarks.cols(), n = point_features.cols();
+  PixelSimilarities cosines;
+  if (point_features.cols() > 0) cosines.cosines = landmarks.transpose() * point_features;
+  else cosines.cosines.resize(landmarks.cols(), 0);
+  return MatchLandmarksFromCosines(points, cosines);
+}
+
+absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksFromCosines(const std::vector<FeaturePoint>& points,
+                                                                     const PixelSimilarities& cosines) {
+  const Eigen::Index k = cosines.cosines.rows(), n = cosines.cosines.cols();
+  if (n != static_cast<Eigen::Index>(points.size())) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("landmark matching: ", points.size(), " feature points but ", n, " columns of cosines"));
+  }
   std::vector<LandmarkMatch> matches;
   matches.reserve(static_cast<size_t>(k));
-  if (n == 0) {
-    for (Eigen::Index j = 0; j < k; ++j) matches.push_back(MakeMatch(static_cast<int>(j), -1, 0.0f, points));
-    return matches;
-  }
-  // K × N similarities, row-major so that each landmark's row is contiguous for the argmax.
-  using RowMajorMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  const RowMajorMatrix similarities = landmarks.transpose() * point_features;
   for (Eigen::Index j = 0; j < k; ++j) {
-    const float* row = similarities.data() + j * n;
+    if (n == 0) {
+      matches.push_back(MakeMatch(static_cast<int>(j), -1, 0.0f, points));
+      continue;
+    }
+    const float* row = cosines.cosines.data() + j * n;  // row-major: landmark j's cosines
     Eigen::Index best = 0;
     for (Eigen::Index i = 1; i < n; ++i) {
       if (row[i] > row[best]) best = i;
@@ -117,18 +126,67 @@ absl::Status ValidateLandmarkScoreOptions(const LandmarkScoreOptions& o) {
   return absl::OkStatus();
 }
 
+SoftmaxClasses MakeSoftmaxClasses(const Eigen::MatrixXf& landmarks, const Eigen::MatrixXf& background) {
+  const Eigen::Index k = landmarks.cols();
+  SoftmaxClasses out;
+  out.class_of.resize(static_cast<size_t>(k));
+  std::vector<Eigen::Index> distinct;
+  for (Eigen::Index j = 0; j < k; ++j) {
+    Eigen::Index c = 0;
+    while (c < static_cast<Eigen::Index>(distinct.size()) && landmarks.col(distinct[c]) != landmarks.col(j)) ++c;
+    if (c == static_cast<Eigen::Index>(distinct.size())) distinct.push_back(j);
+    out.class_of[static_cast<size_t>(j)] = c;
+  }
+  const auto u = static_cast<Eigen::Index>(distinct.size());
+  std::vector<Eigen::Index> kept_background;
+  if (background.rows() == landmarks.rows()) {
+    for (Eigen::Index b = 0; b < background.cols(); ++b) {
+      bool is_query = false;
+      for (Eigen::Index c = 0; c < u && !is_query; ++c) is_query = landmarks.col(distinct[c]) == background.col(b);
+      if (!is_query) kept_background.push_back(b);
+    }
+  }
+  out.features.resize(landmarks.rows(), u + static_cast<Eigen::Index>(kept_background.size()));
+  for (Eigen::Index c = 0; c < u; ++c) out.features.col(c) = landmarks.col(distinct[c]);
+  for (size_t b = 0; b < kept_background.size(); ++b) {
+    out.features.col(u + static_cast<Eigen::Index>(b)) = background.col(kept_background[b]);
+  }
+  out.distinct = u;
+  return out;
+}
+
 absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksSoftmax(const std::vector<FeaturePoint>& points,
                                                                  const Eigen::MatrixXf& point_features,
                                                                  const Eigen::MatrixXf& landmarks,
                                                                  const Eigen::MatrixXf& background, double temperature) {
   if (absl::Status s = ValidateInputs(points, point_features, landmarks); !s.ok()) return s;
-  if (!std::isfinite(temperature) || temperature <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat("landmark matching: temperature must be > 0, got ", temperature));
-  }
-  const Eigen::Index k = landmarks.cols(), n = point_features.cols();
+  const Eigen::Index n = point_features.cols();
   if (background.cols() > 0 && n > 0 && (background.rows() != point_features.rows() || !background.allFinite())) {
     return absl::InvalidArgumentError(absl::StrCat("landmark matching: background features have dimension ",
                                                    background.rows(), "; the points' is ", point_features.rows()));
+  }
+  const SoftmaxClasses classes = MakeSoftmaxClasses(landmarks, background);
+  PixelSimilarities cosines;
+  cosines.cosines.resize(classes.features.cols(), n);
+  if (n > 0) cosines.cosines = classes.features.transpose() * point_features;
+  cosines.has_feature.resize(static_cast<size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) cosines.has_feature[i] = point_features.col(i).squaredNorm() != 0;
+  return MatchSoftmaxFromCosines(points, classes, cosines, temperature);
+}
+
+absl::StatusOr<std::vector<LandmarkMatch>> MatchSoftmaxFromCosines(const std::vector<FeaturePoint>& points,
+                                                                   const SoftmaxClasses& classes,
+                                                                   const PixelSimilarities& similarities,
+                                                                   double temperature) {
+  if (!std::isfinite(temperature) || temperature <= 0) {
+    return absl::InvalidArgumentError(absl::StrCat("landmark matching: temperature must be > 0, got ", temperature));
+  }
+  const auto& cosines = similarities.cosines;  // C × N
+  const Eigen::Index k = static_cast<Eigen::Index>(classes.class_of.size()), n = cosines.cols();
+  if (n != static_cast<Eigen::Index>(points.size()) || static_cast<Eigen::Index>(similarities.has_feature.size()) != n ||
+      (n > 0 && cosines.rows() != classes.features.cols())) {
+    return absl::InvalidArgumentError(absl::StrCat("landmark matching: ", cosines.rows(), " x ", n, " cosines for ",
+                                                   classes.features.cols(), " classes and ", points.size(), " points"));
   }
   std::vector<LandmarkMatch> matches;
   matches.reserve(static_cast<size_t>(k));
@@ -136,33 +194,12 @@ absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksSoftmax(const std::vect
     for (Eigen::Index j = 0; j < k; ++j) matches.push_back(MakeMatch(static_cast<int>(j), -1, 0.0f, points));
     return matches;
   }
-  // Classes: the distinct landmark columns, then the background texts.
-  std::vector<Eigen::Index> class_of(static_cast<size_t>(k));
-  std::vector<Eigen::Index> distinct;
-  for (Eigen::Index j = 0; j < k; ++j) {
-    Eigen::Index c = 0;
-    while (c < static_cast<Eigen::Index>(distinct.size()) && landmarks.col(distinct[c]) != landmarks.col(j)) ++c;
-    if (c == static_cast<Eigen::Index>(distinct.size())) distinct.push_back(j);
-    class_of[static_cast<size_t>(j)] = c;
-  }
-  const auto u = static_cast<Eigen::Index>(distinct.size());
-  std::vector<Eigen::Index> kept_background;
-  for (Eigen::Index b = 0; b < background.cols(); ++b) {
-    bool is_query = false;
-    for (Eigen::Index c = 0; c < u && !is_query; ++c) is_query = landmarks.col(distinct[c]) == background.col(b);
-    if (!is_query) kept_background.push_back(b);
-  }
-  Eigen::MatrixXf classes(point_features.rows(), u + static_cast<Eigen::Index>(kept_background.size()));
-  for (Eigen::Index c = 0; c < u; ++c) classes.col(c) = landmarks.col(distinct[c]);
-  for (size_t b = 0; b < kept_background.size(); ++b) {
-    classes.col(u + static_cast<Eigen::Index>(b)) = background.col(kept_background[b]);
-  }
-  const Eigen::MatrixXf cosines = classes.transpose() * point_features;  // C × N
+  const Eigen::Index u = classes.distinct;
   // Probability of each distinct landmark class at each point (0 for points without a feature).
   Eigen::MatrixXf probability = Eigen::MatrixXf::Zero(u, n);
   const double inv_t = 1.0 / temperature;
   for (Eigen::Index i = 0; i < n; ++i) {
-    if (point_features.col(i).squaredNorm() == 0) continue;
+    if (!similarities.has_feature[static_cast<size_t>(i)]) continue;
     const auto col = cosines.col(i);
     const float top = col.maxCoeff();
     double z = 0;
@@ -172,7 +209,7 @@ absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksSoftmax(const std::vect
     }
   }
   for (Eigen::Index j = 0; j < k; ++j) {
-    const Eigen::Index c = class_of[static_cast<size_t>(j)];
+    const Eigen::Index c = classes.class_of[static_cast<size_t>(j)];
     Eigen::Index best = 0;
     for (Eigen::Index i = 1; i < n; ++i) {
       if (probability(c, i) > probability(c, best)) best = i;

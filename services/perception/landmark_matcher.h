@@ -8,6 +8,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "services/perception/image_feature_encoder.h"
 #include "services/perception/perception_types.h"
 
 namespace altpilot::perception {
@@ -51,6 +52,24 @@ absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksSoftmax(const std::vect
                                                                  const Eigen::MatrixXf& point_features,
                                                                  const Eigen::MatrixXf& landmarks,
                                                                  const Eigen::MatrixXf& background, double temperature);
+
+// The same two scores from cosines computed elsewhere (ImageFeatureEncoder::Similarities, K × N
+// or C × N): the matching half of MatchLandmarks, and of MatchLandmarksSoftmax over the classes of
+// MakeSoftmaxClasses. INVALID_ARGUMENT when the cosines' shape does not fit the points or classes.
+absl::StatusOr<std::vector<LandmarkMatch>> MatchLandmarksFromCosines(const std::vector<FeaturePoint>& points,
+                                                                     const PixelSimilarities& cosines);
+// The softmax's vocabulary: the distinct landmark columns, then the background texts that are no
+// query (D × C), and each landmark's class.
+struct SoftmaxClasses {
+  Eigen::MatrixXf features;
+  std::vector<Eigen::Index> class_of;  // per landmark
+  Eigen::Index distinct = 0;           // classes [0, distinct) are landmark classes
+};
+SoftmaxClasses MakeSoftmaxClasses(const Eigen::MatrixXf& landmarks, const Eigen::MatrixXf& background);
+absl::StatusOr<std::vector<LandmarkMatch>> MatchSoftmaxFromCosines(const std::vector<FeaturePoint>& points,
+                                                                   const SoftmaxClasses& classes,
+                                                                   const PixelSimilarities& cosines,
+                                                                   double temperature);
 
 // The same result by a direct loop over every (landmark, point) pair: the baseline for tests and
 // the benchmark.

@@ -66,37 +66,42 @@ absl::StatusOr<PerceptionOutput> Perception::Process(const FrameInput& frame) co
   if (frame.image && encoder_) {
     t0 = std::chrono::steady_clock::now();
     if (auto s = ValidateCameraModel(frame.camera); !s.ok()) return s;
+    if (auto s = encoder_->Validate(*frame.image); !s.ok()) return s;
     out.feature_points = ProjectIntoImage(frame.scan, frame.camera, options_.min_feature_depth_m);
     if (options_.filter_occluded) {
       out.feature_points = FilterOccludedPoints(out.feature_points, frame.camera, options_.occlusion);
     }
-    std::vector<Eigen::Vector2i> pixels;
-    pixels.reserve(out.feature_points.size());
-    for (const auto& p : out.feature_points) pixels.emplace_back(p.u, p.v);
-    auto features = encoder_->EncodePixels(*frame.image, pixels, frame.frame_seed);
-    if (!features.ok()) return features.status();
-    out.features = std::move(*features);
     out.times.features_ms = MsSince(t0);
   }
   return out;
 }
 
-absl::StatusOr<std::vector<LandmarkMatch>> Perception::Match(const PerceptionOutput& output,
+absl::StatusOr<std::vector<LandmarkMatch>> Perception::Match(const FrameInput& frame, const PerceptionOutput& output,
                                                              const Eigen::MatrixXf& landmark_features) const {
-  if (output.feature_points.empty()) {
+  if (output.feature_points.empty() || !frame.image || !encoder_) {
     std::vector<LandmarkMatch> none(landmark_features.cols());
     for (int k = 0; k < static_cast<int>(none.size()); ++k) none[k].landmark = k;
     return none;
   }
-  if (landmark_features.rows() != output.features.rows()) {
+  if (landmark_features.rows() != encoder_->dimension()) {
     return absl::InvalidArgumentError(absl::StrCat("landmark features have dimension ", landmark_features.rows(),
-                                                   "; the image encoder's is ", output.features.rows()));
+                                                   "; the image encoder's is ", encoder_->dimension()));
   }
+  if (!landmark_features.allFinite()) {
+    return absl::InvalidArgumentError("landmark matching: the landmark features have non-finite values");
+  }
+  std::vector<Eigen::Vector2i> pixels;
+  pixels.reserve(output.feature_points.size());
+  for (const auto& p : output.feature_points) pixels.emplace_back(p.u, p.v);
   if (options_.score.score == LandmarkScoreOptions::Score::kSoftmax) {
-    return MatchLandmarksSoftmax(output.feature_points, output.features, landmark_features, background_,
-                                 options_.score.temperature);
+    const SoftmaxClasses classes = MakeSoftmaxClasses(landmark_features, background_);
+    auto cosines = encoder_->Similarities(*frame.image, pixels, classes.features, frame.frame_seed);
+    if (!cosines.ok()) return cosines.status();
+    return MatchSoftmaxFromCosines(output.feature_points, classes, *cosines, options_.score.temperature);
   }
-  return MatchLandmarks(output.feature_points, output.features, landmark_features);
+  auto cosines = encoder_->Similarities(*frame.image, pixels, landmark_features, frame.frame_seed);
+  if (!cosines.ok()) return cosines.status();
+  return MatchLandmarksFromCosines(output.feature_points, *cosines);
 }
 
 GroundSamples SampleGroundPoints(const std::vector<ScanPoint>& scan, const std::vector<PointLabel>& labels,

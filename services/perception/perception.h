@@ -49,8 +49,7 @@ struct PerceptionOutput {
   std::vector<PointLabel> labels;       // one per scan point
   Grid road_mask;                       // 1 = road
   Grid esdf;                            // meters, positive on road
-  std::vector<FeaturePoint> feature_points;  // the set L
-  Eigen::MatrixXf features;             // D × |L|, unit columns
+  std::vector<FeaturePoint> feature_points;  // the set L (their features: Perception::Match)
   int road_points = 0;
   StageTimes times;
 };
@@ -77,9 +76,11 @@ class Perception {
                                                            std::shared_ptr<const text::TextEncoder> text_encoder = nullptr);
 
   absl::StatusOr<PerceptionOutput> Process(const FrameInput& frame) const;
-  // Algorithm 1's matching step for K landmark features (columns, D × K) against a processed frame,
-  // scored as options().score says.
-  absl::StatusOr<std::vector<LandmarkMatch>> Match(const PerceptionOutput& output,
+  // Algorithm 1's matching step for K landmark features (columns, D × K, unit norm) against a
+  // processed frame (`output` of Process(frame)), scored as options().score says: the cosines of
+  // the queries with the features at L's pixels, from the image encoder
+  // (ImageFeatureEncoder::Similarities; no D × |L| feature matrix is built).
+  absl::StatusOr<std::vector<LandmarkMatch>> Match(const FrameInput& frame, const PerceptionOutput& output,
                                                    const Eigen::MatrixXf& landmark_features) const;
 
   int feature_dimension() const { return encoder_ ? encoder_->dimension() : 0; }

@@ -70,7 +70,7 @@ absl::Status ProcessRequest(const Perception& perception, const text::TextEncode
       }
     }
     const auto t0 = std::chrono::steady_clock::now();
-    auto matches = perception.Match(*out, queries);
+    auto matches = perception.Match(*input, *out, queries);
     if (!matches.ok()) return matches.status();
     matching_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     for (const auto& m : *matches) {
