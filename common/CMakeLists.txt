@@ -36,3 +36,8 @@ altpilot_library(altpilot_mcap SRCS mcap/mcap.cc
   DEPS absl::status absl::statusor
   PRIVATE_DEPS PkgConfig::ZSTD ZLIB::ZLIB absl::strings)
 altpilot_test(mcap_test SRCS mcap/mcap_test.cc DEPS altpilot_mcap)
+
+altpilot_library(altpilot_grid_codec SRCS grid/grid_codec.cc
+  DEPS altpilot_common_proto absl::status absl::statusor
+  PRIVATE_DEPS PkgConfig::ZSTD absl::strings)
+altpilot_test(grid_codec_test SRCS grid/grid_codec_test.cc DEPS altpilot_grid_codec PkgConfig::ZSTD)

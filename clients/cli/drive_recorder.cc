@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "common/grid/grid_codec.h"
 #include "foxglove/foxglove.pb.h"
 
 namespace altpilot::cli {
@@ -318,9 +319,13 @@ void DriveRecorder::Record(const Tick& rec) {
     f->set_name("esdf_cm");
     f->set_offset(0);
     f->set_type(foxglove::PackedElementField::INT16);
+    // The cells as perception sent them (float or already quantized); a malformed grid is left out.
+    const absl::StatusOr<std::vector<float>> cells = grid::Cells(g, uint64_t{1} << 24, "perception.esdf");
     std::string data;
-    data.reserve(static_cast<size_t>(g.data_size()) * 2);
-    for (float v : g.data()) {
+    const std::vector<float> none;
+    const std::vector<float>& values = cells.ok() ? *cells : none;
+    data.reserve(values.size() * 2);
+    for (float v : values) {
       const double cm = std::isfinite(v) ? std::clamp(std::round(v * 100.0), -32767.0, 32767.0) : 0.0;
       const int16_t q = static_cast<int16_t>(cm);
       char b[2];
@@ -328,7 +333,7 @@ void DriveRecorder::Record(const Tick& rec) {
       data.append(b, 2);
     }
     grid.set_data(std::move(data));
-    (void)Put("/esdf", t, grid);
+    if (cells.ok()) (void)Put("/esdf", t, grid);
   }
   auto path = [&](const google::protobuf::RepeatedPtrField<v1::Point2>& points, const char* topic) {
     foxglove::PosesInFrame poses;

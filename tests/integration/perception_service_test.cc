@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "altpilot/v1/perception.grpc.pb.h"
+#include "common/grid/grid_codec.h"
 #include "common/rpc/client.h"
 #include "services/map/road_map.h"
 #include "services/map/testing/osm_fixtures.h"
@@ -77,12 +78,18 @@ TEST_F(PerceptionServiceTest, ProcessGivesEsdfAndMatches) {
   // 30 m × 15 m at 0.1 m: columns along x, rows along y.
   EXPECT_EQ(res.esdf().cols(), 300u);
   EXPECT_EQ(res.esdf().rows(), 150u);
-  EXPECT_EQ(res.esdf().data_size(), 300 * 150);
+  // Sent quantized (1 cm steps, zstd): a small fraction of the 180 kB of float cells.
+  EXPECT_EQ(res.esdf().data_size(), 0);
+  EXPECT_DOUBLE_EQ(res.esdf().quantum_m(), 0.01);
+  EXPECT_LT(res.esdf().cells_q16_zstd().size(), 300u * 150u);  // under a byte a cell
+  const absl::StatusOr<std::vector<float>> cells = grid::Cells(res.esdf(), 1u << 24, "esdf");
+  ASSERT_TRUE(cells.ok()) << cells.status();
+  ASSERT_EQ(cells->size(), 300u * 150u);
   EXPECT_DOUBLE_EQ(res.esdf().origin().x(), -10.0);
   // The car stands on the road: the ESDF under the rear axle is positive.
   const int col = static_cast<int>((0.0 - res.esdf().origin().x()) / res.esdf().resolution_m());
   const int row = static_cast<int>((0.0 - res.esdf().origin().y()) / res.esdf().resolution_m());
-  EXPECT_GT(res.esdf().data(row * res.esdf().cols() + col), 0.0f);
+  EXPECT_GT((*cells)[static_cast<size_t>(row) * res.esdf().cols() + col], 0.0f);
   EXPECT_GT(res.road_points(), 500u);
   EXPECT_GT(res.feature_points(), 500u);
   ASSERT_EQ(res.matches_size(), 2);

@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "absl/strings/str_cat.h"
+#include "common/grid/grid_codec.h"
 
 namespace altpilot::localization::server {
 namespace {
@@ -39,11 +40,8 @@ absl::StatusOr<perception::Grid> GridFromProto(const v1::Grid2& g) {
   if (g.origin().theta() != 0.0) {
     return absl::InvalidArgumentError("perception.esdf: a rotated grid origin is not supported (theta must be 0)");
   }
-  const uint64_t cells = static_cast<uint64_t>(g.rows()) * g.cols();
-  if (cells != static_cast<uint64_t>(g.data_size()) || cells > (1u << 24)) {
-    return absl::InvalidArgumentError(absl::StrCat("perception.esdf: ", g.rows(), "×", g.cols(), " cells but ",
-                                                   g.data_size(), " values (at most 16M cells)"));
-  }
+  auto cells = grid::Cells(g, 1u << 24, "perception.esdf");
+  if (!cells.ok()) return cells.status();
   perception::Grid grid;
   grid.x_min = g.origin().x();
   grid.y_min = g.origin().y();
@@ -51,10 +49,10 @@ absl::StatusOr<perception::Grid> GridFromProto(const v1::Grid2& g) {
   // Grid2 rows run along y and columns along x; Grid's rows run along x: transpose.
   grid.rows = static_cast<int>(g.cols());
   grid.cols = static_cast<int>(g.rows());
-  grid.data.resize(cells);
+  grid.data.resize(cells->size());
   for (int r2 = 0; r2 < static_cast<int>(g.rows()); ++r2) {
     for (int c2 = 0; c2 < static_cast<int>(g.cols()); ++c2) {
-      grid.at(c2, r2) = g.data(r2 * static_cast<int>(g.cols()) + c2);
+      grid.at(c2, r2) = (*cells)[static_cast<size_t>(r2) * g.cols() + c2];
     }
   }
   return grid;

@@ -22,7 +22,7 @@ absl::Status ProcessRequest(const Perception& perception, const text::TextEncode
   auto out = perception.Process(*input);
   if (!out.ok()) return out.status();
 
-  *resp->mutable_esdf() = ToProto(out->esdf);
+  *resp->mutable_esdf() = ToProto(out->esdf, kEsdfQuantumM);
   if (req.include_road_mask()) *resp->mutable_road_mask() = ToProto(out->road_mask);
   if (req.include_point_labels()) {
     for (PointLabel l : out->labels) resp->add_point_labels(static_cast<uint32_t>(l));

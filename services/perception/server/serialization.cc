@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include "absl/strings/str_cat.h"
+#include "common/grid/grid_codec.h"
 #include "services/perception/feature_image_encoder.h"
 
 namespace altpilot::perception::server {
@@ -101,7 +102,7 @@ absl::StatusOr<FrameInput> FromProto(const v1::SensorFrame& frame, size_t max_po
   return in;
 }
 
-v1::Grid2 ToProto(const Grid& g) {
+v1::Grid2 ToProto(const Grid& g, double quantum_m) {
   v1::Grid2 out;
   out.mutable_origin()->set_x(g.x_min);
   out.mutable_origin()->set_y(g.y_min);
@@ -110,10 +111,14 @@ v1::Grid2 ToProto(const Grid& g) {
   // Grid2 rows run along y, columns along x: transpose.
   out.set_rows(static_cast<uint32_t>(g.cols));
   out.set_cols(static_cast<uint32_t>(g.rows));
-  out.mutable_data()->Resize(g.rows * g.cols, 0.0f);
-  float* data = out.mutable_data()->mutable_data();
+  std::vector<float> cells(static_cast<size_t>(g.rows) * g.cols);
   for (int r = 0; r < g.rows; ++r) {
-    for (int c = 0; c < g.cols; ++c) data[static_cast<size_t>(c) * g.rows + r] = g.at(r, c);
+    for (int c = 0; c < g.cols; ++c) cells[static_cast<size_t>(c) * g.rows + r] = g.at(r, c);
+  }
+  if (quantum_m > 0) {
+    grid::SetQuantizedCells(cells, quantum_m, &out);
+  } else {
+    out.mutable_data()->Add(cells.begin(), cells.end());
   }
   return out;
 }

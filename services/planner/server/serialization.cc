@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "common/grid/grid_codec.h"
 
 namespace altpilot::planner::server {
 
@@ -28,19 +29,15 @@ absl::StatusOr<EsdfGrid> EsdfFromProto(const v1::Grid2& g, const std::string& fi
     return absl::InvalidArgumentError(
         absl::StrCat(field, ".resolution_m = ", g.resolution_m(), " must be finite and > 0"));
   }
-  const uint64_t cells = static_cast<uint64_t>(g.rows()) * g.cols();
-  if (cells != static_cast<uint64_t>(g.data_size()) || cells > kMaxEsdfCells) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ": ", g.rows(), "×", g.cols(), " cells but ", g.data_size(),
-                                                   " values (rows·cols must equal the data size, at most ",
-                                                   kMaxEsdfCells, " cells)"));
-  }
+  auto cells = grid::Cells(g, kMaxEsdfCells, field);
+  if (!cells.ok()) return cells.status();
   EsdfGrid out;
   out.x_min = g.origin().x();
   out.y_min = g.origin().y();
   out.resolution_m = g.resolution_m();
   out.rows = static_cast<int>(g.rows());
   out.cols = static_cast<int>(g.cols());
-  out.data.assign(g.data().begin(), g.data().end());
+  out.data = std::move(*cells);
   return out;
 }
 
@@ -73,7 +70,7 @@ absl::StatusOr<PlanTick> FromProto(const v1::PlanRequest& r) {
   }
   t.max_speed_m_s = r.max_speed_m_s();
   const v1::Grid2& g = r.esdf();
-  if (r.has_esdf() && !(g.rows() == 0 && g.cols() == 0 && g.data_size() == 0)) {
+  if (r.has_esdf() && !(g.rows() == 0 && g.cols() == 0 && g.data_size() == 0 && g.cells_q16_zstd().empty())) {
     auto esdf = EsdfFromProto(g, "esdf");
     if (!esdf.ok()) return esdf.status();
     t.esdf = std::make_shared<const EsdfGrid>(std::move(*esdf));
