@@ -34,8 +34,11 @@ namespace {
 
 bool Positive(double v) { return std::isfinite(v) && v > 0; }
 
+// sqrt of the sum of squares, not std::hypot: the points are meters from the sensor, far from
+// overflow, and hypot's guarded form was the segmentation's largest single cost.
 float HorizontalDistance(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-  return std::hypot(a.x() - b.x(), a.y() - b.y());
+  const float dx = a.x() - b.x(), dy = a.y() - b.y();
+  return std::sqrt(dx * dx + dy * dy);
 }
 
 // Slope angle (radians) of the segment a → b: rise over horizontal run.

@@ -178,8 +178,10 @@ QuantizedFeatureImage Quantize(const FeatureImage& image) {
   for (float v : image.values) max_abs = std::max(max_abs, std::abs(v));
   q.scale = max_abs > 0 ? max_abs / 127.0f : 1.0f;
   q.values.resize(image.values.size());
+  // Rounded half away from zero (std::lround's rule) without its libm call: |v| / scale <= 127.
   for (size_t i = 0; i < image.values.size(); ++i) {
-    q.values[i] = static_cast<int8_t>(std::clamp(std::lround(image.values[i] / q.scale), -127L, 127L));
+    const float v = std::clamp(image.values[i] / q.scale, -127.0f, 127.0f);
+    q.values[i] = static_cast<int8_t>(v + (v < 0 ? -0.5f : 0.5f));
   }
   return q;
 }

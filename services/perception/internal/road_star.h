@@ -26,7 +26,8 @@ inline std::vector<std::vector<int>> SortIntoSectors(const std::vector<ScanPoint
   range.resize(scan.size());
   for (size_t i = 0; i < scan.size(); ++i) {
     const Eigen::Vector3f& p = scan[i].xyz;
-    range[i] = static_cast<float>(std::hypot(p.x() - ox, p.y() - oy));
+    const double dx = p.x() - ox, dy = p.y() - oy;
+    range[i] = static_cast<float>(std::sqrt(dx * dx + dy * dy));  // meters: no overflow to guard as hypot does
     by_sector[SectorOf(p.x(), p.y(), ox, oy, sectors)].push_back(static_cast<int>(i));
   }
   for (auto& s : by_sector) {
