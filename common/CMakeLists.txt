@@ -37,7 +37,13 @@ altpilot_library(altpilot_mcap SRCS mcap/mcap.cc
   PRIVATE_DEPS PkgConfig::ZSTD ZLIB::ZLIB absl::strings)
 altpilot_test(mcap_test SRCS mcap/mcap_test.cc DEPS altpilot_mcap)
 
+altpilot_library(altpilot_zstd_frame SRCS codec/zstd_frame.cc
+  DEPS absl::statusor PRIVATE_DEPS PkgConfig::ZSTD absl::status absl::strings)
 altpilot_library(altpilot_grid_codec SRCS grid/grid_codec.cc
   DEPS altpilot_common_proto absl::status absl::statusor
-  PRIVATE_DEPS PkgConfig::ZSTD absl::strings)
+  PRIVATE_DEPS altpilot_zstd_frame absl::strings)
 altpilot_test(grid_codec_test SRCS grid/grid_codec_test.cc DEPS altpilot_grid_codec PkgConfig::ZSTD)
+altpilot_library(altpilot_scan_codec SRCS lidar/scan_codec.cc
+  DEPS altpilot_vehicle_proto absl::status
+  PRIVATE_DEPS altpilot_zstd_frame absl::strings)
+altpilot_test(scan_codec_test SRCS lidar/scan_codec_test.cc DEPS altpilot_scan_codec PkgConfig::ZSTD)

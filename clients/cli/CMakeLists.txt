@@ -7,7 +7,7 @@ altpilot_library(altpilot_stack SRCS stack.cc mission_runner.cc drive_recorder.c
   DEPS altpilot_mcap altpilot_foxglove_proto
        altpilot_map_server altpilot_sim_server altpilot_perception_server altpilot_localization_server
        altpilot_planner_server altpilot_pilot_server altpilot_goal_gateway_server altpilot_planner nlohmann_json::nlohmann_json
-  PRIVATE_DEPS altpilot_pilot_proto altpilot_sim_proto altpilot_map_proto altpilot_grid_codec absl::strings)
+  PRIVATE_DEPS altpilot_pilot_proto altpilot_sim_proto altpilot_map_proto altpilot_grid_codec altpilot_scan_codec absl::strings)
 
 altpilot_executable(altpilot
   SRCS main.cc exit.cc map_commands.cc landmark_commands.cc serve_commands.cc town_command.cc demo_command.cc

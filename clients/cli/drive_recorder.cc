@@ -14,6 +14,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/grid/grid_codec.h"
+#include "common/lidar/scan_codec.h"
 #include "foxglove/foxglove.pb.h"
 
 namespace altpilot::cli {
@@ -212,8 +213,12 @@ void DriveRecorder::Record(const Tick& rec) {
   }
   if (tick.initialize != nullptr) (void)Put("/localization/initialize", t, *tick.initialize);
   // The scan goes once, as Foxglove's point cloud (x, y, z, intensity, ring, azimuth: every
-  // array of the scan, bit for bit); the frame keeps the rest (extrinsics, camera, odometry).
-  const v1::LidarScan& scan = tick.frame->lidar();
+  // array of the scan, bit for bit, a packed scan as perception unpacks it); the frame keeps the
+  // rest (extrinsics, camera, odometry).
+  v1::LidarScan unpacked;
+  const bool unpack_ok =
+      lidar::UnpackScan(tick.frame->lidar(), uint64_t{1} << 22, "frame.lidar", &unpacked).ok();
+  const v1::LidarScan& scan = unpack_ok ? unpacked : tick.frame->lidar();
   const int n = scan.x_size();
   const bool packed =
       n > 0 && scan.y_size() == n && scan.z_size() == n && (scan.intensity_size() == n || scan.intensity_size() == 0) &&
@@ -222,6 +227,7 @@ void DriveRecorder::Record(const Tick& rec) {
     v1::SensorFrame frame = *tick.frame;
     v1::LidarScan* l = frame.mutable_lidar();
     l->clear_x(), l->clear_y(), l->clear_z(), l->clear_intensity(), l->clear_ring(), l->clear_azimuth();
+    l->clear_points_q_zstd(), l->clear_quantum_m(), l->clear_point_count();
     (void)Put("/vehicle/frame", t, frame);
     foxglove::PointCloud cloud;
     Stamp(time_s, cloud.mutable_timestamp());

@@ -1,13 +1,12 @@
 #include "common/grid/grid_codec.h"
 
-#include <zstd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
 
 #include "absl/strings/str_cat.h"
+#include "common/codec/zstd_frame.h"
 
 namespace altpilot::grid {
 
@@ -30,10 +29,7 @@ void SetQuantizedCells(const std::vector<float>& cells, double quantum_m, v1::Gr
     raw[2 * i] = static_cast<char>(deltas[i] & 0xff);
     raw[2 * i + 1] = static_cast<char>(deltas[i] >> 8);
   }
-  std::string packed(ZSTD_compressBound(raw.size()), '\0');
-  const size_t size = ZSTD_compress(packed.data(), packed.size(), raw.data(), raw.size(), 1);
-  // Compressing into a buffer of ZSTD_compressBound bytes at a valid level cannot fail.
-  packed.resize(ZSTD_isError(size) ? 0 : size);
+  std::string packed = codec::CompressFrame(raw, 1);
   grid->clear_data();
   grid->set_cells_q16_zstd(std::move(packed));
   grid->set_quantum_m(quantum_m);
@@ -48,7 +44,8 @@ absl::StatusOr<std::vector<float>> Cells(const v1::Grid2& grid, uint64_t max_cel
   if (grid.cells_q16_zstd().empty()) {
     if (n != static_cast<uint64_t>(grid.data_size())) {
       return absl::InvalidArgumentError(absl::StrCat(field, ": ", grid.rows(), "×", grid.cols(), " cells but ",
-                                                     grid.data_size(), " values (rows·cols must equal the data size)"));
+                                                     grid.data_size(),
+                                                     " values (rows·cols must equal the data size)"));
     }
     return std::vector<float>(grid.data().begin(), grid.data().end());
   }
@@ -59,25 +56,17 @@ absl::StatusOr<std::vector<float>> Cells(const v1::Grid2& grid, uint64_t max_cel
   if (!std::isfinite(quantum) || quantum <= 0) {
     return absl::InvalidArgumentError(absl::StrCat(field, ".quantum_m = ", quantum, " must be finite and > 0"));
   }
-  const std::string& packed = grid.cells_q16_zstd();
-  const unsigned long long declared = ZSTD_getFrameContentSize(packed.data(), packed.size());
-  if (declared == ZSTD_CONTENTSIZE_ERROR || declared == ZSTD_CONTENTSIZE_UNKNOWN || declared != n * 2) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".cells_q16_zstd: not a zstd frame of ", n * 2,
-                                                   " bytes (", grid.rows(), "×", grid.cols(), " int16 cells)"));
-  }
-  std::string raw(n * 2, '\0');
-  const size_t size = ZSTD_decompress(raw.data(), raw.size(), packed.data(), packed.size());
-  if (ZSTD_isError(size) || size != raw.size()) {
-    return absl::InvalidArgumentError(absl::StrCat(field, ".cells_q16_zstd: corrupt zstd data (",
-                                                   ZSTD_isError(size) ? ZSTD_getErrorName(size) : "short", ")"));
-  }
+  const absl::StatusOr<std::string> raw =
+      codec::DecompressFrame(grid.cells_q16_zstd(), n * 2,
+                             absl::StrCat(field, ".cells_q16_zstd (", grid.rows(), "×", grid.cols(), " int16 cells)"));
+  if (!raw.ok()) return raw.status();
   std::vector<float> cells(n);
   const uint64_t cols = grid.cols();
   uint16_t previous = 0;
   for (uint64_t i = 0; i < n; ++i) {
     if (i % cols == 0) previous = 0;
-    const auto delta = static_cast<uint16_t>(static_cast<uint8_t>(raw[2 * i]) |
-                                             static_cast<uint16_t>(static_cast<uint8_t>(raw[2 * i + 1])) << 8);
+    const auto delta = static_cast<uint16_t>(static_cast<uint8_t>((*raw)[2 * i]) |
+                                             static_cast<uint16_t>(static_cast<uint8_t>((*raw)[2 * i + 1])) << 8);
     previous = static_cast<uint16_t>(previous + delta);
     cells[i] = static_cast<float>(static_cast<int16_t>(previous) * quantum);
   }

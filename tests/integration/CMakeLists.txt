@@ -16,9 +16,9 @@ if(TARGET health_command_test)
   target_compile_definitions(health_command_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 altpilot_test(sim_service_test SRCS sim_service_test.cc
-  DEPS altpilot_sim_server altpilot_town altpilot_map_test_fixtures LABELS integration)
+  DEPS altpilot_sim_server altpilot_scan_codec altpilot_town altpilot_map_test_fixtures LABELS integration)
 altpilot_test(perception_service_test SRCS perception_service_test.cc
-  DEPS altpilot_perception_server altpilot_grid_codec altpilot_sim_server altpilot_town altpilot_map_test_fixtures LABELS integration)
+  DEPS altpilot_perception_server altpilot_grid_codec altpilot_scan_codec altpilot_sim_server altpilot_town altpilot_map_test_fixtures LABELS integration)
 altpilot_test(localization_service_test SRCS localization_service_test.cc
   DEPS altpilot_localization_server altpilot_localization_testing altpilot_map_server altpilot_town
        altpilot_map_test_fixtures LABELS integration)

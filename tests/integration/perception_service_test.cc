@@ -7,6 +7,7 @@
 
 #include "altpilot/v1/perception.grpc.pb.h"
 #include "common/grid/grid_codec.h"
+#include "common/lidar/scan_codec.h"
 #include "common/rpc/client.h"
 #include "services/map/road_map.h"
 #include "services/map/testing/osm_fixtures.h"
@@ -110,18 +111,32 @@ TEST_F(PerceptionServiceTest, BadFramesGetClearStatuses) {
   EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(st.error_message().find("empty"), std::string::npos) << st.error_message();
 
+  // The float form of the simulator's packed scan, for edits point by point.
+  v1::SensorFrame floats = *frame_;
+  ASSERT_TRUE(lidar::UnpackScan(frame_->lidar(), 1 << 20, "lidar", floats.mutable_lidar()).ok());
+  v1::ProcessRequest as_floats;
+  *as_floats.mutable_frame() = floats;
+  EXPECT_TRUE(Process(as_floats, &res).ok()) << "the float form is read as well";
+
+  v1::ProcessRequest corrupt;
+  *corrupt.mutable_frame() = *frame_;
+  corrupt.mutable_frame()->mutable_lidar()->mutable_points_q_zstd()->resize(100);
+  st = Process(corrupt, &res);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("frame.lidar"), std::string::npos) << st.error_message();
+
   v1::ProcessRequest nan;
-  *nan.mutable_frame() = *frame_;
+  *nan.mutable_frame() = floats;
   nan.mutable_frame()->mutable_lidar()->set_x(3, std::nanf(""));
   EXPECT_EQ(Process(nan, &res).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
 
   v1::ProcessRequest ragged;
-  *ragged.mutable_frame() = *frame_;
+  *ragged.mutable_frame() = floats;
   ragged.mutable_frame()->mutable_lidar()->mutable_y()->RemoveLast();
   EXPECT_EQ(Process(ragged, &res).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
 
   v1::ProcessRequest huge;
-  *huge.mutable_frame() = *frame_;
+  *huge.mutable_frame() = floats;
   auto* l = huge.mutable_frame()->mutable_lidar();
   while (l->x_size() <= 100000) {
     l->add_x(1);

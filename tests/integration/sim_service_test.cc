@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "altpilot/v1/sim.grpc.pb.h"
+#include "common/lidar/scan_codec.h"
 #include "common/rpc/client.h"
 #include "services/map/road_map.h"
 #include "services/map/testing/osm_fixtures.h"
@@ -95,9 +96,15 @@ TEST_F(SimServiceTest, ResetStepAndTruth) {
   for (int i = 0; i < 20; ++i) ASSERT_TRUE(Step(0.4, 0.0, 0.1, &frame).ok());
   EXPECT_EQ(frame.sequence(), 19u);
   EXPECT_NEAR(frame.time_s(), 2.0, 1e-9);
-  EXPECT_GT(frame.lidar().x_size(), 10000);
-  EXPECT_EQ(frame.lidar().x_size(), frame.lidar().ring_size());
-  EXPECT_EQ(frame.lidar().channels(), 16u);
+  // The scan arrives packed (common/lidar/scan_codec.h) and unpacks to parallel arrays.
+  EXPECT_EQ(frame.lidar().x_size(), 0);
+  EXPECT_GT(frame.lidar().points_q_zstd().size(), 0u);
+  v1::LidarScan scan;
+  ASSERT_TRUE(lidar::UnpackScan(frame.lidar(), 1 << 20, "lidar", &scan).ok());
+  EXPECT_GT(scan.x_size(), 10000);
+  EXPECT_EQ(scan.x_size(), scan.ring_size());
+  EXPECT_EQ(scan.channels(), 16u);
+  std::printf("scan: %d points, %zu bytes packed\n", scan.x_size(), frame.lidar().ByteSizeLong());
   const auto& cam = frame.camera();
   const auto& fi = cam.features();
   EXPECT_GT(fi.dimension(), 0u);
@@ -110,7 +117,7 @@ TEST_F(SimServiceTest, ResetStepAndTruth) {
   auto ctx = rpc::MakeClientContext(milliseconds(5000));
   ASSERT_TRUE(stub_->GetTruth(ctx.get(), v1::GetTruthRequest(), &truth).ok());
   EXPECT_GT(truth.distance_m(), 1.0);
-  EXPECT_EQ(truth.point_class_size(), frame.lidar().x_size());
+  EXPECT_EQ(truth.point_class_size(), scan.x_size());
   // Most of the returns near a car on a road are road.
   int road = 0;
   for (uint32_t c : truth.point_class()) road += c == 1;

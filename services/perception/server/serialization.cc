@@ -6,6 +6,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "common/grid/grid_codec.h"
+#include "common/lidar/scan_codec.h"
 #include "services/perception/feature_image_encoder.h"
 
 namespace altpilot::perception::server {
@@ -39,7 +40,12 @@ Eigen::Isometry3d FromProto(const v1::Extrinsics& e) {
 
 absl::StatusOr<FrameInput> FromProto(const v1::SensorFrame& frame, size_t max_points) {
   FrameInput in;
-  const auto& l = frame.lidar();
+  v1::LidarScan unpacked;  // a packed scan's points (the simulator's); a float scan is read in place
+  const bool packed = !frame.lidar().points_q_zstd().empty();
+  if (packed) {
+    if (auto s = lidar::UnpackScan(frame.lidar(), max_points, "frame.lidar", &unpacked); !s.ok()) return s;
+  }
+  const auto& l = packed ? unpacked : frame.lidar();
   const int n = l.x_size();
   if (n == 0) return absl::InvalidArgumentError("the frame's LiDAR scan is empty");
   if (static_cast<size_t>(n) > max_points) {

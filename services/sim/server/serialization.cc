@@ -5,6 +5,7 @@
 #include <google/protobuf/util/time_util.h>
 
 #include "absl/strings/str_cat.h"
+#include "common/lidar/scan_codec.h"
 
 namespace altpilot::sim::server {
 namespace {
@@ -59,6 +60,7 @@ v1::SensorFrame ToProto(const SensorFrame& f, const Scenario& scenario) {
     }
     *l->mutable_extrinsics() = ToProto(scenario.lidar.mount);
     l->set_channels(scenario.lidar.channels);
+    lidar::PackScan(lidar::kScanQuantumM, l);  // a scan that does not fit the packed form stays floats
   }
   if (scenario.camera_enabled) {
     auto* c = out.mutable_camera();
