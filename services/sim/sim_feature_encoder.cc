@@ -174,16 +174,17 @@ QuantizedFeatureImage Quantize(const FeatureImage& image) {
   q.dimension = image.dimension;
   q.image_width = image.image_width;
   q.image_height = image.image_height;
-  // Eigen's array expressions vectorize these two passes over the frame's values (~300k).
+  // Eigen's reduction vectorizes the first pass over the frame's values (~300k).
   const Eigen::Map<const Eigen::ArrayXf> values(image.values.data(), static_cast<Eigen::Index>(image.values.size()));
   const float max_abs = values.size() > 0 ? values.abs().maxCoeff() : 0.0f;
   q.scale = max_abs > 0 ? max_abs / 127.0f : 1.0f;
   q.values.resize(image.values.size());
-  // Rounded half away from zero (std::lround's rule): |v| / scale <= 127, and v ± 0.5 is exact in
-  // double, so the truncation rounds as lround does.
-  const Eigen::ArrayXd steps = (values / q.scale).max(-127.0f).min(127.0f).cast<double>();
-  const Eigen::ArrayXi rounded = (steps < 0).select(steps - 0.5, steps + 0.5).cast<int>();
-  Eigen::Map<Eigen::Array<int8_t, Eigen::Dynamic, 1>>(q.values.data(), rounded.size()) = rounded.cast<int8_t>();
+  // Rounded half away from zero (std::lround's rule) without its libm call: |v| / scale <= 127,
+  // and v ± 0.5 is exact in double, so the truncation rounds as lround does.
+  for (size_t i = 0; i < image.values.size(); ++i) {
+    const double v = std::clamp(image.values[i] / q.scale, -127.0f, 127.0f);
+    q.values[i] = static_cast<int8_t>(static_cast<int>(v + std::copysign(0.5, v)));  // no branch to mispredict
+  }
   return q;
 }
 
