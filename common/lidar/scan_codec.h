@@ -19,8 +19,9 @@ namespace altpilot::lidar {
 inline constexpr double kScanQuantumM = 0.005;
 
 // Moves `scan`'s arrays into the packed form at `quantum_m` (> 0) when every point fits it (finite
-// coordinates within ±32767 steps, azimuth in [0, 2π), intensity in [0, 1], ring ≤ 255, arrays of
-// one length); otherwise leaves the scan as it is. Returns whether it packed.
+// coordinates within ±32767 steps, azimuth in [0, 2π) (within half a step of 2π it is stored as 0),
+// intensity in [0, 1], ring ≤ 255, arrays of one length); otherwise leaves the scan as it is.
+// Returns whether it packed.
 bool PackScan(double quantum_m, v1::LidarScan* scan);
 
 // `scan` with its points in the float arrays, from either form (a float scan is copied as it is).

@@ -118,7 +118,7 @@ absl::StatusOr<PixelSimilarities> FeatureImageEncoder::Similarities(const Camera
     quads.push_back(*q);
   }
   // The patches as float columns (the int8 values; the scale cancels in the cosine). Their dot
-  // products are sums of integer products below 2^24, exact in float.
+  // products are sums of integer products, exact in float up to D = 1,040 (127² · D < 2^24).
   const Eigen::MatrixXf patches =
       Eigen::Map<const Eigen::Matrix<int8_t, Eigen::Dynamic, Eigen::Dynamic>>(f.values.data(), f.dimension, cells)
           .cast<float>();
@@ -147,6 +147,19 @@ absl::StatusOr<PixelSimilarities> FeatureImageEncoder::Similarities(const Camera
                         q.wd * q.wd * self[q.d] +
                         2 * (q.wa * q.wb * r[q.a] + q.wa * q.wc * dn[q.a] + q.wa * q.wd * dr[q.a] +
                              q.wb * q.wc * x[q.a] + q.wb * q.wd * dn[q.b] + q.wc * q.wd * r[q.c]);
+    // A blend that cancels (neighbouring patches of opposite features) loses the Gram form's
+    // precision: such a point's feature is blended and normed directly, as EncodePixels does.
+    const float unmixed = q.wa * q.wa * self[q.a] + q.wb * q.wb * self[q.b] + q.wc * q.wc * self[q.c] +
+                          q.wd * q.wd * self[q.d];
+    if (norm2 < 1e-3f * unmixed) {
+      const Eigen::VectorXf blend = q.wa * patches.col(q.a) + q.wb * patches.col(q.b) + q.wc * patches.col(q.c) +
+                                    q.wd * patches.col(q.d);
+      const float norm = blend.norm();
+      if (!(norm > 0)) continue;
+      out.has_feature[static_cast<size_t>(i)] = 1;
+      out.cosines.col(i) = queries.transpose() * (blend / norm);
+      continue;
+    }
     if (!(norm2 > 0)) continue;
     out.has_feature[static_cast<size_t>(i)] = 1;
     const float inv = 1.0f / std::sqrt(norm2);
