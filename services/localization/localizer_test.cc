@@ -295,8 +295,8 @@ TEST(Localizer, KidnappedCarIsDetectedAsLost) {
 }
 
 // Disabled: the recovery after the kidnap is not robust. At 2de159d it happened for seed 1 only
-// (292 m after the kidnap, tick 233 of 260) and for none of seeds 2-6; a change of 1e-7 in the
-// landmark cosines or the ESDF's 1 cm wire quantum is enough to lose seed 1 too. Re-localizing
+// (292 m after the kidnap, tick 233 of 260) and for none of seeds 2-6; rounding-level changes
+// (landmark cosines within 4e-7, sqrt for hypot in the segmentation) lose seed 1 too. Re-localizing
 // within 150 m of a kidnap is a target (docs/localization.md, "Kidnapped car"); run it
 // with --gtest_also_run_disabled_tests.
 TEST(Localizer, DISABLED_KidnappedCarRecovers) {
