@@ -215,10 +215,10 @@ void DriveRecorder::Record(const Tick& rec) {
   // The scan goes once, as Foxglove's point cloud (x, y, z, intensity, ring, azimuth: every
   // array of the scan, bit for bit, a packed scan as perception unpacks it); the frame keeps the
   // rest (extrinsics, camera, odometry).
-  v1::LidarScan unpacked;
-  const bool unpack_ok =
-      lidar::UnpackScan(tick.frame->lidar(), uint64_t{1} << 22, "frame.lidar", &unpacked).ok();
-  const v1::LidarScan& scan = unpack_ok ? unpacked : tick.frame->lidar();
+  v1::LidarScan unpacked;  // a float scan is read in place; a corrupt packed one is kept as sent
+  const bool unpack = !tick.frame->lidar().points_q_zstd().empty() &&
+                      lidar::UnpackScan(tick.frame->lidar(), uint64_t{1} << 22, "frame.lidar", &unpacked).ok();
+  const v1::LidarScan& scan = unpack ? unpacked : tick.frame->lidar();
   const int n = scan.x_size();
   const bool packed =
       n > 0 && scan.y_size() == n && scan.z_size() == n && (scan.intensity_size() == n || scan.intensity_size() == 0) &&
