@@ -200,7 +200,8 @@ absl::Status ParticleFilter::InitializeGlobal() {
   particles_.clear();
   particles_.reserve(poses.size());
   for (const geo::Pose2& p : poses) {
-    particles_.push_back({p.x(), p.y(), p.theta(), 0.0, SampleScale(options_.motion, rng_)});
+    const double scale = options_.scale_after_confirmation ? 1.0 : SampleScale(options_.motion, rng_);
+    particles_.push_back({p.x(), p.y(), p.theta(), 0.0, scale});
   }
   ResetAfterInit();
   confirmed_ = false;  // nothing is known yet
@@ -244,8 +245,10 @@ absl::Status ParticleFilter::Predict(const geo::Pose2& odometry_delta) {
   since_explained_m_ += odometry_delta.translation().norm();
   if (health_ == Health::kLost) lost_m_ += odometry_delta.translation().norm();
   driven_m_ += odometry_delta.translation().norm();
+  const bool scale_frozen = options_.scale_after_confirmation && Unconfirmed();
   for (Particle& p : particles_) {
-    const geo::Pose2 q = SampleMotion(p.pose(), odometry_delta, options_.motion, rng_, &p.scale);
+    const geo::Pose2 q =
+        SampleMotion(p.pose(), odometry_delta, options_.motion, rng_, scale_frozen ? nullptr : &p.scale);
     p.x = q.x(), p.y = q.y(), p.theta = q.theta();
   }
   return absl::OkStatus();
@@ -384,6 +387,9 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   if (commit && !confirmed_mode.empty()) particles_ = std::move(confirmed_mode);  // resampled to N below
   ess_ = internal::EffectiveSampleSize(particles_);
   if (lost || commit || ess_ < options_.resample_ess_fraction * static_cast<double>(particles_.size())) Resample();
+  if (commit && options_.scale_after_confirmation) {
+    for (Particle& p : particles_) p.scale = SampleScale(options_.motion, rng_);  // the scale enters the state
+  }
   if (lost && model_->supports_relocalization()) {
     const double thrun = have_averages_ ? 1.0 - std::exp(log_w_fast_ - log_w_slow_) : 1.0;
     const double fraction = std::min(kMaxInjectedFraction, std::max(options_.recovery_fraction, thrun));

@@ -113,6 +113,18 @@ struct FilterOptions {
   // streets within 2 m of driving (demo seed 1). Tracking a confirmed pose is unaffected; every
   // model gets it after a global start (see Unconfirmed()). (0, 1].
   double unconfirmed_tempering = 0.3;
+  // The odometry scale (MotionOptions::scale_sd) enters the state only with the confirmation of a
+  // global start: until then every particle carries scale 1 with no walk, and the confirming
+  // update draws each particle's scale from the prior, as InitializeAround does. Before a pose is
+  // confirmed nothing observes the scale (it shows only as along-track drift against landmarks and
+  // junctions the set has not yet locked onto), so carrying it was a fourth dimension for the same
+  // particles to cover: at a prior sd of 0.1 the right place's particles spread ±10 m along the road
+  // per 100 m driven, and on a straight road a slower particle survives longer at a wrong place
+  // (it reaches that road's end later), so the set's mean scale fell to 0.85 in 250 m of a 0 %-noise
+  // drive and the right place lost its mass (development drives, seed 7: 12 of 18 global starts
+  // converged with the scale carried, 18 of 18 without it; docs/localization.md). false: the scale is
+  // drawn at the global initialization and walks from the start.
+  bool scale_after_confirmation = true;
   // The innovation test as a sequential probability-ratio test (CUSUM, Page 1954) over distinct
   // objects instead of frames (false: the older test, lost_after_updates frames in a row whose
   // agreement is below lost_agreement_threshold). Consecutive frames see the same objects, and a

@@ -364,6 +364,10 @@ double TwoPlacesFinalError(int hypotheses) {
   o.hypotheses = hypotheses;
   o.global_particles = 20000;
   o.unconfirmed_tempering = 1;  // the resampling alone
+  // The odometry scale carried from the start: its spread dilutes each place's particles, the
+  // condition under which plain resampling starves the right place here (with the scale frozen
+  // until confirmation, the default, plain resampling keeps it on this ladder too: 2.4 m).
+  o.scale_after_confirmation = false;
   auto f = ParticleFilter::Create(o, std::make_unique<TwoPlaceModel>(places), Ladder());
   EXPECT_TRUE(f.ok()) << f.status();
   if (!f.ok()) return 0;
@@ -417,6 +421,45 @@ TEST(ParticleFilter, ConfirmationNeedsDistinctLandmarks) {
     seen->front() = Eigen::Vector2d(50, 0);  // a second landmark, 50 m from the first
     for (int i = 0; i < 3; ++i) drive.Step(**f);
     EXPECT_EQ((*f)->estimate().health, Health::kLocalized) << needed;
+  }
+}
+
+// AgreeingModel whose evidence would select an odometry scale (ObservationModel::observes_scale).
+class ScaleAgreeingModel : public AgreeingModel {
+ public:
+  using AgreeingModel::AgreeingModel;
+  bool observes_scale() const override { return true; }
+};
+
+// The spread (sd) of the particles' odometry scales.
+double ScaleSpread(const ParticleFilter& f) {
+  double sum = 0, sum2 = 0;
+  for (const Particle& p : f.particles()) sum += p.scale, sum2 += p.scale * p.scale;
+  const double n = static_cast<double>(f.particles().size());
+  return std::sqrt(std::max(0.0, sum2 / n - (sum / n) * (sum / n)));
+}
+
+TEST(ParticleFilter, TheScaleEntersTheStateWithTheConfirmation) {
+  for (bool after : {true, false}) {
+    Drive drive(Ladder(), {100, 0});
+    auto seen = std::make_shared<std::vector<Eigen::Vector2d>>(1, Eigen::Vector2d(0, 0));
+    FilterOptions o;
+    o.confirm_landmarks = 1;
+    o.scale_after_confirmation = after;
+    auto f = ParticleFilter::Create(o, std::make_unique<ScaleAgreeingModel>(drive.measured(), seen), Ladder());
+    ASSERT_TRUE(f.ok()) << f.status();
+    ASSERT_TRUE((*f)->InitializeGlobal().ok());
+    EXPECT_EQ(ScaleSpread(**f) == 0.0, after) << after;  // frozen at 1 until a pose is confirmed
+    for (int i = 0; i < 3; ++i) drive.Step(**f);
+    if (after) {
+      EXPECT_NE((*f)->estimate().health, Health::kLocalized);
+      for (const Particle& p : (*f)->particles()) ASSERT_EQ(p.scale, 1.0);
+    }
+    for (int i = 0; i < 30 && (*f)->estimate().health != Health::kLocalized; ++i) drive.Step(**f);
+    ASSERT_EQ((*f)->estimate().health, Health::kLocalized) << after;
+    // Confirmed: every particle carries a scale from the prior N(1, 0.1), as after InitializeAround.
+    EXPECT_GT(ScaleSpread(**f), 0.05) << after;
+    EXPECT_LT(ScaleSpread(**f), 0.15) << after;
   }
 }
 

@@ -105,6 +105,8 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
                             c.GetBool("filter.sequential_innovation", filter.sequential_innovation));
   ALTPILOT_ASSIGN_OR_RETURN(filter.adaptive_global_count,
                             c.GetBool("filter.adaptive_global_count", filter.adaptive_global_count));
+  ALTPILOT_ASSIGN_OR_RETURN(filter.scale_after_confirmation,
+                            c.GetBool("filter.scale_after_confirmation", filter.scale_after_confirmation));
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("filter.global_particles", filter.global_particles));
   if (auto s = InRange("filter.global_particles", v, 0, 1000000); !s.ok()) return s;
   filter.global_particles = static_cast<int>(v);
