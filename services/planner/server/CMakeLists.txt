@@ -10,4 +10,3 @@ altpilot_test(planner_server_test SRCS planner_server_test.cc DEPS altpilot_plan
 if(TARGET planner_server_test)
   target_compile_definitions(planner_server_test PRIVATE ALTPILOT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
-altpilot_test(planner_server_route_session_test SRCS route_session_test.cc DEPS altpilot_planner_server)

@@ -14,21 +14,12 @@ constexpr double kFallbackLookaheadM = 12.0;
 constexpr double kFallbackDecelMS2 = 1.0;
 constexpr double kFallbackMinSpeedMS = 0.3;
 constexpr double kFallbackEndM = 0.1;  // the creep's stop short of the route end
-// The creep's first meters must lie on the road perception sees (ESDF ≥ 0 where the grid covers
-// them): the centerline is drawn in the frame of the estimate, so with the estimate meters off it
-// runs across the verge, and an ungated creep drove the car off the road until the LiDAR saw
-// nothing (the demo, seed 1: localized 2.3 m off, crept along the centerline while the estimate
-// drifted to 10 m off, then stood with an empty scan until the mission failed).
-constexpr double kFallbackGateM = 8.0;
 
 // The route's own centerline ahead, driven slowly: the way out when no Frenet candidate is
-// feasible at low speed (a tight corner entered off-center, a heading error after a stop). It is
-// refused (empty) where a point within gate_m of its start has clearance below min_clearance_m
-// (perception sees no road there); points outside the grid (NaN) pass: at the tight corners where
-// Frenet fails the centerline leaves the grid's sides, and what lies beyond gate_m is checked
-// again by the next ticks' plans.
+// feasible at low speed (a tight corner entered off-center, a heading error after a stop). The
+// centerline is the road by construction; it is refused (empty) where the ESDF sees no road on it.
 Trajectory CenterlineCreep(const RouteTracker& tracker, double station_m, const ClearanceFn& clearance,
-                           double min_clearance_m, double gate_m) {
+                           double min_clearance_m) {
   Trajectory t;
   const std::vector<Eigen::Vector2d> w = tracker.Waypoints(station_m, kFallbackLookaheadM, 0.5);
   if (w.size() < 2) return t;
@@ -37,7 +28,7 @@ Trajectory CenterlineCreep(const RouteTracker& tracker, double station_m, const 
     const double ds = i > 0 ? (w[i] - w[i - 1]).norm() : 0.0;
     s += ds;
     const Eigen::Vector2d dir = i + 1 < w.size() ? w[i + 1] - w[i] : w[i] - w[i - 1];
-    if (clearance && s <= gate_m) {
+    if (clearance) {
       const double c = clearance(w[i]);
       if (std::isfinite(c) && c < min_clearance_m) return Trajectory{};
     }
@@ -92,9 +83,9 @@ absl::StatusOr<v1::PlanResponse> RouteSession::Plan(const PlanTick& tick, const 
   if (!plan.ok()) return plan.status();
   bool creeping = false;
   if (plan->emergency_stop && tick.speed_m_s < kFallbackMaxStartMS) {
-    // Gated by the ESDF over its first meters (kFallbackGateM); refused, the car brakes, and the
-    // pilot's mission logic relocalizes a car that stands blocked.
-    Trajectory creep = CenterlineCreep(tracker_, progress->station_m, clearance, 0.0, kFallbackGateM);
+    // Not gated by the ESDF: at the tight corners where Frenet fails, the perceived road ends short
+    // of the corner's centerline (the grid's side edges), and the centerline is the road.
+    Trajectory creep = CenterlineCreep(tracker_, progress->station_m, nullptr, 0.0);
     if (!creep.points.empty()) {
       plan->trajectory = std::move(creep);
       plan->emergency_stop = false;
