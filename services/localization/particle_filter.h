@@ -122,8 +122,10 @@ struct FilterOptions {
   // per 100 m driven, and on a straight road a slower particle survives longer at a wrong place
   // (it reaches that road's end later), so the set's mean scale fell to 0.85 in 250 m of a 0 %-noise
   // drive and the right place lost its mass (development drives, seed 7: 12 of 18 global starts
-  // converged with the scale carried, 18 of 18 without it; docs/localization.md). false: the scale is
-  // drawn at the global initialization and walks from the start.
+  // converged with the scale carried, 15 of 18 with it entering here; docs/localization.md). The
+  // cost: on a map scaled by 20 % a set at scale 1 cannot track the right place and confirms at a
+  // wrong one (5 of 9 development runs LOCALIZED while > 10 m off, 0 of 9 with the scale carried).
+  // false: the scale is drawn at the global initialization and walks from the start.
   bool scale_after_confirmation = true;
   // The innovation test as a sequential probability-ratio test (CUSUM, Page 1954) over distinct
   // objects instead of frames (false: the older test, lost_after_updates frames in a row whose
