@@ -215,9 +215,12 @@ void DriveRecorder::Record(const Tick& rec) {
   // The scan goes once, as Foxglove's point cloud (x, y, z, intensity, ring, azimuth: every
   // array of the scan, bit for bit, a packed scan as perception unpacks it); the frame keeps the
   // rest (extrinsics, camera, odometry).
+  // The recorder unpacks what the drive's own simulator packed; the bound only keeps a corrupt
+  // point count from allocating without limit (a VLP-16 scan holds ~30,000 points).
+  constexpr uint64_t kMaxRecordedPoints = uint64_t{1} << 22;
   v1::LidarScan unpacked;  // a float scan is read in place; a corrupt packed one is kept as sent
   const bool unpack = !tick.frame->lidar().points_q_zstd().empty() &&
-                      lidar::UnpackScan(tick.frame->lidar(), uint64_t{1} << 22, "frame.lidar", &unpacked).ok();
+                      lidar::UnpackScan(tick.frame->lidar(), kMaxRecordedPoints, "frame.lidar", &unpacked).ok();
   const v1::LidarScan& scan = unpack ? unpacked : tick.frame->lidar();
   const int n = scan.x_size();
   const bool packed =
