@@ -26,6 +26,9 @@ observation:                        # thresholds on perception's match score (do
   evidence_length_m: 2              # a frame counts in full only after this far since the last (m; 0: always)
   esdf_clamp_m: 0                   # bound of each road point's ESDF value in the yaw term (m; 0: unbounded)
   esdf_road_cap_m: 3.5              # bound of its positive side: deeper inside the road says no more (m; 0: none)
+  esdf_likelihood: false            # the yaw term as a calibrated likelihood ratio per road point (false: Algorithm 1's λ·Σ E)
+  esdf_outlier: 0.05                # ... the share of road points it treats as outliers: bounds what one point costs
+  esdf_effective_points: 4          # ... a frame's v road points counted as this many independent ones
   scale_free_visibility: true       # which landmarks a particle has in view, judged at map scale (false: scaled)
   shared_sensor_scale: false        # landmarks placed with the set's mean odometry scale (false: each particle's own)
   road_edge_weight: 0               # weight of the two-sided road term (LiDAR road / not-road points vs the OSM surface; 0: off)

@@ -41,9 +41,20 @@ std::optional<std::pair<double, double>> MatchWeight(const LandmarkObservation& 
 
 // The particle's log weight from its landmark sum (nats for the mixture, w units for Algorithm 1),
 // expected-but-missed count and ESDF sum.
+// w_yaw is λ's Σ E(r) (m), or with esdf_likelihood the sum of the points' log ratios (nats).
 double Combine(double w_lm, double w_miss, double w_yaw, const ObservationOptions& o) {
-  const double rest = (-o.miss_penalty * w_miss + o.lambda * w_yaw) / o.temperature;
+  const double yaw = o.esdf_likelihood ? o.esdf_effective_points / o.road_points_v * w_yaw
+                                       : o.lambda * w_yaw / o.temperature;
+  const double rest = -o.miss_penalty * w_miss / o.temperature + yaw;
   return o.mixture_landmarks ? w_lm + rest : w_lm / o.temperature + rest;
+}
+
+// The view the yaw term reads: the ESDF (clamped as the options say), or with esdf_likelihood its
+// log likelihood ratios, computed into `ratios`, which must outlive the view.
+internal::EsdfView MakeEsdfView(const perception::Grid& esdf, const ObservationOptions& o, std::vector<float>* ratios) {
+  if (!o.esdf_likelihood) return internal::EsdfView(esdf, o.esdf_clamp_m, o.esdf_road_cap_m);
+  internal::EsdfLogRatios(esdf, o.esdf_outlier, ratios);
+  return internal::EsdfView(esdf, ratios->data());
 }
 
 // A/(2π) of the mixture's clutter density: A the camera's view (a sector of its FOV and range).
@@ -145,8 +156,9 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
   const double miss_range_sq = options_.miss_range_m * options_.miss_range_m;
 
   const perception::Grid empty;
-  const internal::EsdfView esdf_view(use_esdf ? *observation.esdf : empty, options_.esdf_clamp_m,
-                                     options_.esdf_road_cap_m);  // binds a reference, no copy
+  std::vector<float> ratios;
+  const internal::EsdfView esdf_view =
+      MakeEsdfView(use_esdf ? *observation.esdf : empty, options_, &ratios);  // binds a reference, no copy
   log_weights->resize(particles.size());
   RoadPointCache::Scratch scratch;
   const double shared_scale = options_.shared_sensor_scale ? internal::MeanScale(particles) : 0.0;
@@ -277,7 +289,8 @@ absl::StatusOr<std::vector<double>> DirectAlgorithm1(const std::vector<Particle>
   const CameraFrame cam(camera);
   const bool use_esdf = options.lambda != 0.0 && esdf != nullptr;
   const perception::Grid empty;
-  const internal::EsdfView esdf_view(use_esdf ? *esdf : empty, options.esdf_clamp_m, options.esdf_road_cap_m);  // binds a reference, no copy
+  std::vector<float> ratios;
+  const internal::EsdfView esdf_view = MakeEsdfView(use_esdf ? *esdf : empty, options, &ratios);  // no copy of the grid
   std::vector<double> out(particles.size());
   RoadPointCache::Scratch scratch;
   const double shared_scale = options.shared_sensor_scale ? internal::MeanScale(particles) : 0.0;

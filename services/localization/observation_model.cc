@@ -52,6 +52,10 @@ absl::Status ValidateObservationOptions(const ObservationOptions& o) {
   if (!(o.esdf_road_cap_m >= 0.0 && o.esdf_road_cap_m <= 100.0)) {
     return OutOfRange("esdf_road_cap_m", o.esdf_road_cap_m, "in [0, 100] m");
   }
+  if (!(o.esdf_outlier > 0.0 && o.esdf_outlier < 1.0)) return OutOfRange("esdf_outlier", o.esdf_outlier, "in (0, 1)");
+  if (!(o.esdf_effective_points > 0.0 && o.esdf_effective_points <= 1024.0)) {
+    return OutOfRange("esdf_effective_points", o.esdf_effective_points, "in (0, 1024]");
+  }
   if (!(o.match_max_probability > 0.0 && o.match_max_probability < 1.0)) {
     return OutOfRange("match_max_probability", o.match_max_probability, "in (0, 1)");
   }

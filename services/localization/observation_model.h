@@ -87,6 +87,26 @@ struct ObservationOptions {
   // Capped, a road point deeper inside the road than a two-lane street's half width says nothing
   // more; off the road the term is unchanged. [0, 100].
   double esdf_road_cap_m = 3.5;
+  // The yaw term as a calibrated likelihood ratio (beyond the paper; false: Algorithm 1's
+  // λ·Σ E(r)). Each of the particle's road points that falls inside the frame's grid contributes
+  // ln((1 − ε)·ρ(E) + ε) nats, ρ(E) = p(E | the pose is right) / p(E | a pose elsewhere on the
+  // road network): the ratio of how often a map road point lands on an ESDF value E at the true pose
+  // and at poses drawn over the map's roads, measured on development drives (EsdfLikelihoodRatio in
+  // internal/model_math.h says where and how). Measured so, a road point off the seen road is
+  // 20× less likely at the truth (ρ ≈ 0.05, about −3 nats), one near the road's edge half as likely,
+  // one deep inside 1.5–2× more: Algorithm 1's linear sum had these the other way round (the
+  // deepest points, where right and wrong poses differ least, moved w the most). ε
+  // (esdf_outlier) bounds what one point can cost (a map trace meters off, a road perception did
+  // not see). The v points of a frame are one road seen at 1 m spacing, not v independent
+  // measurements: their sum is multiplied by esdf_effective_points / v. Not divided by the
+  // temperature (nats, like the mixture landmark term); λ = 0 still turns the term off (ALT-Pilot(L)).
+  // Off by default: from global starts on the development drives it converged later or not at all,
+  // because the truth's off-road points come in runs tens of meters long (an OSM trace 1–2 m
+  // beside the seen road through a curve) that a per-point model charges in every frame
+  // (docs/localization.md, "The yaw term as a likelihood ratio"). (0, 1); (0, 1024].
+  bool esdf_likelihood = false;
+  double esdf_outlier = 0.05;
+  double esdf_effective_points = 4.0;
   int road_points_v = 32;   // v, closest map road points per particle
   // Monotone transform: weight ∝ exp(w / temperature).
   double temperature = 0.1;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "services/localization/altpilot_model.h"
+#include "services/localization/internal/model_math.h"
 #include "services/localization/road_point_cache.h"
 #include "services/map/road_map.h"
 #include "services/map/testing/osm_fixtures.h"
@@ -108,6 +109,54 @@ TEST_F(ObservationModelTest, YawTermPrefersTheRightHeading) {
   EXPECT_GT(lw[0], lw[2] + 1.0);
   EXPECT_GT(lw[0], lw[3]);
   EXPECT_GT(lw[3], lw[1]);
+}
+
+// The yaw term as a calibrated likelihood ratio (ObservationOptions::esdf_likelihood) keeps the
+// heading order of the linear term on the same frame.
+TEST_F(ObservationModelTest, YawTermAsALikelihoodRatioPrefersTheRightHeading) {
+  Observation only_esdf;
+  only_esdf.esdf = &esdf_;
+  ObservationOptions opt;
+  opt.esdf_likelihood = true;
+  const std::vector<Particle> ps = {At(0, 0, 0), At(0, 0, 0.35), At(0, 0, -0.35), At(0, 0, 0.1), At(0, 2.5, 0)};
+  const std::vector<double> lw = Weights("altpilot", ps, only_esdf, opt);
+  EXPECT_GT(lw[0], lw[1] + 1.0);
+  EXPECT_GT(lw[0], lw[2] + 1.0);
+  EXPECT_GT(lw[0], lw[3]);
+  EXPECT_GT(lw[3], lw[1]);
+  EXPECT_GT(lw[0], lw[4]);  // beside the centerline, nearer the edge
+}
+
+// Each road point's log ratio is bounded: off the seen road it costs ln((1 − ε)·ρ(E < 0) + ε)
+// however far off, so a pose whose road points fall 40 m from the road costs what one 1 m off
+// does (the linear term: 40 times as much), and the whole term moves a log weight by at most
+// esdf_effective_points × the largest per-point ratio.
+TEST_F(ObservationModelTest, EsdfLikelihoodBoundsWhatOneRoadPointCosts) {
+  perception::Grid near_off = esdf_, far_off = esdf_;
+  std::fill(near_off.data.begin(), near_off.data.end(), -1.0f);
+  std::fill(far_off.data.begin(), far_off.data.end(), -40.0f);
+  Observation a, b;
+  a.esdf = &near_off, b.esdf = &far_off;
+  ObservationOptions opt;
+  opt.esdf_likelihood = true;
+  const std::vector<Particle> ps = {At(0, 0, 0)};
+  const double near_lw = Weights("altpilot", ps, a, opt)[0], far_lw = Weights("altpilot", ps, b, opt)[0];
+  EXPECT_DOUBLE_EQ(near_lw, far_lw);
+  const double per_point = std::log((1 - opt.esdf_outlier) * internal::EsdfLikelihoodRatio(-1.0) + opt.esdf_outlier);
+  EXPECT_LT(near_lw, 0.0);
+  EXPECT_GE(near_lw, opt.esdf_effective_points * per_point - 1e-9);
+  EXPECT_GT(Weights("altpilot", ps, a)[0], Weights("altpilot", ps, b)[0] + 1.0);  // linear: far off costs more
+  // ρ rises with the depth inside the road and is flat past the table's end; NaN reads as off the road.
+  EXPECT_LT(internal::EsdfLikelihoodRatio(0.1), internal::EsdfLikelihoodRatio(1.5));
+  EXPECT_LT(internal::EsdfLikelihoodRatio(1.5), internal::EsdfLikelihoodRatio(3.5));
+  EXPECT_DOUBLE_EQ(internal::EsdfLikelihoodRatio(7.0), internal::EsdfLikelihoodRatio(70.0));
+  EXPECT_DOUBLE_EQ(internal::EsdfLikelihoodRatio(std::nan("")), internal::EsdfLikelihoodRatio(-5.0));
+  ObservationOptions bad = opt;
+  bad.esdf_outlier = 0.0;
+  EXPECT_FALSE(MakeObservationModel("altpilot", bad, map_).ok());
+  bad = opt;
+  bad.esdf_effective_points = 0.0;
+  EXPECT_FALSE(MakeObservationModel("altpilot", bad, map_).ok());
 }
 
 // A frame inside a plaza or a wide junction: the observed road reaches far beyond the mapped one,
@@ -594,24 +643,32 @@ TEST(RoadPointCacheTown, FastYawTermEqualsExactKnnAcrossTheTown) {
   for (int r = 0; r < esdf.rows; ++r) {
     for (int c = 0; c < esdf.cols; ++c) esdf.at(r, c) = static_cast<float>(std::sin(0.1 * r) + std::cos(0.07 * c));
   }
-  ObservationOptions opt;
-  opt.lambda = 1.0;
-  auto model = MakeObservationModel("altpilot", opt, *m);
-  ASSERT_TRUE(model.ok());
-  Observation obs;
-  obs.esdf = &esdf;
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-320, 320), yaw(-M_PI, M_PI);
-  std::vector<Particle> ps(400);
-  for (auto& p : ps) p = {u(rng), u(rng), yaw(rng), 1.0};
-  std::vector<double> fast;
-  ASSERT_TRUE((*model)->LogWeights(ps, obs, &fast).ok());
-  auto exact = DirectAlgorithm1(ps, Eigen::MatrixXf(512, 0), Eigen::MatrixXf(512, 0), {}, {}, obs.camera, &esdf, **m,
-                                opt, nullptr);
-  ASSERT_TRUE(exact.ok()) << exact.status();
-  int differ = 0;
-  for (size_t i = 0; i < ps.size(); ++i) differ += std::abs(fast[i] - (*exact)[i]) > 1e-6 * (1 + std::abs(fast[i]));
-  EXPECT_EQ(differ, 0);
+  for (const bool likelihood : {false, true}) {
+    SCOPED_TRACE(likelihood ? "likelihood ratio" : "linear");
+    ObservationOptions opt;
+    opt.lambda = 1.0;
+    opt.esdf_likelihood = likelihood;
+    auto model = MakeObservationModel("altpilot", opt, *m);
+    ASSERT_TRUE(model.ok());
+    Observation obs;
+    obs.esdf = &esdf;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-320, 320), yaw(-M_PI, M_PI);
+    std::vector<Particle> ps(400);
+    for (auto& p : ps) p = {u(rng), u(rng), yaw(rng), 1.0};
+    std::vector<double> fast;
+    ASSERT_TRUE((*model)->LogWeights(ps, obs, &fast).ok());
+    auto exact = DirectAlgorithm1(ps, Eigen::MatrixXf(512, 0), Eigen::MatrixXf(512, 0), {}, {}, obs.camera, &esdf,
+                                  **m, opt, nullptr);
+    ASSERT_TRUE(exact.ok()) << exact.status();
+    int differ = 0, nonzero = 0;
+    for (size_t i = 0; i < ps.size(); ++i) {
+      differ += std::abs(fast[i] - (*exact)[i]) > 1e-6 * (1 + std::abs(fast[i]));
+      nonzero += fast[i] != 0.0;
+    }
+    EXPECT_EQ(differ, 0);
+    EXPECT_GT(nonzero, 100);
+  }
 }
 
 }  // namespace

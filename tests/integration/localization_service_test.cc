@@ -260,7 +260,14 @@ TEST_F(LocalizationServiceTest, BadRequestsGetClearStatuses) {
   model.mutable_config()->mutable_observation()->set_evidence_length_m(1.0);
   model.mutable_config()->mutable_filter()->set_recovery_global_after_m(0);
   model.mutable_config()->mutable_filter()->set_sequential_innovation(false);
+  model.mutable_config()->mutable_observation()->set_esdf_likelihood(true);
+  model.mutable_config()->mutable_observation()->set_esdf_effective_points(8);
   EXPECT_TRUE(Initialize(model, &est).ok());
+  v1::InitializeRequest outlier = model;
+  outlier.mutable_config()->mutable_observation()->set_esdf_outlier(1.5);
+  st = Initialize(outlier, &est);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.error_message().find("esdf_outlier"), std::string::npos) << st.error_message();
   model.mutable_config()->mutable_filter()->set_sequential_innovation(true);
   model.mutable_config()->mutable_filter()->set_innovation_chance(0.5);  // above the precision (0.05)
   st = Initialize(model, &est);

@@ -129,10 +129,56 @@ struct EsdfView {
   double lo, hi;
   // `road_cap_m` > 0 bounds the positive side further (ObservationOptions::esdf_road_cap_m).
   explicit EsdfView(const perception::Grid& g, double clamp_m = 0.0, double road_cap_m = 0.0)
-      : x_min(g.x_min), y_min(g.y_min), inv_res(1.0 / g.resolution_m), rows(g.rows), cols(g.cols),
-        data(g.data.data()), lo(clamp_m > 0.0 ? -clamp_m : -HUGE_VAL),
-        hi(std::min(clamp_m > 0.0 ? clamp_m : HUGE_VAL, road_cap_m > 0.0 ? road_cap_m : HUGE_VAL)) {}
+      : EsdfView(g, g.data.data()) {
+    lo = clamp_m > 0.0 ? -clamp_m : -HUGE_VAL;
+    hi = std::min(clamp_m > 0.0 ? clamp_m : HUGE_VAL, road_cap_m > 0.0 ? road_cap_m : HUGE_VAL);
+  }
+  // The grid's geometry over other per-cell values (`values` has the grid's size and layout), read
+  // unbounded: the calibrated likelihood ratio of ObservationOptions::esdf_likelihood.
+  EsdfView(const perception::Grid& g, const float* values)
+      : x_min(g.x_min), y_min(g.y_min), inv_res(1.0 / g.resolution_m), rows(g.rows), cols(g.cols), data(values),
+        lo(-HUGE_VAL), hi(HUGE_VAL) {}
 };
+
+// ρ(E) of ObservationOptions::esdf_likelihood: how much more often a map road point lands on ESDF
+// value E (m) at the true pose than at a pose drawn over the map's roads (legal heading). Measured
+// at 0 % map noise on the development drives (seed 7, scenarios 0–1 of carla-town01, carla-town02,
+// bautzen, berlin-siegessaeule, krems, monaco, known start; 3,888 frames, the 8 random poses per
+// frame from RoadIndex::SamplePose): every road point of the v nearest that falls inside the
+// frame's grid, histogrammed at the truth and at the random poses (docs/localization.md, "The yaw
+// term as a likelihood ratio"). Off the seen road (E < 0) 0.6 % of the truth's points and 12.6 %
+// of the random poses' (the ratio 0.05 on every map: 0.02–0.08); then the ratio rises with the
+// depth, made monotone where two neighbouring bins crossed (0.5–1 m and 1–1.5 m), and is held flat
+// beyond 6 m (a plaza or a junction says no more).
+inline double EsdfLikelihoodRatio(double e) {
+  static constexpr double kE[] = {0.0, 0.25, 1.0, 1.75, 2.25, 3.0, 4.0, 6.0};
+  static constexpr double kRho[] = {0.05, 0.33, 0.58, 0.82, 1.0, 1.22, 1.5, 1.8};
+  constexpr int n = sizeof(kE) / sizeof(kE[0]);
+  if (!(e > kE[0])) return kRho[0];  // NaN reads as off the road
+  for (int i = 1; i < n; ++i) {
+    if (e < kE[i]) return kRho[i - 1] + (kRho[i] - kRho[i - 1]) * (e - kE[i - 1]) / (kE[i] - kE[i - 1]);
+  }
+  return kRho[n - 1];
+}
+
+// The frame's ESDF turned into per-point log likelihood ratios, ln((1 − ε)·ρ(E) + ε), cell by cell
+// (same layout), so the per-particle loop reads one value per road point as before.
+// Through a table at 1 cm steps over [0, 6] m, where ρ is not constant (a logarithm per table entry
+// instead of one per cell: 601 against the grid's ~45,000).
+inline void EsdfLogRatios(const perception::Grid& esdf, double outlier, std::vector<float>* out) {
+  constexpr int kSteps = 600;
+  constexpr double kTop = 6.0;
+  float table[kSteps + 1];
+  for (int k = 0; k <= kSteps; ++k) {
+    table[k] = static_cast<float>(std::log((1.0 - outlier) * EsdfLikelihoodRatio(kTop * k / kSteps) + outlier));
+  }
+  out->resize(esdf.data.size());
+  for (size_t i = 0; i < esdf.data.size(); ++i) {
+    const double e = esdf.data[i];
+    const int k = e > 0.0 ? static_cast<int>(std::min(e, kTop) * (kSteps / kTop) + 0.5) : 0;  // NaN: off the road
+    (*out)[i] = table[k];
+  }
+}
 
 // Ẽ(r) = E(p⁻¹ ∘ r), nearest cell of the vehicle-frame ESDF; 0 outside the grid (no evidence).
 // Branch-free (the in/out pattern of road points is unpredictable): an outside point reads cell 0

@@ -83,6 +83,8 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
            {"observation.lambda", &obs.lambda},
            {"observation.esdf_clamp_m", &obs.esdf_clamp_m},
            {"observation.esdf_road_cap_m", &obs.esdf_road_cap_m},
+           {"observation.esdf_outlier", &obs.esdf_outlier},
+           {"observation.esdf_effective_points", &obs.esdf_effective_points},
            {"observation.road_edge_weight", &obs.road_edge_weight},
            {"observation.road_edge_tolerance_m", &obs.road_edge_tolerance_m},
            {"observation.match_max_probability", &obs.match_max_probability},
@@ -96,6 +98,7 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
        }) {
     ALTPILOT_ASSIGN_OR_RETURN(*field, c.GetDouble(key, *field));
   }
+  ALTPILOT_ASSIGN_OR_RETURN(obs.esdf_likelihood, c.GetBool("observation.esdf_likelihood", obs.esdf_likelihood));
   ALTPILOT_ASSIGN_OR_RETURN(obs.mixture_landmarks, c.GetBool("observation.mixture_landmarks", obs.mixture_landmarks));
   ALTPILOT_ASSIGN_OR_RETURN(obs.scale_free_visibility,
                             c.GetBool("observation.scale_free_visibility", obs.scale_free_visibility));

@@ -151,9 +151,13 @@ absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& c, const Loc
   if (b.has_mixture_landmarks()) oo.mixture_landmarks = b.mixture_landmarks();
   if (b.has_scale_free_visibility()) oo.scale_free_visibility = b.scale_free_visibility();
   if (b.has_shared_sensor_scale()) oo.shared_sensor_scale = b.shared_sensor_scale();
+  if (b.has_esdf_likelihood()) oo.esdf_likelihood = b.esdf_likelihood();
   for (const auto& [has, value, name, field] : std::initializer_list<std::tuple<bool, double, const char*, double*>>{
            {b.has_esdf_clamp_m(), b.esdf_clamp_m(), "observation.esdf_clamp_m", &oo.esdf_clamp_m},
            {b.has_esdf_road_cap_m(), b.esdf_road_cap_m(), "observation.esdf_road_cap_m", &oo.esdf_road_cap_m},
+           {b.has_esdf_outlier(), b.esdf_outlier(), "observation.esdf_outlier", &oo.esdf_outlier},
+           {b.has_esdf_effective_points(), b.esdf_effective_points(), "observation.esdf_effective_points",
+            &oo.esdf_effective_points},
            {b.has_road_edge_weight(), b.road_edge_weight(), "observation.road_edge_weight", &oo.road_edge_weight},
            {b.has_road_edge_tolerance_m(), b.road_edge_tolerance_m(), "observation.road_edge_tolerance_m",
             &oo.road_edge_tolerance_m},
