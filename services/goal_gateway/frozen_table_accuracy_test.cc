@@ -23,8 +23,8 @@ namespace altpilot::goal_gateway {
 namespace {
 
 // Measured at the commit that froze them; a change that lowers either fails.
-constexpr double kTop1Floor = 0.88;
-constexpr double kTop3Floor = 0.89;
+constexpr double kTop1Floor = 0.96;
+constexpr double kTop3Floor = 0.97;
 
 TEST(FrozenRequestTable, AccuracyThroughTheResolver) {
   auto table = LoadRequestTable(std::string(ALTPILOT_SOURCE_DIR) + "/services/goal_gateway/testdata/frozen_requests.tsv");

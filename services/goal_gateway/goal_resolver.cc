@@ -200,8 +200,8 @@ absl::StatusOr<Resolution> GoalResolver::ResolveText(const GoalRequest& q,
     float floor = options_.min_score;
     const auto matched = [&] { return !pool.empty() && pool.front().score >= floor; };
     if (auto s = search(r.description); !s.ok()) return s;
-    if (absl::StartsWith(r.rule, "intent:")) {
-      // A recognized need: its own kind, or one that means nearly the same.
+    if (absl::StartsWith(r.rule, "intent:") || parsed->names_kind) {
+      // A recognized need, or a kind named outright: its own kind, or one that means nearly the same.
       const auto own_kind = [&](const std::string& kind) {
         return !pool.empty() && (pool.front().landmark.tag == kind || pool.front().score >= options_.intent_min_score);
       };

@@ -317,5 +317,42 @@ TEST(StandInKinds, ANeedWithoutItsOwnKindGoesToOneThatAlsoMeetsIt) {
   }
 }
 
+// A kind named outright is resolved as a need: that kind, else one meeting the same need, never
+// another kind that scores just above the match threshold (before: "a B&B" on a map without a
+// guest house answered with a place of worship).
+TEST(StandInKinds, AKindNamedOutrightIsNeverAnsweredWithAnotherKind) {
+  for (const bool with_hotel : {true, false}) {
+    SCOPED_TRACE(with_hotel ? "a hotel on the map" : "no hotel");
+    OsmFixture f;
+    f.Road(0, 0, 400, 0, {{"highway", "residential"}});
+    f.Node(100, 8, {{"amenity", "place_of_worship"}});
+    f.Node(200, 8, {{"amenity", "bench"}});
+    if (with_hotel) f.Node(300, 8, {{"tourism", "hotel"}});
+    const std::string path = map::testing::TempPath("named_kind.osm");
+    ASSERT_TRUE(f.Write(path).ok());
+    auto m = map::RoadMap::Load(path);
+    std::remove(path.c_str());
+    ASSERT_TRUE(m.ok()) << m.status();
+    auto catalog = map::testing::InMemoryCatalog((*m)->osm_landmarks());
+    ASSERT_TRUE(catalog.ok()) << catalog.status();
+    auto parser = GoalTextParser::Create({}, std::nullopt);
+    ASSERT_TRUE(parser.ok());
+    InProcessGoalWorld world(*m, catalog->get());
+    auto resolver = GoalResolver::Create(&world, parser->get(), {});
+    ASSERT_TRUE(resolver.ok());
+    GoalRequest q;
+    q.text = "a B&B";
+    auto r = (*resolver)->Resolve(q);
+    if (with_hotel) {
+      ASSERT_TRUE(r.ok()) << r.status();
+      EXPECT_EQ(r->landmark->landmark.tag, "hotel");
+      EXPECT_NE(r->rule.find("no 'guest house' on the map, 'hotel' stands in"), std::string::npos) << r->rule;
+    } else {
+      ASSERT_EQ(r.status().code(), absl::StatusCode::kNotFound) << (r.ok() ? r->landmark->landmark.tag : "");
+      EXPECT_NE(r.status().message().find("guest house"), std::string::npos) << r.status();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace altpilot::goal_gateway

@@ -25,7 +25,7 @@ absl::StatusOr<ParsedText> GoalTextParser::Parse(std::string_view text) const {
   if (!llm_) {
     auto offline = offline_->Parse(text);
     if (!offline.ok()) return offline.status();
-    return ParsedText{offline->description, "offline", offline->rule, offline->alternatives};
+    return ParsedText{offline->description, "offline", offline->rule, offline->alternatives, offline->names_kind};
   }
   // What no parser may take is refused before anything leaves the machine.
   const std::string trimmed(absl::StripAsciiWhitespace(std::string(text)));
@@ -37,7 +37,7 @@ absl::StatusOr<ParsedText> GoalTextParser::Parse(std::string_view text) const {
   // The model first (it reads requests the lexicon has no cue for); the offline parser whenever
   // the model fails, is slow, or says anything but one valid goal call.
   auto d = llm_->Parse(text);
-  if (d.ok()) return ParsedText{*d, llm_->name(), "", {}};
+  if (d.ok()) return ParsedText{*d, llm_->name(), "", {}, false};
   const char* what = d.status().code() == absl::StatusCode::kInvalidArgument    ? "rejected"
                      : d.status().code() == absl::StatusCode::kDeadlineExceeded ? "timed out"
                                                                                 : "unavailable";
@@ -47,7 +47,7 @@ absl::StatusOr<ParsedText> GoalTextParser::Parse(std::string_view text) const {
   if (!offline.ok()) return offline.status();
   return ParsedText{offline->description,
                     absl::StrCat("offline (", llm_->name(), " ", what, ": ", d.status().message(), ")"), offline->rule,
-                    offline->alternatives};
+                    offline->alternatives, offline->names_kind};
 }
 
 }  // namespace altpilot::goal_gateway

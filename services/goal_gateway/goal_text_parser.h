@@ -18,6 +18,7 @@ struct ParsedText {
   std::string backend;  // "offline", "llm:<model>", "offline (llm …: why)"
   std::string rule;     // the offline parser's rule; empty for the LLM
   std::vector<std::string> alternatives;  // the offline parser's (ParsedGoal::alternatives)
+  bool names_kind = false;                // the offline parser's (ParsedGoal::names_kind)
 };
 
 // A rider's sentence → goal(description): the LLM when one is configured, else (and whenever the

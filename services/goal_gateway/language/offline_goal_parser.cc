@@ -13,6 +13,7 @@
 #include "services/goal_gateway/language/internal/cue.h"
 #include "services/goal_gateway/language/internal/intent_table.h"
 #include "services/goal_gateway/language/internal/request.h"
+#include "services/goal_gateway/language/internal/spelling.h"
 
 namespace altpilot::goal_gateway {
 namespace {
@@ -38,6 +39,30 @@ std::string PhraseDescription(std::vector<std::string> words, size_t max_words) 
     joined.resize(cut);
   }
   return joined;
+}
+
+// A description that is a kind of the vocabulary named outright (ParsedGoal::names_kind), with
+// the kinds that meet the same need put first among its alternatives.
+ParsedGoal NamingKind(ParsedGoal goal) {
+  if (!internal::IsKindTag(goal.description) || internal::IsCatchAllTag(goal.description)) return goal;
+  goal.names_kind = true;
+  std::vector<std::string> same_need;
+  for (const internal::IntentEntry& e : internal::IntentTable()) {
+    const std::vector<std::string_view> stand_ins = internal::StandInKinds(e.intent);
+    if (e.description != goal.description &&
+        std::find(stand_ins.begin(), stand_ins.end(), goal.description) == stand_ins.end()) {
+      continue;
+    }
+    std::vector<std::string_view> kinds = {e.description};
+    kinds.insert(kinds.end(), stand_ins.begin(), stand_ins.end());
+    for (std::string_view k : kinds) {
+      if (k != goal.description && std::find(same_need.begin(), same_need.end(), k) == same_need.end()) {
+        same_need.emplace_back(k);
+      }
+    }
+  }
+  goal.alternatives.insert(goal.alternatives.begin(), same_need.begin(), same_need.end());
+  return goal;
 }
 
 }  // namespace
@@ -90,8 +115,11 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
   for (const auto& t : tokens) {
     if (!t.corrected_from.empty()) corrections.push_back(absl::StrCat(t.corrected_from, "->", t.surface));
   }
+  std::vector<std::string> abbreviations;
+  (void)internal::ExpandAbbreviations(clean->text, &abbreviations);
   const std::string spelled =
-      corrections.empty() ? std::string() : absl::StrCat("; spelling ", absl::StrJoin(corrections, ", "));
+      absl::StrCat(abbreviations.empty() ? std::string() : absl::StrCat("; abbreviation ", absl::StrJoin(abbreviations, ", ")),
+                   corrections.empty() ? std::string() : absl::StrCat("; spelling ", absl::StrJoin(corrections, ", ")));
   std::optional<internal::CueMatch> best;
   for (const internal::Cue& cue : cues_) {
     const std::optional<internal::CueMatch> m = internal::MatchCue(cue, tokens);
@@ -103,11 +131,18 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
     // over a need read from one of those words or elsewhere ("the parcel lockers" are not the
     // post office). One-word names are left to the need: the word may be read as a verb ("to
     // shop for medicine") or be part of the need's own cue ("the lookout tower" is a viewpoint).
+    // So does a one-word name that opens the request as a noun, ahead of the need's cue: "a
+    // spring where I can fill up water" is a spring, the need a clause about it. Not a key's
+    // catch-all ("shop", "office"): "a shop that sells medicine" is the pharmacy.
     const std::optional<internal::NamedTag> named = internal::FindNamedTag(tokens);
-    if (named && named->words > 1 && named->tag != entry.description) {
-      return ParsedGoal{.description = named->tag,
-                        .rule = absl::StrCat("named:", named->tag, " (over intent:", View(entry.intent), ")", spelled),
-                        .alternatives = {}};
+    const bool opens = named && named->words == 1 && named->first < best->first_token &&
+                       internal::OpensRequest(tokens, named->first) && !internal::ReadsAsVerb(tokens, named->first) &&
+                       !internal::IsCatchAllTag(named->tag);
+    if (named && (named->words > 1 || opens) && named->tag != entry.description) {
+      return NamingKind(ParsedGoal{
+          .description = named->tag,
+          .rule = absl::StrCat("named:", named->tag, " (over intent:", View(entry.intent), ")", spelled),
+          .alternatives = {}});
     }
     ParsedGoal goal{.description = std::string(entry.description),
                     .rule = absl::StrCat("intent:", View(entry.intent), spelled),
@@ -118,19 +153,31 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
   ParsedGoal goal{.description = PhraseDescription(internal::PhraseWords(tokens), options_.max_phrase_words),
                   .rule = absl::StrCat("phrase", spelled),
                   .alternatives = {}};
+  const auto add = [&](std::string alt) {
+    if (alt != goal.description &&
+        std::find(goal.alternatives.begin(), goal.alternatives.end(), alt) == goal.alternatives.end()) {
+      goal.alternatives.push_back(std::move(alt));
+    }
+  };
   // Each other word group, then its last two words and its last word (the head noun in English).
   for (const std::vector<std::string>& group : internal::ContentGroups(tokens)) {
     for (size_t keep : {group.size(), size_t{2}, size_t{1}}) {
       if (keep > group.size()) continue;
       const std::vector<std::string> tail(group.end() - static_cast<ptrdiff_t>(keep), group.end());
-      std::string alt = PhraseDescription(tail, options_.max_phrase_words);
-      if (alt != goal.description &&
-          std::find(goal.alternatives.begin(), goal.alternatives.end(), alt) == goal.alternatives.end()) {
-        goal.alternatives.push_back(std::move(alt));
-      }
+      add(PhraseDescription(tail, options_.max_phrase_words));
     }
   }
-  return goal;
+  // Last, the description with a word WordNet knows read as a misspelling of a place word
+  // ("toilette" -> "toilet"): only reached when the words as written matched nothing.
+  const std::vector<std::string> words = internal::PhraseWords(tokens);
+  for (size_t i = 0; i < words.size(); ++i) {
+    if (std::optional<std::string> fixed = internal::CorrectKnownWord(words[i])) {
+      std::vector<std::string> respelled = words;
+      respelled[i] = *std::move(fixed);
+      add(PhraseDescription(std::move(respelled), options_.max_phrase_words));
+    }
+  }
+  return NamingKind(std::move(goal));
 }
 
 }  // namespace altpilot::goal_gateway

@@ -50,6 +50,11 @@ struct ParsedGoal {
   // traffic lights", "traffic lights", "lights"). For an intent: the kinds that stand in for its
   // own (a doctors office: clinic, hospital, pharmacy).
   std::vector<std::string> alternatives;
+  // The description is a kind of place the request names outright (a tag of the landmark
+  // vocabulary, not a key's catch-all such as "shop"): only that kind, or one meaning nearly the
+  // same, answers it, never whatever scores just above the match threshold; `alternatives` then
+  // start with the kinds that meet the same need (a guest house: hotel, motel, hostel).
+  bool names_kind = false;
 };
 
 struct OfflineParserOptions {

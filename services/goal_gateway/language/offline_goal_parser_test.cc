@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "absl/status/status.h"
+#include "services/goal_gateway/language/internal/request.h"
 #include "services/goal_gateway/language/internal/spelling.h"
 
 namespace altpilot::goal_gateway {
@@ -244,6 +245,54 @@ TEST_F(OfflineGoalParserTest, PhraseDescriptionsCarryTheOtherWordGroups) {
   EXPECT_NE(std::find(g.alternatives.begin(), g.alternatives.end(), "traffic lights"), g.alternatives.end())
       << testing::PrintToString(g.alternatives);
   EXPECT_EQ(std::find(g.alternatives.begin(), g.alternatives.end(), g.description), g.alternatives.end());
+}
+
+}  // namespace
+}  // namespace altpilot::goal_gateway
+
+namespace altpilot::goal_gateway {
+namespace {
+
+// Abbreviations are spelled out as the kind of place they are, and the rule says so; "ER" only as
+// written ("er" is a filler), "A&E" and "B&B" in any case although the tokenizer splits at "&".
+TEST_F(OfflineGoalParserTest, AbbreviationsAreSpelledOutAsTheirKind) {
+  const ParsedGoal bnb = Parse("a b&b for tonight");
+  EXPECT_EQ(bnb.description, "guest house");
+  EXPECT_NE(bnb.rule.find("abbreviation b&b->guest house"), std::string::npos) << bnb.rule;
+  EXPECT_EQ(Parse("take me to A&E").description, "hospital");
+  EXPECT_EQ(Parse("ER").description, "hospital");
+  EXPECT_NE(Parse("er, a bakery").description, "hospital");
+  EXPECT_EQ(Parse("the nearest WC").description, "public toilet");
+  EXPECT_EQ(internal::ExpandAbbreviations("P.O. please, then B&B.", nullptr), "post office. please, then guest house.");
+}
+
+// A word WordNet knows is read as a misspelling only after the words as written matched nothing,
+// as an alternative, and only when the correction keeps its first letters.
+TEST_F(OfflineGoalParserTest, AKnownWordIsRespelledOnlyAsALastAlternative) {
+  const ParsedGoal g = Parse("toilette pls");
+  EXPECT_EQ(g.description, "toilette");
+  EXPECT_NE(std::find(g.alternatives.begin(), g.alternatives.end(), "toilet"), g.alternatives.end());
+  EXPECT_EQ(internal::CorrectKnownWord("toilette"), "toilet");
+  EXPECT_EQ(internal::CorrectKnownWord("packet"), std::nullopt);  // not "jacket"
+  EXPECT_EQ(internal::CorrectKnownWord("toilet"), std::nullopt);   // a vocabulary word itself
+}
+
+// A one-word name that opens the request as a noun wins over a need read later in it; a key's
+// catch-all ("shop") does not, nor a name that follows the need's cue.
+TEST_F(OfflineGoalParserTest, AnOpeningNameWinsOverALaterNeed) {
+  const ParsedGoal spring = Parse("a spring where I can fill up water");
+  EXPECT_EQ(spring.description, "spring");
+  EXPECT_NE(spring.rule.find("named:spring (over intent:fuel)"), std::string::npos) << spring.rule;
+  EXPECT_EQ(Parse("a shop that sells medicine").description, "pharmacy");
+  EXPECT_EQ(Parse("I need medicine from the pharmacy").description, "pharmacy");
+  EXPECT_EQ(Parse("I'm starving, any restaurant").description, "restaurant");
+}
+
+// "the barbecue area", "a picnic spot": the first word of exactly one tag, then a word for a
+// place in general, names that tag.
+TEST_F(OfflineGoalParserTest, AFirstWordAndAPlaceNounNameTheTag) {
+  EXPECT_EQ(Parse("the barbecue area").description, "barbecue grill");
+  EXPECT_EQ(Parse("a nice picnic spot").description, "picnic table");
 }
 
 }  // namespace

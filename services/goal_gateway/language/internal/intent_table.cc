@@ -45,7 +45,7 @@ constexpr IntentEntry kIntents[] = {
      "grocery | groceries | milk | egg | vegetable | fruit | @produce#1 | "
      "buy, shop + food, meat | grocery shopping"},
     {"convenience", "convenience store",
-     "snack~n | chips | candy | cigarette | soda | lottery ticket"},
+     "snack~n | chips | candy | cigarette | soda | lottery ticket | corner shop | bodega | minimart"},
 
     // Health.
     {"medicine", "pharmacy",
@@ -82,7 +82,7 @@ constexpr IntentEntry kIntents[] = {
     // A place to stay, to rest.
     {"lodging", "hotel",
      "sleep~v | stay | stay + night | overnight | spend + night | room | book:v + room | "
-     "hotel | motel | hostel | lodging | accommodation | bed | check in | tired~a"},
+     "hotel | motel | hostel | lodging | accommodation | bed | check in | tired~a | crash:v + tonight, night"},
     {"rest", "bench", "sit~v | sit down | seat | rest | bench | take + seat | tired + leg, foot"},
     {"toilet", "public toilet",
      "toilet | bathroom | restroom | rest room | lavatory | loo | wc | pee | urinate | potty | "
@@ -93,6 +93,7 @@ constexpr IntentEntry kIntents[] = {
      "crime~n | rob | mugged | steal | police~n | cop | theft | thief | burglary | burglar | "
      "assault | harass | report + crime, theft | lost + wallet, passport, purse"},
     {"fire", "fire station", "fire:n | firefighter | fireman"},
+    {"weather", "shelter", "rain~n | raining | pouring | downpour | storm | hail | shelter"},
 
     // Errands and shopping.
     {"laundry", "laundromat",
@@ -106,7 +107,7 @@ constexpr IntentEntry kIntents[] = {
      "borrow, rent, return, lend + book, novel, dvd | library | study | read"},
     {"buy_books", "bookstore", "buy, purchase, shop + book, novel, magazine, comic | bookstore"},
     {"mail", "post office",
-     "mail | post, send, ship + letter, package, parcel, postcard | stamp | parcel | package | "
+     "mail | post, send, ship + letter, package, parcel, packet, postcard | stamp | parcel | package | "
      "letter"},
     {"trash", "trash can", "trash~n | garbage | rubbish | litter | throw away"},
     {"tools", "hardware store", "hardware | tool | hammer | screw | drill | paint"},
@@ -117,7 +118,8 @@ constexpr IntentEntry kIntents[] = {
      "pray | worship | church | mosque | temple | synagogue | chapel"},
     {"culture", "museum", "museum | exhibit | exhibition | painting | art | dinosaur"},
     {"view", "viewpoint", "view | scenery | sunset | panorama | vista | lookout | overlook"},
-    {"play", "playground", "playground | swing | play + kid, child, son, daughter"},
+    {"play", "playground",
+     "playground | swing | play + kid, child, son, daughter | run around | burn off, let off + energy, steam"},
     {"outdoors", "park", "picnic | jog | stroll | fresh air | walk + dog"},
     {"exercise", "gym",
      "work out | exercise~n | workout | gym | fitness | lift + weight | weightlifting"},
@@ -125,6 +127,12 @@ constexpr IntentEntry kIntents[] = {
     {"train", "train station", "train:n | railway | catch + train"},
     {"bus", "bus stop", "bus | catch + bus"},
     {"taxi", "taxi stand", "taxi | cab"},
+
+    // Things on the road, by the names people give them.
+    {"turning", "turning circle", "turnaround | turning circle | turning loop | cul de sac"},
+    {"pedestrian_crossing", "crosswalk",
+     "crosswalk | zebra crossing | pelican crossing | pedestrian + crossing, light, signal"},
+    {"phone_booth", "phone booth", "phone box | telephone box | call box | payphone | pay phone | phone booth"},
 };
 
 constexpr FramingEntry kFraming[] = {
@@ -204,6 +212,21 @@ std::span<const FramingEntry> FramingTable() { return kFraming; }
 
 bool IsExtraStopWord(std::string_view token) {
   return std::binary_search(kExtraStopWords.begin(), kExtraStopWords.end(), token);
+}
+
+std::span<const AbbreviationEntry> AbbreviationTable() {
+  // Common British and American forms, spelled out as the kind of place they are (a bed and
+  // breakfast is a guest house: spelled "bed and breakfast" it read as a need for breakfast, and
+  // "emergency room" as a room); a written form is a run of letters, digits, "&" and "."
+  // between spaces or punctuation, trailing dots dropped ("P.O." is "P.O").
+  static constexpr AbbreviationEntry kAbbreviations[] = {
+      {"b&b", false, "guest house"},       {"bnb", false, "guest house"},
+      {"a&e", false, "hospital"},          {"ER", true, "hospital"},
+      {"WC", true, "toilet"},              {"GP", true, "doctor"},
+      {"P.O", true, "post office"},        {"EV", true, "electric car"},
+      {"bbq", false, "barbecue"},          {"uni", false, "university"},
+  };
+  return kAbbreviations;
 }
 
 std::span<const std::string_view> LocativePhrases() { return kLocatives; }

@@ -52,6 +52,16 @@ std::span<const FramingEntry> FramingTable();
 // (common/text/internal/tokenizer.h): time ("tonight"), politeness ("thanks"), feelings ("feel").
 bool IsExtraStopWord(std::string_view token);
 
+// Abbreviations a rider writes for a kind of place ("B&B", "A&E", "WC"), spelled out before the
+// request is tokenized (the tokenizer splits at "&"). `exact`: matched as written ("ER" but not
+// "er", a filler), else in any case.
+struct AbbreviationEntry {
+  std::string_view written;
+  bool exact = false;
+  std::string_view expansion;
+};
+std::span<const AbbreviationEntry> AbbreviationTable();
+
 // Words that start a location qualifier ("near", "next to"): what follows them is where, not what,
 // so the request is read only up to them once it has named something.
 std::span<const std::string_view> LocativePhrases();

@@ -1,8 +1,10 @@
 #include "services/goal_gateway/language/internal/request.h"
 
 #include <algorithm>
+#include <cctype>
 #include <utility>
 
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "common/text/internal/tokenizer.h"
@@ -128,7 +130,45 @@ std::vector<SynsetId> Ancestors(WordNetLexicon& lexicon, const std::vector<std::
   return seen;
 }
 
+bool IsAbbreviationChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '&' || c == '.';
+}
+
 }  // namespace
+
+std::string ExpandAbbreviations(std::string_view text, std::vector<std::string>* expanded) {
+  std::string out;
+  out.reserve(text.size());
+  for (size_t i = 0; i < text.size();) {
+    if (!IsAbbreviationChar(text[i])) {
+      out.push_back(text[i++]);
+      continue;
+    }
+    size_t end = i;
+    while (end < text.size() && IsAbbreviationChar(text[end])) ++end;
+    size_t word_end = end;
+    while (word_end > i && text[word_end - 1] == '.') --word_end;
+    const std::string_view word = text.substr(i, word_end - i);
+    const AbbreviationEntry* hit = nullptr;
+    for (const AbbreviationEntry& a : AbbreviationTable()) {
+      const bool same = a.exact ? word == a.written
+                                : word.size() == a.written.size() &&
+                                      std::equal(word.begin(), word.end(), a.written.begin(), [](char x, char y) {
+                                        return std::tolower(static_cast<unsigned char>(x)) == y;
+                                      });
+      if (same) hit = &a;
+    }
+    if (hit != nullptr) {
+      if (expanded != nullptr) expanded->push_back(absl::StrCat(View(word), "->", View(hit->expansion)));
+      out.append(hit->expansion);
+      out.append(text.substr(word_end, end - word_end));
+    } else {
+      out.append(text.substr(i, end - i));
+    }
+    i = end;
+  }
+  return out;
+}
 
 std::optional<NormalizedText> NormalizeText(std::string_view text) {
   std::string out;
@@ -158,7 +198,7 @@ std::optional<NormalizedText> NormalizeText(std::string_view text) {
 
 std::vector<RequestToken> AnalyzeRequest(std::string_view normalized, WordNetLexicon& lexicon) {
   std::vector<RequestToken> tokens;
-  for (std::string& surface : text::internal::Tokenize(normalized)) {
+  for (std::string& surface : text::internal::Tokenize(ExpandAbbreviations(normalized, nullptr))) {
     RequestToken t;
     t.surface = std::move(surface);
     tokens.push_back(std::move(t));
@@ -228,7 +268,45 @@ std::optional<NamedTag> FindNamedTag(const std::vector<RequestToken>& tokens) {
       }
     }
   }
+  if (best && best->words > 1) return best;
+  // "the barbecue area", "a picnic spot": the first word of exactly one tag of two or more words,
+  // then a word for a place in general, name that tag.
+  static constexpr std::string_view kPlaceNouns[] = {"area", "corner", "place", "point", "site", "spot", "zone"};
+  for (size_t i = 0; i + 1 < tokens.size(); ++i) {
+    if (!tokens[i].content ||
+        std::find(std::begin(kPlaceNouns), std::end(kPlaceNouns), tokens[i + 1].surface) == std::end(kPlaceNouns)) {
+      continue;
+    }
+    const std::vector<std::string>* only = nullptr;
+    int count = 0;
+    for (const auto& words : *tags) {
+      if (words.size() > 1 && is(tokens[i], words[0])) only = &words, ++count;
+    }
+    if (count == 1) return NamedTag{absl::StrJoin(*only, " "), i, 2};
+  }
   return best;
+}
+
+bool OpensRequest(const std::vector<RequestToken>& tokens, size_t i) {
+  for (size_t k = 0; k < i && k < tokens.size(); ++k) {
+    if (tokens[k].content) return false;
+  }
+  return i < tokens.size();
+}
+
+bool IsKindTag(std::string_view text) {
+  const auto table = map::LandmarkTagTable();
+  return std::any_of(table.begin(), table.end(), [&](const map::TagMappingEntry& e) { return e.tag == text; });
+}
+
+bool IsCatchAllTag(std::string_view tag) {
+  bool catch_all = false;
+  for (const map::TagMappingEntry& e : map::LandmarkTagTable()) {
+    if (e.tag != tag) continue;
+    if (e.value != "*") return false;
+    catch_all = true;
+  }
+  return catch_all;
 }
 
 std::vector<std::vector<std::string>> ContentGroups(const std::vector<RequestToken>& tokens) {

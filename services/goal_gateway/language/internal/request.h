@@ -24,10 +24,14 @@ struct NormalizedText {
 // description carries them.
 std::optional<NormalizedText> NormalizeText(std::string_view text);
 
-// Tokens of normalized text (common/text/internal/tokenizer.h) with request framing marked
-// (FramingTable), cut before a location qualifier that follows the first content word ("a cafe |
-// near the station"), and, for content tokens, a spelling correction (spelling.h), WordNet base
-// forms, ancestors and compounds.
+// `text` with the abbreviations of AbbreviationTable (intent_table.h) spelled out; each one
+// spelled out is added to `expanded` (may be null) as "written->expansion".
+std::string ExpandAbbreviations(std::string_view text, std::vector<std::string>* expanded);
+
+// Tokens of normalized text, its abbreviations spelled out first (ExpandAbbreviations;
+// common/text/internal/tokenizer.h), with request framing marked (FramingTable), cut before a
+// location qualifier that follows the first content word ("a cafe | near the station"), and, for
+// content tokens, a spelling correction (spelling.h), WordNet base forms, ancestors and compounds.
 // Tokens longer than any English word or not ASCII are not looked up. Thread-safe.
 std::vector<RequestToken> AnalyzeRequest(std::string_view normalized,
                                          text::internal::WordNetLexicon& lexicon);
@@ -45,6 +49,16 @@ struct NamedTag {
   size_t words = 0;
 };
 std::optional<NamedTag> FindNamedTag(const std::vector<RequestToken>& tokens);
+
+// Whether no content token comes before tokens[i].
+bool OpensRequest(const std::vector<RequestToken>& tokens, size_t i);
+
+// Whether `text` is a tag of map::LandmarkTagTable ("guest house").
+bool IsKindTag(std::string_view text);
+
+// Whether `tag` is only a key's catch-all in map::LandmarkTagTable ("shop" of shop=*), never a
+// listed value's.
+bool IsCatchAllTag(std::string_view tag);
 
 // The runs of adjacent content words, in order ("pull over at the next traffic lights" ->
 // {pull}, {next, traffic, lights}).

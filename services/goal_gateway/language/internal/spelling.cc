@@ -14,6 +14,8 @@ namespace {
 using text::internal::Pos;
 
 constexpr size_t kMinLetters = 4;
+// Letters a correction of a word WordNet knows must keep at the start (CorrectKnownWord).
+constexpr size_t kKnownPrefix = 3;
 
 // Lowercase letter runs of `text` of at least kMinLetters.
 void AddWords(std::string_view text, std::set<std::string>* out) {
@@ -69,30 +71,55 @@ int EditDistance(std::string_view a, std::string_view b, int limit) {
   return std::min(prev[m], limit + 1);
 }
 
-std::optional<std::string> CorrectSpelling(std::string_view word, text::internal::WordNetLexicon& lexicon) {
+namespace {
+
+// The vocabulary word nearest `word` within the allowed distance; among ties, the one that begins
+// every other when `prefix_ties`, else none.
+std::optional<std::string> Nearest(std::string_view word, bool prefix_ties) {
   if (word.size() < kMinLetters || word.size() > 30) return std::nullopt;
   if (!std::all_of(word.begin(), word.end(), [](char c) { return c >= 'a' && c <= 'z'; })) return std::nullopt;
   const std::vector<std::string>& vocabulary = Vocabulary();
   if (std::binary_search(vocabulary.begin(), vocabulary.end(), word)) return std::nullopt;
-  const std::string w(word);
-  for (Pos pos : {Pos::kNoun, Pos::kVerb, Pos::kAdjective, Pos::kAdverb}) {
-    if (!lexicon.IndexLemmas(w, pos).empty()) return std::nullopt;
-  }
   const int limit = word.size() >= 7 ? 2 : 1;
-  int best = limit + 1, count = 0;
-  const std::string* found = nullptr;
+  int best = limit + 1;
+  std::vector<const std::string*> found;
   for (const std::string& v : vocabulary) {
     const int d = EditDistance(word, v, std::min(limit, best));
     if (d < best) {
       best = d;
-      count = 1;
-      found = &v;
+      found = {&v};
     } else if (d == best && d <= limit) {
-      ++count;
+      found.push_back(&v);
     }
   }
-  if (found == nullptr || best > limit || count != 1) return std::nullopt;
-  return *found;
+  if (found.empty() || best > limit) return std::nullopt;
+  if (found.size() == 1) return *found[0];
+  if (!prefix_ties) return std::nullopt;
+  const std::string* shortest = *std::min_element(
+      found.begin(), found.end(), [](const std::string* a, const std::string* b) { return a->size() < b->size(); });
+  for (const std::string* f : found) {
+    if (f->compare(0, shortest->size(), *shortest) != 0) return std::nullopt;
+  }
+  return *shortest;
+}
+
+}  // namespace
+
+std::optional<std::string> CorrectSpelling(std::string_view word, text::internal::WordNetLexicon& lexicon) {
+  if (word.size() < kMinLetters || word.size() > 30) return std::nullopt;
+  const std::string w(word);
+  for (Pos pos : {Pos::kNoun, Pos::kVerb, Pos::kAdjective, Pos::kAdverb}) {
+    if (!lexicon.IndexLemmas(w, pos).empty()) return std::nullopt;
+  }
+  return Nearest(word, /*prefix_ties=*/false);
+}
+
+std::optional<std::string> CorrectKnownWord(std::string_view word) {
+  std::optional<std::string> fixed = Nearest(word, /*prefix_ties=*/true);
+  // A real word misspelled keeps its first letters ("toilette"); one that differs there is another
+  // word ("packet" is not a misspelled "jacket").
+  if (fixed && fixed->compare(0, kKnownPrefix, word.substr(0, kKnownPrefix)) != 0) return std::nullopt;
+  return fixed;
 }
 
 }  // namespace altpilot::goal_gateway::internal

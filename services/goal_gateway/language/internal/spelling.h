@@ -18,6 +18,12 @@ namespace altpilot::goal_gateway::internal {
 // from 7). nullopt when the word is known, or when no correction is unambiguous. Thread-safe.
 std::optional<std::string> CorrectSpelling(std::string_view word, text::internal::WordNetLexicon& lexicon);
 
+// The same correction for a word WordNet does know ("toilette", a word of its own, for
+// "toilet"), to be tried only after the word as written matched nothing. Among equally near
+// vocabulary words, one that begins every other ("toilet" of "toilet", "toilets") is taken; the
+// correction must keep the word's first three letters ("packet" is not a misspelled "jacket").
+std::optional<std::string> CorrectKnownWord(std::string_view word);
+
 // The edit distance above, stopping early once it exceeds `limit` (returns limit + 1 then).
 int EditDistance(std::string_view a, std::string_view b, int limit);
 
