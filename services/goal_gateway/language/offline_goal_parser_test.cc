@@ -288,6 +288,15 @@ TEST_F(OfflineGoalParserTest, AnOpeningNameWinsOverALaterNeed) {
   EXPECT_EQ(Parse("I'm starving, any restaurant").description, "restaurant");
 }
 
+// A piece of art is an artwork (OSM's tourism=artwork, with its statues and murals standing in),
+// not the museum that "art" alone reads as.
+TEST_F(OfflineGoalParserTest, APieceOfArtIsAnArtworkNotAMuseum) {
+  const ParsedGoal art = Parse("a piece of art");
+  EXPECT_EQ(art.description, "artwork");
+  EXPECT_NE(std::find(art.alternatives.begin(), art.alternatives.end(), "statue"), art.alternatives.end());
+  EXPECT_EQ(Parse("I love art, a museum please").description, "museum");
+}
+
 // "the barbecue area", "a picnic spot": the first word of exactly one tag, then a word for a
 // place in general, names that tag.
 TEST_F(OfflineGoalParserTest, AFirstWordAndAPlaceNounNameTheTag) {

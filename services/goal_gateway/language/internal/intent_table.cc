@@ -117,6 +117,7 @@ constexpr IntentEntry kIntents[] = {
     {"worship", "place of worship",
      "pray | worship | church | mosque | temple | synagogue | chapel"},
     {"culture", "museum", "museum | exhibit | exhibition | painting | art | dinosaur"},
+    {"public_art", "artwork", "piece of art | work of art | artwork | public art | art + outdoor, street, public"},
     {"view", "viewpoint", "view | scenery | sunset | panorama | vista | lookout | overlook"},
     {"play", "playground",
      "playground | swing | play + kid, child, son, daughter | run around | burn off, let off + energy, steam"},
@@ -189,6 +190,7 @@ constexpr std::pair<std::string_view, std::string_view> kStandIns[] = {
     {"bus", "bus station"},
     {"play", "park"},
     {"outdoors", "playground"},
+    {"public_art", "statue|sculpture|mural|art installation|bust|mosaic|relief"},
 };
 
 }  // namespace
