@@ -132,7 +132,9 @@ constexpr IntentEntry kIntents[] = {
     // Things on the road, by the names people give them.
     {"turning", "turning circle", "turnaround | turning circle | turning loop | cul de sac"},
     {"pedestrian_crossing", "crosswalk",
-     "crosswalk | zebra crossing | pelican crossing | pedestrian + crossing, light, signal"},
+     "crosswalk | crossing:n | zebra crossing | pelican crossing | pedestrian + crossing, light, signal"},
+    {"rail_crossing", "railroad crossing",
+     "level crossing | railroad crossing | railway crossing | rail crossing | train crossing"},
     {"phone_booth", "phone booth", "phone box | telephone box | call box | payphone | pay phone | phone booth"},
 };
 
