@@ -42,10 +42,11 @@ std::optional<std::pair<double, double>> MatchWeight(const LandmarkObservation& 
 // The particle's log weight from its landmark sum (nats for the mixture, w units for Algorithm 1),
 // expected-but-missed count and ESDF sum.
 // w_yaw is λ's Σ E(r) (m), or with esdf_likelihood the sum of the points' log ratios (nats).
+// (The linear term's expression is kept as it was, so its weights do not move by a rounding.)
 double Combine(double w_lm, double w_miss, double w_yaw, const ObservationOptions& o) {
-  const double yaw = o.esdf_likelihood ? o.esdf_effective_points / o.road_points_v * w_yaw
-                                       : o.lambda * w_yaw / o.temperature;
-  const double rest = -o.miss_penalty * w_miss / o.temperature + yaw;
+  const double rest = o.esdf_likelihood
+                          ? -o.miss_penalty * w_miss / o.temperature + o.esdf_effective_points / o.road_points_v * w_yaw
+                          : (-o.miss_penalty * w_miss + o.lambda * w_yaw) / o.temperature;
   return o.mixture_landmarks ? w_lm + rest : w_lm / o.temperature + rest;
 }
 
