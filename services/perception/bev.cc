@@ -65,7 +65,7 @@ absl::Status ValidateBevOptions(const BevOptions& o) {
 }
 
 absl::StatusOr<Grid> BuildRoadMask(const std::vector<ScanPoint>& scan, const std::vector<PointLabel>& labels,
-                                   const BevOptions& options) {
+                                   const BevOptions& options, const internal::ScanSectors* sectors) {
   if (absl::Status s = ValidateBevOptions(options); !s.ok()) return s;
   if (labels.size() != scan.size()) {
     return absl::InvalidArgumentError(
@@ -84,13 +84,17 @@ absl::StatusOr<Grid> BuildRoadMask(const std::vector<ScanPoint>& scan, const std
 
   // Star polygon of the road region, vertices in angular order around the origin.
   const double ox = options.star_origin_x_m, oy = options.star_origin_y_m;
-  std::vector<float> range;
-  const auto sectors = internal::SortIntoSectors(scan, ox, oy, options.star_sectors, range);
+  internal::ScanSectors local;
+  const bool reuse = sectors != nullptr && sectors->Fits(scan.size(), ox, oy, options.star_sectors);
+  if (!reuse) local = internal::SortIntoSectors(scan, ox, oy, options.star_sectors);
+  const internal::ScanSectors& star = reuse ? *sectors : local;
+  const std::vector<float>& range = star.range;
   struct Vertex {
     double angle, x, y;
   };
   std::vector<Vertex> vertices;
-  for (const auto& sector : sectors) {
+  for (int s = 0; s < star.sectors; ++s) {
+    const std::span<const int> sector = star.Sector(s);
     int last_road = -1;
     double boundary = 0;
     for (int i : sector) {

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "services/perception/internal/road_star.h"
 #include "services/perception/perception_types.h"
 
 namespace altpilot::perception {
@@ -35,8 +36,10 @@ absl::Status ValidateBevOptions(const BevOptions& options);
 // Binary road mask (1 = road, 0 = not) from the segmented scan: road points fill their cells and
 // the gaps between neighbouring road returns (rings are meters apart at range) are closed along
 // the star-shaped road region seen from the vehicle. Documented in bev.cc.
+// `sectors`: the scan's star sectors from SegmentRoad, used when they were built around this
+// star origin with this sector count (else, or null, sorted here).
 absl::StatusOr<Grid> BuildRoadMask(const std::vector<ScanPoint>& scan, const std::vector<PointLabel>& labels,
-                                   const BevOptions& options);
+                                   const BevOptions& options, const internal::ScanSectors* sectors = nullptr);
 
 // E(x) = D(x) − D(1 − x) in meters (OpenCV's exact Euclidean distance transform): positive on the
 // road (distance to the nearest non-road cell), negative off it.

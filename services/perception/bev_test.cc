@@ -159,6 +159,36 @@ TEST_F(TownBevTest, MaskAndEsdfMatchTheTruth) {
   EXPECT_GE(s.sign.accuracy(), 0.98);
 }
 
+// The star sectors sorted once by the segmentation give the BEV mask cell for cell what it
+// builds when it sorts the scan itself; sectors built around another origin or for another scan
+// are not used.
+TEST_F(TownBevTest, SharedSectorsGiveTheSameMask) {
+  const sim::LidarOptions lidar;
+  std::mt19937_64 rng(5);
+  int compared = 0;
+  for (const auto& pose : *poses_) {
+    const auto scan = internal::ToVehicleScan(sim::SimulateLidar(*world_, pose, lidar, rng), lidar);
+    internal::ScanSectors sectors;
+    const auto labels = SegmentRoad(scan, RoadSegmentationOptions{}, 500000, &sectors);
+    ASSERT_TRUE(labels.ok()) << labels.status();
+    EXPECT_EQ(sectors.order.size(), scan.size());
+    EXPECT_EQ(*labels, *SegmentRoad(scan, RoadSegmentationOptions{}));
+    const auto own = BuildRoadMask(scan, *labels, BevOptions{});
+    const auto shared = BuildRoadMask(scan, *labels, BevOptions{}, &sectors);
+    ASSERT_TRUE(own.ok() && shared.ok());
+    EXPECT_EQ(own->data, shared->data);
+    BevOptions moved;
+    moved.star_origin_x_m = 0.5;
+    internal::ScanSectors wrong = sectors;
+    wrong.range.assign(wrong.range.size(), 1.0f);  // would change the mask if it were read
+    const auto refused = BuildRoadMask(scan, *labels, moved, &wrong);
+    ASSERT_TRUE(refused.ok());
+    EXPECT_EQ(refused->data, BuildRoadMask(scan, *labels, moved)->data);
+    ++compared;
+  }
+  EXPECT_GT(compared, 5);
+}
+
 // Road points alone (no star fill, no closing) leave the blind circle and the gaps between rings
 // empty: the IoU bound fails.
 TEST_F(TownBevTest, PointsWithoutStarFillFailTheBounds) {

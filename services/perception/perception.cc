@@ -47,14 +47,15 @@ absl::StatusOr<std::unique_ptr<Perception>> Perception::Create(const PerceptionO
 absl::StatusOr<PerceptionOutput> Perception::Process(const FrameInput& frame) const {
   PerceptionOutput out;
   auto t0 = std::chrono::steady_clock::now();
-  auto labels = SegmentRoad(frame.scan, options_.segmentation, options_.max_points);
+  internal::ScanSectors sectors;  // sorted once, read by the segmentation and the BEV mask
+  auto labels = SegmentRoad(frame.scan, options_.segmentation, options_.max_points, &sectors);
   if (!labels.ok()) return labels.status();
   out.labels = std::move(*labels);
   for (PointLabel l : out.labels) out.road_points += l == PointLabel::kRoad;
   out.times.segmentation_ms = MsSince(t0);
 
   t0 = std::chrono::steady_clock::now();
-  auto mask = BuildRoadMask(frame.scan, out.labels, options_.bev);
+  auto mask = BuildRoadMask(frame.scan, out.labels, options_.bev, &sectors);
   if (!mask.ok()) return mask.status();
   out.road_mask = std::move(*mask);
   out.times.bev_ms = MsSince(t0);

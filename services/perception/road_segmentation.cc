@@ -115,7 +115,8 @@ absl::Status ValidateRoadSegmentationOptions(const RoadSegmentationOptions& o) {
 }
 
 absl::StatusOr<std::vector<PointLabel>> SegmentRoad(const std::vector<ScanPoint>& scan,
-                                                    const RoadSegmentationOptions& options, size_t max_points) {
+                                                    const RoadSegmentationOptions& options, size_t max_points,
+                                                    internal::ScanSectors* sectors_out) {
   if (absl::Status s = ValidateRoadSegmentationOptions(options); !s.ok()) return s;
   if (scan.empty()) return absl::InvalidArgumentError("road segmentation: the scan is empty");
   if (scan.size() > max_points) {
@@ -128,8 +129,10 @@ absl::StatusOr<std::vector<PointLabel>> SegmentRoad(const std::vector<ScanPoint>
     }
   }
   const double ox = options.star_origin_x_m, oy = options.star_origin_y_m;
-  std::vector<float> range;
-  const auto sectors = internal::SortIntoSectors(scan, ox, oy, options.star_sectors, range);
+  internal::ScanSectors local;
+  internal::ScanSectors& star = sectors_out != nullptr ? *sectors_out : local;
+  star = internal::SortIntoSectors(scan, ox, oy, options.star_sectors);
+  const std::vector<float>& range = star.range;
 
   // 1. Ground plane (default: z = 0 when too few points support a fit).
   std::vector<Eigen::Vector3f> candidates;
@@ -166,7 +169,8 @@ absl::StatusOr<std::vector<PointLabel>> SegmentRoad(const std::vector<ScanPoint>
   }
 
   // 3. Star-shaped search outward from the sensor.
-  for (const auto& sector : sectors) {
+  for (int s = 0; s < star.sectors; ++s) {
+    const std::span<const int> sector = star.Sector(s);
     bool blocked = false;
     float last_road_h = 0.0f;  // the car stands on the road plane
     for (int i : sector) {

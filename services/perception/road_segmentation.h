@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "services/perception/internal/road_star.h"
 #include "services/perception/perception_types.h"
 
 namespace altpilot::perception {
@@ -48,10 +49,12 @@ struct RoadSegmentationOptions {
 absl::Status ValidateRoadSegmentationOptions(const RoadSegmentationOptions& options);
 
 // One label per input point (same order). INVALID_ARGUMENT for an empty scan, NaN/Inf points or
-// more than `max_points` points.
+// more than `max_points` points. `sectors_out` (may be null) receives the scan's star sectors,
+// for BuildRoadMask to reuse.
 absl::StatusOr<std::vector<PointLabel>> SegmentRoad(const std::vector<ScanPoint>& scan,
                                                     const RoadSegmentationOptions& options,
-                                                    size_t max_points = 500000);
+                                                    size_t max_points = 500000,
+                                                    internal::ScanSectors* sectors_out = nullptr);
 
 }  // namespace altpilot::perception
 

@@ -135,8 +135,9 @@ RoadSegmentationOptions PlaneOnly() {
   return o;
 }
 
-std::vector<PointLabel> SegmentOrDie(const std::vector<ScanPoint>& scan, const RoadSegmentationOptions& o) {
-  auto labels = SegmentRoad(scan, o);
+std::vector<PointLabel> SegmentOrDie(const std::vector<ScanPoint>& scan, const RoadSegmentationOptions& o,
+                                     internal::ScanSectors* sectors = nullptr) {
+  auto labels = SegmentRoad(scan, o, 500000, sectors);
   if (!labels.ok()) {
     std::cerr << labels.status() << "\n";
     std::exit(2);
@@ -175,12 +176,16 @@ void BM_Esdf(benchmark::State& state, const std::string& name) {
 }
 
 // Segmentation, mask and ESDF of one scan: the perception LiDAR path of a tick.
-void BM_Pipeline(benchmark::State& state, const std::string& name) {
+// Segmentation + BEV mask + ESDF as Perception::Process runs them (`shared`: the scan sorted into
+// star sectors once, for both), or with the BEV mask sorting the scan again.
+void BM_Pipeline(benchmark::State& state, const std::string& name, bool shared) {
   const Scene& s = SceneFor(name);
   size_t i = 0;
   for (auto _ : state) {
     const Frame& f = s.frames[i++ % s.frames.size()];
-    benchmark::DoNotOptimize(ComputeEsdf(*BuildRoadMask(f.scan, SegmentOrDie(f.scan, {}), {})));
+    internal::ScanSectors sectors;
+    const std::vector<PointLabel> labels = SegmentOrDie(f.scan, {}, shared ? &sectors : nullptr);
+    benchmark::DoNotOptimize(ComputeEsdf(*BuildRoadMask(f.scan, labels, {}, shared ? &sectors : nullptr)));
   }
 }
 
@@ -226,7 +231,9 @@ int main(int argc, char** argv) {
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("RoadMask/" + s).c_str(), BM_RoadMask, name)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("Esdf/" + s).c_str(), BM_Esdf, name)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("Pipeline/" + s).c_str(), BM_Pipeline, name)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("Pipeline/" + s).c_str(), BM_Pipeline, name, true)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark(("PipelineSortTwice/" + s).c_str(), BM_Pipeline, name, false)
+        ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("Match20/" + s).c_str(), BM_Match, name, false)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark(("Match20Loop/" + s).c_str(), BM_Match, name, true)->Unit(benchmark::kMillisecond);
   }
@@ -236,6 +243,7 @@ int main(int argc, char** argv) {
   for (const auto& m : shortnames) {
     reporter.PrintRatio("Segment/" + m, "SegmentPlaneOnly/" + m);
     reporter.PrintRatio("Pipeline/" + m, "Segment/" + m);
+    reporter.PrintRatio("PipelineSortTwice/" + m, "Pipeline/" + m);
     reporter.PrintRatio("Match20Loop/" + m, "Match20/" + m);
   }
   for (const std::string& name : files) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <vector>
 
 #include "services/perception/perception_types.h"
@@ -18,22 +19,52 @@ inline int SectorOf(float x, float y, double ox, double oy, int sectors) {
   return std::clamp(s, 0, sectors - 1);
 }
 
-// Point indices grouped by sector, each sorted by ascending horizontal range from (ox, oy);
-// `range` receives that range per point.
-inline std::vector<std::vector<int>> SortIntoSectors(const std::vector<ScanPoint>& scan, double ox, double oy,
-                                                     int sectors, std::vector<float>& range) {
-  std::vector<std::vector<int>> by_sector(sectors);
-  range.resize(scan.size());
+// A scan's point indices grouped by angular sector around (ox, oy), each sector sorted by
+// ascending horizontal range from there; `range` holds that range per point. One flat array
+// (sector s is order[start[s] .. start[s + 1])), built once per frame and read by both the road
+// segmentation and the BEV mask when their star origins and sector counts agree.
+struct ScanSectors {
+  double ox = 0.0, oy = 0.0;
+  int sectors = 0;
+  std::vector<int> start;  // sectors + 1 offsets into `order`
+  std::vector<int> order;
+  std::vector<float> range;
+
+  std::span<const int> Sector(int s) const {
+    return std::span<const int>(order.data() + start[s], static_cast<size_t>(start[s + 1] - start[s]));
+  }
+  // Built for this scan size, origin and sector count.
+  bool Fits(size_t points, double x, double y, int count) const {
+    return sectors == count && ox == x && oy == y && range.size() == points && order.size() == points;
+  }
+};
+
+// The points of a finite scan sorted into sectors: each sector's indices in scan order, then
+// sorted by range (ties keep the order std::sort gives that sequence: the same as sorting each
+// sector's own list, as this did before it was flat).
+inline ScanSectors SortIntoSectors(const std::vector<ScanPoint>& scan, double ox, double oy, int sectors) {
+  ScanSectors out;
+  out.ox = ox, out.oy = oy, out.sectors = sectors;
+  out.range.resize(scan.size());
+  out.start.assign(static_cast<size_t>(sectors) + 1, 0);
+  std::vector<int> sector_of(scan.size());
   for (size_t i = 0; i < scan.size(); ++i) {
     const Eigen::Vector3f& p = scan[i].xyz;
     const double dx = p.x() - ox, dy = p.y() - oy;
-    range[i] = static_cast<float>(std::sqrt(dx * dx + dy * dy));  // meters: no overflow to guard as hypot does
-    by_sector[SectorOf(p.x(), p.y(), ox, oy, sectors)].push_back(static_cast<int>(i));
+    out.range[i] = static_cast<float>(std::sqrt(dx * dx + dy * dy));  // meters: no overflow to guard as hypot does
+    sector_of[i] = SectorOf(p.x(), p.y(), ox, oy, sectors);
+    ++out.start[sector_of[i] + 1];
   }
-  for (auto& s : by_sector) {
-    std::sort(s.begin(), s.end(), [&](int a, int b) { return range[a] < range[b]; });
+  for (int s = 0; s < sectors; ++s) out.start[s + 1] += out.start[s];
+  out.order.resize(scan.size());
+  std::vector<int> fill(out.start.begin(), out.start.end() - 1);
+  for (size_t i = 0; i < scan.size(); ++i) out.order[fill[sector_of[i]]++] = static_cast<int>(i);
+  const std::vector<float>& range = out.range;
+  for (int s = 0; s < sectors; ++s) {
+    std::sort(out.order.begin() + out.start[s], out.order.begin() + out.start[s + 1],
+              [&](int a, int b) { return range[a] < range[b]; });
   }
-  return by_sector;
+  return out;
 }
 
 }  // namespace altpilot::perception::internal
