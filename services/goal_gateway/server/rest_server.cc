@@ -226,6 +226,10 @@ absl::StatusOr<std::unique_ptr<RestServer>> RestServer::Start(const RestOptions&
   s->http_->set_read_timeout(10, 0);
   s->http_->set_write_timeout(10, 0);
   s->http_->set_keep_alive_timeout(5);
+  // An answer is written as headers, then body: with Nagle's algorithm the body waited for the
+  // client's delayed ACK of the headers on a kept-alive connection (+40 ms per request; a fresh
+  // connection escaped it only while the kernel still ACKed at once).
+  s->http_->set_tcp_nodelay(true);
   // The dashboard runs only its own bundle (no inline script: a tag that slipped into the DOM as
   // HTML still could not run); Leaflet positions with inline styles; tiles are not fetched.
   s->http_->set_default_headers({
