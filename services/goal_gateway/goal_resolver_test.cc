@@ -279,32 +279,39 @@ TEST_F(ResolverTest, AChosenLandmarkIdIsTheGoal) {
   EXPECT_EQ(resolver_->Resolve(q).status().code(), absl::StatusCode::kNotFound);
 }
 
+// `text` resolved offline on a straight road with `places` (OSM tags) 8 m beside it, 100 m apart.
+absl::StatusOr<Resolution> ResolveBesideARoad(const std::vector<map::testing::Tags>& places,
+                                              const std::string& text) {
+  OsmFixture f;
+  f.Road(0, 0, 400, 0, {{"highway", "residential"}});
+  for (size_t i = 0; i < places.size(); ++i) f.Node(100.0 * (i + 1), 8, places[i]);
+  const std::string path = map::testing::TempPath("beside_a_road.osm");
+  if (absl::Status s = f.Write(path); !s.ok()) return s;
+  auto m = map::RoadMap::Load(path);
+  std::remove(path.c_str());
+  if (!m.ok()) return m.status();
+  auto catalog = map::testing::InMemoryCatalog((*m)->osm_landmarks());
+  if (!catalog.ok()) return catalog.status();
+  auto parser = GoalTextParser::Create({}, std::nullopt);
+  if (!parser.ok()) return parser.status();
+  InProcessGoalWorld world(*m, catalog->get());
+  auto resolver = GoalResolver::Create(&world, parser->get(), {});
+  if (!resolver.ok()) return resolver.status();
+  GoalRequest q;
+  q.text = text;
+  return (*resolver)->Resolve(q);
+}
+
 // A need whose own kind the map lacks goes to a kind that also meets it (a clinic for a fever
 // without a doctor), never to whatever scores best (the post office shares "office"), and is
 // NOT_FOUND naming them when none is there either.
 TEST(StandInKinds, ANeedWithoutItsOwnKindGoesToOneThatAlsoMeetsIt) {
   for (const bool with_clinic : {true, false}) {
     SCOPED_TRACE(with_clinic ? "a clinic on the map" : "no clinic");
-    OsmFixture f;
-    f.Road(0, 0, 400, 0, {{"highway", "residential"}});
-    f.Node(100, 8, {{"amenity", "post_office"}});
-    f.Node(200, 8, {{"amenity", "bench"}});
-    if (with_clinic) f.Node(300, 8, {{"amenity", "clinic"}});
-    const std::string path = map::testing::TempPath("stand_in.osm");
-    ASSERT_TRUE(f.Write(path).ok());
-    auto m = map::RoadMap::Load(path);
-    std::remove(path.c_str());
-    ASSERT_TRUE(m.ok()) << m.status();
-    auto catalog = map::testing::InMemoryCatalog((*m)->osm_landmarks());
-    ASSERT_TRUE(catalog.ok()) << catalog.status();
-    auto parser = GoalTextParser::Create({}, std::nullopt);
-    ASSERT_TRUE(parser.ok());
-    InProcessGoalWorld world(*m, catalog->get());
-    auto resolver = GoalResolver::Create(&world, parser->get(), {});
-    ASSERT_TRUE(resolver.ok());
-    GoalRequest q;
-    q.text = "I have a fever and need to see a doctor";
-    auto r = (*resolver)->Resolve(q);
+    std::vector<map::testing::Tags> places = {{{"amenity", "post_office"}},
+                                                                            {{"amenity", "bench"}}};
+    if (with_clinic) places.push_back({{"amenity", "clinic"}});
+    auto r = ResolveBesideARoad(places, "I have a fever and need to see a doctor");
     if (with_clinic) {
       ASSERT_TRUE(r.ok()) << r.status();
       EXPECT_EQ(r->landmark->landmark.tag, "clinic");
@@ -323,26 +330,10 @@ TEST(StandInKinds, ANeedWithoutItsOwnKindGoesToOneThatAlsoMeetsIt) {
 TEST(StandInKinds, AKindNamedOutrightIsNeverAnsweredWithAnotherKind) {
   for (const bool with_hotel : {true, false}) {
     SCOPED_TRACE(with_hotel ? "a hotel on the map" : "no hotel");
-    OsmFixture f;
-    f.Road(0, 0, 400, 0, {{"highway", "residential"}});
-    f.Node(100, 8, {{"amenity", "place_of_worship"}});
-    f.Node(200, 8, {{"amenity", "bench"}});
-    if (with_hotel) f.Node(300, 8, {{"tourism", "hotel"}});
-    const std::string path = map::testing::TempPath("named_kind.osm");
-    ASSERT_TRUE(f.Write(path).ok());
-    auto m = map::RoadMap::Load(path);
-    std::remove(path.c_str());
-    ASSERT_TRUE(m.ok()) << m.status();
-    auto catalog = map::testing::InMemoryCatalog((*m)->osm_landmarks());
-    ASSERT_TRUE(catalog.ok()) << catalog.status();
-    auto parser = GoalTextParser::Create({}, std::nullopt);
-    ASSERT_TRUE(parser.ok());
-    InProcessGoalWorld world(*m, catalog->get());
-    auto resolver = GoalResolver::Create(&world, parser->get(), {});
-    ASSERT_TRUE(resolver.ok());
-    GoalRequest q;
-    q.text = "a B&B";
-    auto r = (*resolver)->Resolve(q);
+    std::vector<map::testing::Tags> places = {{{"amenity", "place_of_worship"}},
+                                                                            {{"amenity", "bench"}}};
+    if (with_hotel) places.push_back({{"tourism", "hotel"}});
+    auto r = ResolveBesideARoad(places, "a B&B");
     if (with_hotel) {
       ASSERT_TRUE(r.ok()) << r.status();
       EXPECT_EQ(r->landmark->landmark.tag, "hotel");

@@ -105,7 +105,8 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
         "the request is empty: say where to go or what you need, e.g. \"take me to a cafe\" or "
         "\"I need cash\"");
   }
-  const std::vector<internal::RequestToken> tokens = internal::AnalyzeRequest(clean->text, *lexicon_);
+  std::vector<std::string> abbreviations;
+  const std::vector<internal::RequestToken> tokens = internal::AnalyzeRequest(clean->text, *lexicon_, &abbreviations);
   if (std::none_of(tokens.begin(), tokens.end(), [](const auto& t) { return t.content; })) {
     return absl::InvalidArgumentError(
         "the request names no place or need: say what to look for, e.g. \"a bench\", \"the "
@@ -115,8 +116,6 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
   for (const auto& t : tokens) {
     if (!t.corrected_from.empty()) corrections.push_back(absl::StrCat(t.corrected_from, "->", t.surface));
   }
-  std::vector<std::string> abbreviations;
-  (void)internal::ExpandAbbreviations(clean->text, &abbreviations);
   const std::string spelled =
       absl::StrCat(abbreviations.empty() ? std::string() : absl::StrCat("; abbreviation ", absl::StrJoin(abbreviations, ", ")),
                    corrections.empty() ? std::string() : absl::StrCat("; spelling ", absl::StrJoin(corrections, ", ")));

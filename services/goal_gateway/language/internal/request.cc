@@ -196,9 +196,10 @@ std::optional<NormalizedText> NormalizeText(std::string_view text) {
   return NormalizedText{.text = std::move(out), .chars = chars};
 }
 
-std::vector<RequestToken> AnalyzeRequest(std::string_view normalized, WordNetLexicon& lexicon) {
+std::vector<RequestToken> AnalyzeRequest(std::string_view normalized, WordNetLexicon& lexicon,
+                                         std::vector<std::string>* abbreviations) {
   std::vector<RequestToken> tokens;
-  for (std::string& surface : text::internal::Tokenize(ExpandAbbreviations(normalized, nullptr))) {
+  for (std::string& surface : text::internal::Tokenize(ExpandAbbreviations(normalized, abbreviations))) {
     RequestToken t;
     t.surface = std::move(surface);
     tokens.push_back(std::move(t));

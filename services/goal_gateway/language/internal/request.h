@@ -32,9 +32,10 @@ std::string ExpandAbbreviations(std::string_view text, std::vector<std::string>*
 // common/text/internal/tokenizer.h), with request framing marked (FramingTable), cut before a
 // location qualifier that follows the first content word ("a cafe | near the station"), and, for
 // content tokens, a spelling correction (spelling.h), WordNet base forms, ancestors and compounds.
-// Tokens longer than any English word or not ASCII are not looked up. Thread-safe.
-std::vector<RequestToken> AnalyzeRequest(std::string_view normalized,
-                                         text::internal::WordNetLexicon& lexicon);
+// Tokens longer than any English word or not ASCII are not looked up. `abbreviations` (may be
+// null) receives the abbreviations spelled out (ExpandAbbreviations). Thread-safe.
+std::vector<RequestToken> AnalyzeRequest(std::string_view normalized, text::internal::WordNetLexicon& lexicon,
+                                         std::vector<std::string>* abbreviations = nullptr);
 
 // The content words of a phrase description: those before a preposition that follows the first
 // of them ("lighthouse | on the hill", "statue | in the park").
