@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-// What one evaluation run is and what it measured (../shared/DESIGN.md §5). The runner fills
+// What one evaluation run is and what it measured (docs/evaluation.md). The runner fills
 // these; results.csv, tables.md and report.html are written from them alone.
 namespace altpilot::eval {
 

@@ -12,7 +12,7 @@
 #include "clients/eval/run_records.h"
 #include "clients/eval/scenarios.h"
 
-// The evaluation of DESIGN.md §5 on a set of maps: which runs (maps × scenarios × methods ×
+// The evaluation of docs/evaluation.md on a set of maps: which runs (maps × scenarios × methods ×
 // conditions × modes × seeds), running them in parallel, and results.csv. Every run is independent
 // and seeded, so the numbers do not depend on --jobs or on the order runs finish in.
 namespace altpilot::eval {

@@ -8,7 +8,7 @@
 #include "absl/status/status.h"
 #include "clients/eval/eval_types.h"
 
-// The paper's tables and figures (../shared/DESIGN.md §5) computed from run records, with the
+// The paper's tables and figures (docs/evaluation.md) computed from run records, with the
 // paper's own numbers beside ours. Pure formatting: no I/O except WriteReports.
 namespace altpilot::eval {
 

@@ -13,7 +13,7 @@
 #include "services/map/road_map.h"
 
 // Start/goal pairs of an evaluation on one map, from a seed: routes of a few hundred meters through
-// several intersections, goals classified near / not near an intersection (DESIGN.md §5).
+// several intersections, goals classified near / not near an intersection (docs/evaluation.md).
 namespace altpilot::eval {
 
 struct ScenarioOptions {

@@ -15,7 +15,7 @@
 
 namespace altpilot::localization {
 
-// "altpilot" / "altpilot-l": Algorithm 1 of DESIGN.md §4.
+// "altpilot" / "altpilot-l": Algorithm 1 (docs/localization.md).
 //   w = Σ_{j ∈ K̃(p)} c_j·d_j − μ·|M(p)| + λ·Σ_{r ∈ R(p)} E(p⁻¹∘r),   log_weight = w / temperature.
 // K̃(p): matched landmarks inside the camera's FOV and range seen from p. d_j = α + σ(β d̃_j),
 // d̃_j = 1/(‖p∘l_j − k_j‖ + ε). R(p): the v map road points nearest p (RoadPointCache). E: the

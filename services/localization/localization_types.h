@@ -17,7 +17,7 @@ struct Particle {
   double x = 0.0, y = 0.0, theta = 0.0;  // map frame pose of the vehicle
   double weight = 0.0;                   // normalized over the set after each update
   // Map meters per odometry meter as this particle believes it: the map the car is given may be
-  // scaled against the world (DESIGN.md §5 map noise) and wheel odometry has a scale error of its
+  // scaled against the world (map noise: docs/simulator.md) and wheel odometry has a scale error of its
   // own; particles that carry the right scale keep explaining the landmarks, so resampling
   // estimates it (see MotionOptions::scale_sd).
   double scale = 1.0;

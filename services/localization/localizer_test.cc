@@ -1,6 +1,6 @@
 // The localizer with the production observation models on simulated frames: the simulator drives
 // the true car (open loop), every frame goes through perception's request path, and the filter
-// must localize the way DESIGN.md §4 promises. Bounds are chosen so that a broken model fails.
+// must localize the way docs/localization.md says it does. Bounds are chosen so that a broken model fails.
 #include "services/localization/localizer.h"
 
 #include <algorithm>

@@ -18,7 +18,7 @@
 #include "services/localization/observation_model.h"
 #include "services/map/road_map.h"
 
-// The SE(2) particle filter of DESIGN.md §4: Monte Carlo localization (Thrun et al., "Probabilistic
+// The SE(2) particle filter of docs/localization.md: Monte Carlo localization (Thrun et al., "Probabilistic
 // Robotics", Table 8.2) with low-variance resampling (Table 4.4), optional KLD-sampling (Fox 2003)
 // and augmented-MCL recovery (Table 8.3). All poses are in the map frame of `map`.
 namespace altpilot::localization {

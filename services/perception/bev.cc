@@ -10,7 +10,7 @@
 // the star origin when the angular gap is too wide. Road points are then drawn in and the mask is
 // closed morphologically (OpenCV) to bridge what sector boundaries miss.
 //
-// ESDF: E = D(x) − D(1 − x) (DESIGN.md §4), D being OpenCV's exact Euclidean distance transform
+// ESDF: E = D(x) − D(1 − x) (docs/perception.md), D being OpenCV's exact Euclidean distance transform
 // (DIST_L2, DIST_MASK_PRECISE) to the nearest zero cell, scaled to meters.
 #include "services/perception/bev.h"
 

@@ -1,4 +1,4 @@
-// Landmark ↔ point matching of Algorithm 1, step 2 (DESIGN.md §4).
+// Landmark ↔ point matching of Algorithm 1, step 2 (docs/localization.md).
 //
 // Features are unit vectors (zero columns where the encoder sees nothing), so the dot product is
 // the cosine similarity and a zero column scores 0 against every landmark. The match of landmark

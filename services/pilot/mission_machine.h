@@ -8,7 +8,7 @@
 #include "absl/status/status.h"
 #include "services/localization/particle_filter.h"
 
-// The mission state machine of the pilot (DESIGN.md §2), a pure function of what each tick saw:
+// The mission state machine of the pilot (docs/localization.md, "The drive"), a pure function of what each tick saw:
 //
 //   IDLE → LOCALIZING ──(estimate LOCALIZED, route planned)──▶ DRIVING ──(stopped at the goal)──▶ ARRIVED
 //              ▲                                                  │

@@ -11,7 +11,7 @@
 #include "services/localization/observation_model.h"
 #include "services/perception/perception_types.h"
 
-// The per-particle terms of Algorithm 1 (DESIGN.md §4), shared by the fast path and the direct
+// The per-particle terms of Algorithm 1 (docs/localization.md), shared by the fast path and the direct
 // reference so that both evaluate the same floating-point expressions.
 namespace altpilot::localization::internal {
 
