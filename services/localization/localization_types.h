@@ -13,6 +13,13 @@
 // y north); vehicle frame: x forward, y left, origin at the rear axle.
 namespace altpilot::localization {
 
+// LOCALIZED: the set is tight (position variance and heading spread below the options' limits)
+// and, for models with an innovation test, agreeing evidence has been seen since the last global
+// start or LOST. LOST: lost_after_updates unlikely updates in a row. LOCALIZING otherwise
+// (ParticleFilter).
+enum class Health { kLocalizing, kLocalized, kLost };
+const char* HealthName(Health health);  // "LOCALIZING", "LOCALIZED", "LOST"
+
 struct Particle {
   double x = 0.0, y = 0.0, theta = 0.0;  // map frame pose of the vehicle
   double weight = 0.0;                   // normalized over the set after each update

@@ -178,12 +178,6 @@ struct FilterOptions {
 // OK, or INVALID_ARGUMENT naming the first bad field and its allowed range.
 absl::Status ValidateFilterOptions(const FilterOptions& options);
 
-// LOCALIZED: the set is tight (position variance and heading spread below the options' limits)
-// and, for models with an innovation test, agreeing evidence has been seen since the last global
-// start or LOST. LOST: lost_after_updates unlikely updates in a row. LOCALIZING otherwise.
-enum class Health { kLocalizing, kLocalized, kLost };
-const char* HealthName(Health health);  // "LOCALIZING", "LOCALIZED", "LOST"
-
 struct Estimate {
   geo::Pose2 mean;  // weighted mean; θ is the circular mean
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // (x, y, θ) with wrapped θ differences; m², rad²

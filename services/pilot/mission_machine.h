@@ -6,7 +6,7 @@
 #include <Eigen/Core>
 
 #include "absl/status/status.h"
-#include "services/localization/particle_filter.h"
+#include "services/localization/localization_types.h"
 
 // The mission state machine of the pilot (docs/localization.md, "The drive"), a pure function of what each tick saw:
 //
