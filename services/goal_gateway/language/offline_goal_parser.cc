@@ -116,9 +116,10 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
   for (const auto& t : tokens) {
     if (!t.corrected_from.empty()) corrections.push_back(absl::StrCat(t.corrected_from, "->", t.surface));
   }
-  const std::string spelled =
-      absl::StrCat(abbreviations.empty() ? std::string() : absl::StrCat("; abbreviation ", absl::StrJoin(abbreviations, ", ")),
-                   corrections.empty() ? std::string() : absl::StrCat("; spelling ", absl::StrJoin(corrections, ", ")));
+  const auto listed = [](const char* what, const std::vector<std::string>& items) {
+    return items.empty() ? std::string() : absl::StrCat("; ", what, " ", absl::StrJoin(items, ", "));
+  };
+  const std::string spelled = absl::StrCat(listed("abbreviation", abbreviations), listed("spelling", corrections));
   std::optional<internal::CueMatch> best;
   for (const internal::Cue& cue : cues_) {
     const std::optional<internal::CueMatch> m = internal::MatchCue(cue, tokens);
@@ -149,7 +150,8 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
     for (std::string_view kind : internal::StandInKinds(entry.intent)) goal.alternatives.emplace_back(kind);
     return goal;
   }
-  ParsedGoal goal{.description = PhraseDescription(internal::PhraseWords(tokens), options_.max_phrase_words),
+  const std::vector<std::string> words = internal::PhraseWords(tokens);
+  ParsedGoal goal{.description = PhraseDescription(words, options_.max_phrase_words),
                   .rule = absl::StrCat("phrase", spelled),
                   .alternatives = {}};
   const auto add = [&](std::string alt) {
@@ -168,7 +170,6 @@ absl::StatusOr<ParsedGoal> OfflineGoalParser::Parse(std::string_view text) const
   }
   // Last, the description with a word WordNet knows read as a misspelling of a place word
   // ("toilette" -> "toilet"): only reached when the words as written matched nothing.
-  const std::vector<std::string> words = internal::PhraseWords(tokens);
   for (size_t i = 0; i < words.size(); ++i) {
     if (std::optional<std::string> fixed = internal::CorrectKnownWord(words[i])) {
       std::vector<std::string> respelled = words;
