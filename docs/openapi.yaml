@@ -46,6 +46,21 @@ components:
             - string
             - integer
       type: object
+    DetectionEvidence:
+      additionalProperties: false
+      description: protobuf message altpilot.v1.DetectionEvidence (JSON mapping)
+      properties:
+        frames:
+          format: uint32
+          minimum: 0
+          type: integer
+        position:
+          $ref: "#/components/schemas/LatLon"
+        similarity:
+          $ref: "#/components/schemas/Number"
+        tag:
+          type: string
+      type: object
     Error:
       description: Every error answer; code is the HTTP status, status the gRPC code's name
       properties:
@@ -65,6 +80,106 @@ components:
       required:
         - error
       type: object
+    EvidenceBatch:
+      additionalProperties: false
+      description: protobuf message altpilot.v1.EvidenceBatch (JSON mapping)
+      properties:
+        detections:
+          items:
+            $ref: "#/components/schemas/DetectionEvidence"
+          type: array
+        driveId:
+          type: string
+        passes:
+          items:
+            $ref: "#/components/schemas/LandmarkPassEvidence"
+          type: array
+        sequence:
+          format: uint64
+          pattern: ^[0-9]+$
+          type:
+            - string
+            - integer
+        time:
+          format: date-time
+          type: string
+        vehicleId:
+          type: string
+      type: object
+    Finding:
+      additionalProperties: false
+      description: protobuf message altpilot.v1.Finding (JSON mapping)
+      properties:
+        appliedRevision:
+          format: uint64
+          pattern: ^[0-9]+$
+          type:
+            - string
+            - integer
+        confidence:
+          $ref: "#/components/schemas/Number"
+        detections:
+          format: uint32
+          minimum: 0
+          type: integer
+        drives:
+          format: uint32
+          minimum: 0
+          type: integer
+        id:
+          type: string
+        kind:
+          $ref: "#/components/schemas/FindingKind"
+        landmarkId:
+          type: string
+        passes:
+          format: uint32
+          minimum: 0
+          type: integer
+        position:
+          $ref: "#/components/schemas/LatLon"
+        positionMap:
+          $ref: "#/components/schemas/Point2"
+        positionSdM:
+          $ref: "#/components/schemas/Number"
+        proposedPosition:
+          $ref: "#/components/schemas/LatLon"
+        proposedPositionMap:
+          $ref: "#/components/schemas/Point2"
+        proposedTag:
+          type: string
+        resolvedBy:
+          type: string
+        seen:
+          format: uint32
+          minimum: 0
+          type: integer
+        status:
+          $ref: "#/components/schemas/FindingStatus"
+        tag:
+          type: string
+      type: object
+    FindingKind:
+      description: protobuf enum altpilot.v1.FindingKind
+      oneOf:
+        - enum:
+            - FINDING_KIND_UNSPECIFIED
+            - LIKELY_MISSING
+            - LIKELY_MISPLACED
+            - LIKELY_MISLABELED
+            - CANDIDATE_NEW
+          type: string
+        - type: integer
+    FindingStatus:
+      description: protobuf enum altpilot.v1.FindingStatus
+      oneOf:
+        - enum:
+            - FINDING_STATUS_UNSPECIFIED
+            - OPEN
+            - ACCEPTED
+            - REJECTED
+          type: string
+        - type: integer
     Goal:
       additionalProperties: false
       description: "protobuf message altpilot.v1.Goal (JSON mapping); target: at most one of xy, latlon"
@@ -245,6 +360,31 @@ components:
           format: date-time
           type: string
       type: object
+    LandmarkPassEvidence:
+      additionalProperties: false
+      description: protobuf message altpilot.v1.LandmarkPassEvidence (JSON mapping)
+      properties:
+        closestRangeM:
+          $ref: "#/components/schemas/Number"
+        detectionProbability:
+          $ref: "#/components/schemas/Number"
+        expectedFrames:
+          format: uint32
+          minimum: 0
+          type: integer
+        landmarkId:
+          type: string
+        matchedFrames:
+          format: uint32
+          minimum: 0
+          type: integer
+        offsetEastM:
+          $ref: "#/components/schemas/Number"
+        offsetNorthM:
+          $ref: "#/components/schemas/Number"
+        tag:
+          type: string
+      type: object
     LandmarkQuery:
       additionalProperties: false
       description: protobuf message altpilot.v1.LandmarkQuery (JSON mapping)
@@ -266,6 +406,7 @@ components:
             - LANDMARK_SOURCE_OSM
             - LANDMARK_SOURCE_USER
             - LANDMARK_SOURCE_FLEET
+            - LANDMARK_SOURCE_AUDIT
           type: string
         - type: integer
     LatLon:
@@ -285,6 +426,15 @@ components:
           $ref: "#/components/schemas/LatLon"
         min:
           $ref: "#/components/schemas/LatLon"
+      type: object
+    ListFindingsResponse:
+      additionalProperties: false
+      description: protobuf message altpilot.v1.ListFindingsResponse (JSON mapping)
+      properties:
+        findings:
+          items:
+            $ref: "#/components/schemas/Finding"
+          type: array
       type: object
     ListLandmarksResponse:
       additionalProperties: false
@@ -559,6 +709,8 @@ components:
           $ref: "#/components/schemas/Number"
         health:
           $ref: "#/components/schemas/LocalizationHealth"
+        landmarkEvidence:
+          $ref: "#/components/schemas/EvidenceBatch"
         landmarkQueries:
           items:
             $ref: "#/components/schemas/LandmarkQuery"
@@ -825,6 +977,186 @@ info:
   version: v1
 openapi: "3.1.0"
 paths:
+  /v1/findings:
+    get:
+      operationId: listFindings
+      parameters:
+        - description: min_lat,min_lon,max_lat,max_lon (degrees)
+          in: query
+          name: bbox
+          required: false
+          schema:
+            pattern: ^[-0-9.eE+]+(,[-0-9.eE+]+){3}$
+            type: string
+        - description: comma list of likely_missing, likely_misplaced, likely_mislabeled, candidate_new
+          in: query
+          name: kinds
+          required: false
+          schema:
+            type: string
+        - description: also accepted and rejected findings
+          in: query
+          name: include_resolved
+          required: false
+          schema:
+            type: boolean
+      responses:
+        "200":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/ListFindingsResponse"
+          description: OK
+        "400":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "Invalid argument (INVALID_ARGUMENT): the message says which field and why"
+        "401":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "No or an unknown token (UNAUTHENTICATED); WWW-Authenticate: Bearer"
+        "403":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: The token's role may not do this (PERMISSION_DENIED)
+        "429":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: Over the token's rate, or too many event streams (RESOURCE_EXHAUSTED)
+        "503":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: A service behind the gateway does not answer (UNAVAILABLE)
+      summary: "What the fleet's drives say about the landmarks (the landmark audit): likely missing, misplaced, mislabeled landmarks and candidate new ones, with their evidence and confidence; open ones unless include_resolved"
+      tags:
+        - altpilot
+      x-altpilot-role: operator
+  /v1/findings/{id}:accept:
+    post:
+      operationId: acceptFinding
+      parameters:
+        - description: the finding's id
+          in: path
+          name: id
+          required: true
+          schema:
+            pattern: ^[A-Za-z0-9_\-:#/.]{1,200}$
+            type: string
+      responses:
+        "200":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Finding"
+          description: OK
+        "401":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "No or an unknown token (UNAUTHENTICATED); WWW-Authenticate: Bearer"
+        "403":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: The token's role may not do this (PERMISSION_DENIED)
+        "404":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "Not found (NOT_FOUND): no such goal / landmark / vehicle, or nothing matches the text"
+        "409":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create, a finding decided already"
+        "429":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: Over the token's rate, or too many event streams (RESOURCE_EXHAUSTED)
+        "503":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: A service behind the gateway does not answer (UNAVAILABLE)
+      summary: Apply a finding to the landmark store (source audit, recorded under the operator's name); every car gets the change through the landmark stream
+      tags:
+        - altpilot
+      x-altpilot-role: operator
+  /v1/findings/{id}:reject:
+    post:
+      operationId: rejectFinding
+      parameters:
+        - description: the finding's id
+          in: path
+          name: id
+          required: true
+          schema:
+            pattern: ^[A-Za-z0-9_\-:#/.]{1,200}$
+            type: string
+      responses:
+        "200":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Finding"
+          description: OK
+        "401":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "No or an unknown token (UNAUTHENTICATED); WWW-Authenticate: Bearer"
+        "403":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: The token's role may not do this (PERMISSION_DENIED)
+        "404":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "Not found (NOT_FOUND): no such goal / landmark / vehicle, or nothing matches the text"
+        "409":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create, a finding decided already"
+        "429":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: Over the token's rate, or too many event streams (RESOURCE_EXHAUSTED)
+        "503":
+          content:
+            application/json:
+              schema:
+                $ref: "#/components/schemas/Error"
+          description: A service behind the gateway does not answer (UNAVAILABLE)
+      summary: Record that a finding is wrong (nothing changes)
+      tags:
+        - altpilot
+      x-altpilot-role: operator
   /v1/goals:
     post:
       operationId: submitGoal
@@ -870,7 +1202,7 @@ paths:
             application/json:
               schema:
                 $ref: "#/components/schemas/Error"
-          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create"
+          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create, a finding decided already"
         "413":
           content:
             application/json:
@@ -1133,7 +1465,7 @@ paths:
             application/json:
               schema:
                 $ref: "#/components/schemas/Error"
-          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create"
+          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create, a finding decided already"
         "413":
           content:
             application/json:
@@ -1363,7 +1695,7 @@ paths:
             application/json:
               schema:
                 $ref: "#/components/schemas/Error"
-          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create"
+          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create, a finding decided already"
         "429":
           content:
             application/json:
@@ -1401,7 +1733,7 @@ paths:
             application/json:
               schema:
                 $ref: "#/components/schemas/Error"
-          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create"
+          description: "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a deleted landmark's create, a finding decided already"
         "429":
           content:
             application/json:

@@ -16,6 +16,7 @@
 #include "clients/eval/evaluation.h"
 #include "clients/eval/report.h"
 #include "clients/eval/run_records.h"
+#include "common/atomic_file.h"
 #include "common/logging.h"
 #include "services/localization/observation_model.h"
 
@@ -26,9 +27,9 @@ struct EvalFlags {
   std::vector<std::string> maps;
   std::string methods = "deadreck,maplite,altpilot-l,altpilot", noise = "0,10,15,20", fp = "0", fn = "0",
               landmark_noise = "0", warp = "0", modes, out, shard = "1/1";
-  int scenarios = 10, seeds = 3, jobs = 0, particles = 0, max_ticks = 0;
+  int scenarios = 10, seeds = 3, jobs = 0, particles = 0, max_ticks = 0, fleet_drives = 0;
   uint64_t seed = 1;
-  bool closed_loop = false, no_global = false, via_grpc = false, traces = false;
+  bool closed_loop = false, no_global = false, via_grpc = false, traces = false, combine = false;
   std::vector<std::string> settings;
 };
 
@@ -95,6 +96,8 @@ absl::Status Run(const EvalFlags& f) {
   o.fn_pct = *fn;
   o.landmark_noise_m = *lm;
   o.warp_m = *warp;
+  o.combine = f.combine;
+  o.fleet_drives = f.fleet_drives;
   o.scenarios = f.scenarios;
   o.seeds = f.seeds;
   o.seed = f.seed;
@@ -129,6 +132,8 @@ absl::Status Run(const EvalFlags& f) {
   const bool tty = isatty(fileno(stderr));
   const auto t0 = std::chrono::steady_clock::now();
   int failed = 0;
+  if (o.fleet_drives > 0) std::cerr << "fleet phase: " << o.fleet_drives << " audited drives per world first\n";
+  eval::FleetReport fleet;
   auto records = eval::RunEvaluation(o, *plan, [&](int done, int total, const eval::RunRecord& r) {
     failed += !r.error.empty();
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -144,20 +149,29 @@ absl::Status Run(const EvalFlags& f) {
       std::cerr << "run " << done << "/" << total << "  " << r.spec.map << " " << r.spec.method << " " << r.spec.mode
                 << " noise " << r.spec.condition.noise_pct << " warp " << r.spec.condition.warp_m << " fp "
                 << r.spec.condition.fp_pct << " fn " << r.spec.condition.fn_pct << " scenario " << r.spec.scenario
-                << " seed " << r.spec.seed << ": " << (r.error.empty() ? "" : "FAILED " + r.error)
+                << " seed " << r.spec.seed << (r.spec.phase.empty() ? "" : " " + r.spec.phase) << ": "
+                << (r.error.empty() ? "" : "FAILED " + r.error)
                 << (r.ape_m ? absl::StrFormat("APE %.2f m", *r.ape_m) : "")
                 << (r.converge_m ? absl::StrFormat(", converged after %.1f m", *r.converge_m) : "")
                 << (r.reach_m ? absl::StrFormat(", %s %.2f m from the goal", r.state, *r.reach_m) : "")
                 << (r.state == "FAILED" && !r.reason.empty() ? " (" + r.reason + ")" : "") << " ("
                 << absl::StrFormat("%.1f", r.wall_s) << " s), ETA " << Duration(eta) << std::endl;
     }
-  });
+  }, o.fleet_drives > 0 ? &fleet : nullptr);
   const eval::ShardInfo info{o.shard_index, o.shard_count, plan->total_runs, plan->fingerprint};
   if (auto s = eval::WriteEvaluationOutputs(info, records, f.out); !s.ok()) return s;
   if (f.traces) {
     if (auto s = eval::WriteTraces(records, f.out + "/traces"); !s.ok()) return s;
   }
-  std::cout << eval::TablesMarkdown(records) << "\n";
+  if (o.fleet_drives > 0) {
+    if (auto s = WriteFileAtomically(f.out + "/findings.csv", eval::FindingsCsv(fleet.by_map)); !s.ok()) return s;
+    const std::string summary = eval::FleetMarkdown(records, fleet);
+    if (auto s = WriteFileAtomically(f.out + "/fleet.md", summary); !s.ok()) return s;
+    std::cout << eval::TablesMarkdown(eval::PhaseRecords(records, "before")) << "\n" << summary << "\n";
+    std::cout << "wrote " << f.out << "/findings.csv, fleet.md, healed/ and clean/ tables; ";
+  } else {
+    std::cout << eval::TablesMarkdown(records) << "\n";
+  }
   std::cout << "wrote " << f.out << "/results.csv, runs.jsonl, tables.md, report.html (" << records.size()
             << " runs, " << failed << " failed, "
             << Duration(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()) << ")";
@@ -205,6 +219,12 @@ void RegisterEvalCommand(CLI::App& app) {
   cmd->add_option("--fp", f->fp, "False-positive landmark sweep, % (e.g. 0,10,20,...,80)");
   cmd->add_option("--fn", f->fn, "False-negative landmark sweep, % (e.g. 0,10,20,...,80)");
   cmd->add_option("--landmark-noise", f->landmark_noise, "Landmark position noise sweep, sigma in m");
+  cmd->add_flag("--combine", f->combine,
+                "Apply the --noise, --fp, --fn, --landmark-noise and --warp values together in one corrupted map "
+                "(one value each)");
+  cmd->add_option("--fleet-drives", f->fleet_drives,
+                  "Drive K audited missions through each corrupted world first, apply the findings, and run every "
+                  "open-loop/global run before, healed and clean (phase column; DIR/findings.csv)");
   cmd->add_option("--scenarios", f->scenarios, "Start/goal pairs per map (default 10)");
   cmd->add_option("--seeds", f->seeds, "Repetitions of every run with seeds SEED, SEED+1, ... (default 3)");
   cmd->add_option("--seed", f->seed, "Seed of the scenarios and of the first repetition (default 1)");

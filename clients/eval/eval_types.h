@@ -36,6 +36,11 @@ struct RunSpec {
   int scenario = 0;    // index of the start/goal pair on this map
   uint64_t seed = 1;   // sensors, odometry, corruption and filter
   int index = -1;      // position in the evaluation's full run list (the same on every shard)
+  // A fleet evaluation (--fleet-drives): "before" on the corrupted map, "healed" after the audited
+  // drives; empty otherwise.
+  std::string phase{};
+  // The sensors' seed when it differs from `seed` (an audited drive through the same world).
+  std::optional<uint64_t> drive_seed{};
 };
 
 // One tick of a run, in the frame of the map the car was given.

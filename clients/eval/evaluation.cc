@@ -16,10 +16,13 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_replace.h"
+#include "absl/strings/str_split.h"
 #include "clients/eval/closed_loop_run.h"
 #include "clients/eval/report.h"
 #include "clients/eval/run_backend.h"
 #include "clients/eval/run_records.h"
+#include "clients/eval/statistics.h"
 #include "common/atomic_file.h"
 #include "services/localization/observation_model.h"
 #include "services/map/road_map.h"
@@ -50,12 +53,24 @@ std::vector<Condition> Conditions(const EvalOptions& o) {
     }
     out.push_back(c);
   };
+  if (o.combine) {
+    // One corrupted map with every value at once (ValidateEvalOptions: one value each).
+    add({o.noise_pct.front(), o.fp_pct.front(), o.fn_pct.front(), o.landmark_noise_m.front(), o.warp_m.front()});
+    return out;
+  }
   for (double v : o.noise_pct) add({v, 0, 0, 0});
   for (double v : o.fp_pct) add({0, v, 0, 0});
   for (double v : o.fn_pct) add({0, 0, v, 0});
   for (double v : o.landmark_noise_m) add({0, 0, 0, v});
   for (double v : o.warp_m) add({0, 0, 0, 0, v});
   return out;
+}
+
+// A corrupted world: the map, the condition and the seed (what a fleet phase heals).
+std::string WorldKey(const RunSpec& r) {
+  const Condition& c = r.condition;
+  return absl::StrFormat("%s|%.17g|%.17g|%.17g|%.17g|%.17g|%d", r.map_path, c.noise_pct, c.warp_m, c.fp_pct, c.fn_pct,
+                         c.landmark_noise_m, static_cast<int64_t>(r.seed));
 }
 
 bool UsesLandmarks(const std::string& method) { return localization::MethodUsesLandmarks(method); }
@@ -110,6 +125,16 @@ absl::Status ValidateEvalOptions(const EvalOptions& o) {
   for (double v : o.warp_m) {
     if (!(v >= 0 && v <= 100)) return absl::InvalidArgumentError(absl::StrCat("--warp: ", v, " m is not in [0, 100]"));
   }
+  if (o.combine && (o.noise_pct.size() != 1 || o.fp_pct.size() != 1 || o.fn_pct.size() != 1 ||
+                    o.landmark_noise_m.size() != 1 || o.warp_m.size() != 1)) {
+    return absl::InvalidArgumentError(
+        "--combine applies one corrupted map: give one value each to --noise, --fp, --fn, --landmark-noise, --warp");
+  }
+  if (o.fleet_drives < 0 || o.fleet_drives > 100) return absl::InvalidArgumentError("--fleet-drives must be in [0, 100]");
+  if (o.fleet_drives > 0 && (o.closed_loop || o.via_grpc)) {
+    return absl::InvalidArgumentError(
+        "--fleet-drives runs the open-loop and global modes in process: not with closed-loop runs or --via-grpc");
+  }
   if (o.shard_count < 1 || o.shard_index < 1 || o.shard_index > o.shard_count) {
     return absl::InvalidArgumentError(
         absl::StrCat("--shard ", o.shard_index, "/", o.shard_count, ": want I/N with 1 ≤ I ≤ N"));
@@ -148,6 +173,12 @@ absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& o) {
                                         " scenarios found within the route bounds"));
     }
     const std::string name = fs::path(o.maps[mi]).filename().string();
+    if (o.fleet_drives > 0) {
+      // The fleet drives other start/goal pairs than the ones evaluated.
+      auto fleet = MakeScenarios(*map, o.fleet_drives, o.seed + 104729, o.scenario);
+      if (!fleet.ok()) return fleet.status();
+      plan.fleet_scenarios.push_back(std::move(*fleet));
+    }
     for (int si = 0; si < static_cast<int>(scenarios->size()); ++si) {
       for (int k = 0; k < o.seeds; ++k) {
         for (const Condition& c : conditions) {
@@ -174,6 +205,23 @@ absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& o) {
     }
     plan.scenarios.push_back(std::move(*scenarios));
   }
+  if (o.fleet_drives > 0) {
+    std::vector<RunSpec> phased;
+    for (RunSpec r : plan.runs) {
+      if (!UsesLandmarks(r.method)) {
+        phased.push_back(r);
+        continue;
+      }
+      r.phase = "before";
+      phased.push_back(r);
+      r.phase = "healed";
+      phased.push_back(r);
+      r.phase = "clean";
+      r.condition.fp_pct = r.condition.fn_pct = r.condition.landmark_noise_m = 0;
+      phased.push_back(r);
+    }
+    plan.runs = std::move(phased);
+  }
   for (size_t i = 0; i < plan.runs.size(); ++i) plan.runs[i].index = static_cast<int>(i);
   plan.total_runs = static_cast<int>(plan.runs.size());
   plan.fingerprint = PlanFingerprint(plan.runs);
@@ -188,13 +236,77 @@ absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& o) {
   return plan;
 }
 
-std::vector<RunRecord> RunEvaluation(const EvalOptions& o, const EvalPlan& plan, const ProgressFn& progress) {
+std::vector<RunRecord> RunEvaluation(const EvalOptions& o, const EvalPlan& plan, const ProgressFn& progress,
+                                     FleetReport* fleet) {
   std::vector<RunRecord> records(plan.runs.size());
   std::map<std::string, size_t> map_index;
   for (size_t i = 0; i < o.maps.size(); ++i) map_index[o.maps[i]] = i;
-  const int jobs = std::max(1, std::min<int>(o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()),
-                                             static_cast<int>(plan.runs.size())));
+  const int cores = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
+  const int jobs = std::max(1, std::min<int>(cores, static_cast<int>(plan.runs.size())));
   const fs::path work_root = fs::path(o.out_dir) / absl::StrCat(".work-", getpid());
+
+  // The fleet phase: the audited drives through every world a healed run is made in, in parallel
+  // over the worlds (each world's drives in order, so its findings do not depend on --jobs).
+  std::map<std::string, absl::StatusOr<FleetOutcome>> fleets;
+  if (o.fleet_drives > 0) {
+    std::vector<const RunSpec*> worlds;
+    for (const RunSpec& r : plan.runs) {
+      if (r.phase == "healed" && !fleets.count(WorldKey(r))) {
+        fleets.emplace(WorldKey(r), absl::InternalError("not run"));
+        worlds.push_back(&r);
+      }
+    }
+    std::atomic<size_t> next_world{0};
+    std::mutex fleet_mu;
+    const auto fleet_worker = [&] {
+      std::unique_ptr<RunBackend> backend;
+      for (size_t i = next_world++; i < worlds.size(); i = next_world++) {
+        const RunSpec& w = *worlds[i];
+        const std::string dir = (work_root / absl::StrCat("fleet-", i)).string();
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        absl::StatusOr<FleetOutcome> outcome = absl::InternalError("not run");
+        if (!backend) {
+          auto b = MakeInProcessBackend(o.localization_overrides);
+          if (b.ok()) backend = std::move(*b);
+          else outcome = b.status();
+        }
+        if (ec) {
+          outcome = absl::PermissionDeniedError(absl::StrCat("cannot create ", dir, ": ", ec.message()));
+        } else if (backend) {
+          outcome = RunFleet(w, plan.fleet_scenarios[map_index.at(w.map_path)], o.fleet_drives, *backend, dir,
+                             o.open_loop);
+        }
+        fs::remove_all(dir, ec);
+        std::lock_guard<std::mutex> lock(fleet_mu);
+        fleets.at(WorldKey(w)) = std::move(outcome);
+      }
+    };
+    std::vector<std::thread> threads;
+    for (int j = 0; j < std::max(1, std::min<int>(cores, static_cast<int>(worlds.size()))); ++j) {
+      threads.emplace_back(fleet_worker);
+    }
+    for (auto& t : threads) t.join();
+    if (fleet != nullptr) {
+      for (const RunSpec* w : worlds) {
+        const auto& outcome = fleets.at(WorldKey(*w));
+        if (!outcome.ok()) {
+          fleet->errors.push_back(absl::StrCat(w->map, " seed ", w->seed, ": ", outcome.status().message()));
+          continue;
+        }
+        ++fleet->worlds;
+        fleet->drives += outcome->drives;
+        fleet->evidence_batches += outcome->evidence_batches;
+        auto& scores = fleet->by_map[w->map];
+        for (const auto& [kind, s] : outcome->scores) {
+          FindingScore& t = scores[kind];
+          t.proposed += s.proposed, t.correct += s.correct, t.relevant += s.relevant, t.recalled += s.recalled;
+        }
+        for (const map::Finding& f : outcome->findings) ++fleet->applied[w->map][f.kind];
+      }
+    }
+  }
+
   std::atomic<size_t> next{0};
   std::mutex mu;
   int done = 0;
@@ -218,7 +330,18 @@ std::vector<RunRecord> RunEvaluation(const EvalOptions& o, const EvalPlan& plan,
           if (b.ok()) backend = std::move(*b);
           else backend_status = b.status();
         }
-        r = backend ? RunOpenLoop(spec, scenario, *backend, dir, o.open_loop) : absl::StatusOr<RunRecord>(backend_status);
+        RunExtras extras;
+        if (spec.phase == "healed") {
+          const auto& outcome = fleets.at(WorldKey(spec));
+          if (outcome.ok()) extras.landmarks = &outcome->healed;
+        }
+        if (spec.phase == "healed" && extras.landmarks == nullptr) {
+          r = absl::FailedPreconditionError(
+              absl::StrCat("the fleet phase failed: ", fleets.at(WorldKey(spec)).status().message()));
+        } else {
+          r = backend ? RunOpenLoop(spec, scenario, *backend, dir, o.open_loop, extras)
+                      : absl::StatusOr<RunRecord>(backend_status);
+        }
       }
       fs::remove_all(dir, ec);
       RunRecord record;
@@ -245,11 +368,14 @@ std::vector<RunRecord> RunEvaluation(const EvalOptions& o, const EvalPlan& plan,
 }
 
 std::string ResultsCsv(const std::vector<RunRecord>& records) {
+  bool phased = false;
+  for (const RunRecord& r : records) phased |= !r.spec.phase.empty();
   std::ostringstream out;
   out << "map,method,mode,noise_pct,warp_m,fp_pct,fn_pct,landmark_noise_m,seed,scenario,goal_category,"
          "route_length_m,distance_m,ape_m,ape_median_m,max_error_m,recall_at_1,recall_at_3,recall_at_5,dclr_5_m,"
          "dclr_10_m,dclr_20_m,truth_dclr_10_m,variance_m2,inside_95_pct,confident_wrong_ticks,lost,converged,"
-         "converge_m,reach_m,state,reason,error,wall_s\n";
+         "converge_m,reach_m,state,reason,error,wall_s"
+      << (phased ? ",phase\n" : "\n");
   for (const RunRecord& r : records) {
     const RunSpec& s = r.spec;
     const bool measured = r.error.empty();
@@ -265,9 +391,61 @@ std::string ResultsCsv(const std::vector<RunRecord>& records) {
         << (measured ? (r.went_lost ? "1" : "0") : "") << ','
         << (r.converged ? (*r.converged ? "1" : "0") : "") << ',' << Cell(r.converge_m) << ',' << Cell(r.reach_m)
         << ',' << CsvText(r.state) << ',' << CsvText(r.reason) << ',' << CsvText(r.error) << ','
-        << absl::StrFormat("%.1f", r.wall_s) << '\n';
+        << absl::StrFormat("%.1f", r.wall_s);
+    if (phased) out << ',' << s.phase;
+    out << '\n';
   }
   return out.str();
+}
+
+std::vector<RunRecord> PhaseRecords(const std::vector<RunRecord>& records, const std::string& phase) {
+  std::vector<RunRecord> out;
+  for (const RunRecord& r : records) {
+    // Runs of methods without landmarks have no phase: they belong with the corrupted map's.
+    if (r.spec.phase == phase || (phase == "before" && r.spec.phase.empty())) out.push_back(r);
+  }
+  return out;
+}
+
+std::string FleetMarkdown(const std::vector<RunRecord>& records, const FleetReport& fleet) {
+  std::string out = absl::StrFormat(
+      "## The map that heals\n\n%d world(s), %d audited drives, %d evidence batches.\n\n"
+      "APE (m), open-loop runs, median [95 %% CI] (n):\n\n| map | method | before | healed | clean |\n"
+      "|---|---|---|---|---|\n",
+      fleet.worlds, fleet.drives, fleet.evidence_batches);
+  std::map<std::pair<std::string, std::string>, std::map<std::string, std::vector<double>>> ape;
+  for (const RunRecord& r : records) {
+    if (r.spec.phase.empty() || r.spec.mode != kModeOpenLoop || !r.ape_m) continue;
+    ape[{r.spec.map, r.spec.method}][r.spec.phase].push_back(*r.ape_m);
+  }
+  for (const auto& [key, phases] : ape) {
+    out += absl::StrCat("| ", key.first, " | ", key.second);
+    for (const char* phase : {"before", "healed", "clean"}) {
+      const auto it = phases.find(phase);
+      if (it == phases.end()) {
+        out += " | —";
+        continue;
+      }
+      const auto median = Median(it->second);
+      const auto ci = BootstrapMedianCi(it->second);
+      out += absl::StrFormat(" | %.2f", median.value_or(std::nan("")));
+      if (ci) out += absl::StrFormat(" [%.2f, %.2f]", ci->lo, ci->hi);
+      out += absl::StrFormat(" (%d)", static_cast<int>(it->second.size()));
+    }
+    out += " |\n";
+  }
+  out += "\nFindings (findings.csv):\n\n| map | kind | proposed | correct | precision | recall |\n|---|---|---|---|---|---|\n";
+  const std::string csv = FindingsCsv(fleet.by_map);
+  bool header = true;
+  for (const std::string& line : std::vector<std::string>(absl::StrSplit(csv, '\n', absl::SkipEmpty()))) {
+    if (header) {
+      header = false;
+      continue;
+    }
+    out += absl::StrCat("| ", absl::StrReplaceAll(line, {{",", " | "}}), " |\n");
+  }
+  for (const std::string& e : fleet.errors) out += absl::StrCat("\nfleet phase failed: ", e, "\n");
+  return out;
 }
 
 absl::Status WriteResultsCsv(const std::vector<RunRecord>& records, const std::string& path) {
@@ -280,7 +458,18 @@ absl::Status WriteEvaluationOutputs(const ShardInfo& info, const std::vector<Run
   fs::create_directories(dir, ec);
   if (ec) return absl::PermissionDeniedError(absl::StrCat("cannot create output directory '", dir, "': ", ec.message()));
   if (auto s = WriteResultsCsv(records, (fs::path(dir) / "results.csv").string()); !s.ok()) return s;
-  if (auto s = WriteReports(records, dir); !s.ok()) return s;
+  bool phased = false;
+  for (const RunRecord& r : records) phased |= !r.spec.phase.empty();
+  if (!phased) {
+    if (auto s = WriteReports(records, dir); !s.ok()) return s;
+  } else {
+    // A fleet evaluation: the tables of the corrupted map here, those of the healed and the clean
+    // map in their own directories (results.csv holds them all, with the phase column).
+    if (auto s = WriteReports(PhaseRecords(records, "before"), dir); !s.ok()) return s;
+    for (const char* phase : {"healed", "clean"}) {
+      if (auto s = WriteReports(PhaseRecords(records, phase), (fs::path(dir) / phase).string()); !s.ok()) return s;
+    }
+  }
   return WriteRunRecords(info, records, dir);  // last: its presence means the directory is complete
 }
 

@@ -8,6 +8,7 @@
 
 #include "absl/status/statusor.h"
 #include "clients/eval/eval_types.h"
+#include "clients/eval/fleet_audit.h"
 #include "clients/eval/open_loop_run.h"
 #include "clients/eval/run_records.h"
 #include "clients/eval/scenarios.h"
@@ -29,6 +30,14 @@ struct EvalOptions {
   std::vector<double> fn_pct = {0};
   std::vector<double> landmark_noise_m = {0};
   std::vector<double> warp_m = {0};  // amplitude (m) of the road network's smooth displacement
+  // One corrupted map with every given value together (one value per sweep) instead of one axis
+  // at a time.
+  bool combine = false;
+  // The map that heals (fleet_audit.h): before the runs, this many audited drives through each
+  // run's world; every open-loop and global run is then made three times, phase "before" (the
+  // corrupted map), "healed" (the findings applied) and "clean" (the same map without landmark
+  // errors: fp, fn and landmark noise at 0), for the landmark-using methods. 0 = off.
+  int fleet_drives = 0;
   int scenarios = 10;  // start/goal pairs per map
   int seeds = 3;       // repetitions of each run with seeds seed, seed + 1, ...
   uint64_t seed = 1;   // of the scenarios and the first repetition
@@ -60,6 +69,7 @@ struct EvalPlan {
   int total_runs = 0;         // runs of the whole evaluation (every shard)
   std::string fingerprint;    // of the whole run list (PlanFingerprint): shards of one evaluation share it
   std::vector<std::vector<Scenario>> scenarios;  // [map index][scenario]
+  std::vector<std::vector<Scenario>> fleet_scenarios;  // [map index]: the audited drives' (fleet_drives)
   std::vector<std::string> notes;                // e.g. a map with fewer scenarios than asked
 };
 absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& options);
@@ -69,12 +79,20 @@ using ProgressFn = std::function<void(int done, int total, const RunRecord& reco
 
 // Runs the plan's runs; a run that fails is recorded with its error (the others go on). The
 // records come back in plan order.
-std::vector<RunRecord> RunEvaluation(const EvalOptions& options, const EvalPlan& plan, const ProgressFn& progress);
+// With fleet_drives, `fleet` (when given) receives the fleet phase's findings and their scores.
+std::vector<RunRecord> RunEvaluation(const EvalOptions& options, const EvalPlan& plan, const ProgressFn& progress,
+                                     FleetReport* fleet = nullptr);
 
 // One row per run (the columns of results.csv, README "Evaluation"); empty cells where a metric
 // does not apply. Written atomically.
 std::string ResultsCsv(const std::vector<RunRecord>& records);
 absl::Status WriteResultsCsv(const std::vector<RunRecord>& records, const std::string& path);
+
+// A fleet evaluation's runs of one phase ("before" includes the runs of methods without landmarks).
+std::vector<RunRecord> PhaseRecords(const std::vector<RunRecord>& records, const std::string& phase);
+// The fleet phase's summary: APE before / healed / clean per map and method, and the findings'
+// precision and recall (fleet.md).
+std::string FleetMarkdown(const std::vector<RunRecord>& records, const FleetReport& fleet);
 
 // Everything an evaluation (or a merge of its shards) writes to `dir`: results.csv, runs.jsonl
 // (the records in full, for `altpilot eval merge`), tables.md and report.html. runs.jsonl is

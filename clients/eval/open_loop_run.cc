@@ -12,6 +12,9 @@
 #include "clients/eval/tick_sample.h"
 
 namespace altpilot::eval {
+
+std::string GivenLandmarkId(int index) { return absl::StrCat("lm-", index); }
+
 namespace {
 
 v1::ResetRequest MakeReset(const RunSpec& spec, const Scenario& scenario, const std::string& work_dir) {
@@ -28,21 +31,28 @@ v1::ResetRequest MakeReset(const RunSpec& spec, const Scenario& scenario, const 
   c->set_false_positive_pct(spec.condition.fp_pct);
   c->set_warp_m(spec.condition.warp_m);
   r.set_given_map_dir(work_dir);
+  if (spec.drive_seed) r.set_drive_seed(*spec.drive_seed);
   return r;
 }
 
-v1::InitializeRequest MakeInitialize(const RunSpec& spec, const v1::ResetResponse& world, int particles) {
+v1::InitializeRequest MakeInitialize(const RunSpec& spec, const v1::ResetResponse& world, int particles,
+                                     const RunExtras& extras) {
   v1::InitializeRequest req;
   auto* config = req.mutable_config();
   config->set_method(spec.method);
   config->mutable_filter()->set_seed(spec.seed);
   if (particles > 0) config->mutable_filter()->set_particles(static_cast<uint32_t>(particles));
   config->set_use_given_landmarks(true);
-  for (int i = 0; i < world.given_landmarks_size(); ++i) {
-    auto* l = config->add_landmarks();
-    l->set_id(absl::StrCat("lm-", i));
-    *l->mutable_position_map() = world.given_landmarks(i).position();
-    l->set_tag(world.given_landmarks(i).tag());
+  config->set_audit_landmarks(extras.audit);
+  if (extras.landmarks != nullptr) {
+    for (const v1::SessionLandmark& l : *extras.landmarks) *config->add_landmarks() = l;
+  } else {
+    for (int i = 0; i < world.given_landmarks_size(); ++i) {
+      auto* l = config->add_landmarks();
+      l->set_id(GivenLandmarkId(i));
+      *l->mutable_position_map() = world.given_landmarks(i).position();
+      l->set_tag(world.given_landmarks(i).tag());
+    }
   }
   if (spec.mode == kModeGlobal) {
     req.set_global(true);
@@ -59,7 +69,8 @@ v1::InitializeRequest MakeInitialize(const RunSpec& spec, const v1::ResetRespons
 }  // namespace
 
 absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scenario, RunBackend& backend,
-                                      const std::string& work_dir, const OpenLoopOptions& options) {
+                                      const std::string& work_dir, const OpenLoopOptions& options,
+                                      const RunExtras& extras) {
   if (spec.mode != kModeOpenLoop && spec.mode != kModeGlobal) {
     return absl::InvalidArgumentError(absl::StrCat("mode '", spec.mode, "' is not an open-loop mode"));
   }
@@ -76,7 +87,15 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
   RunMetrics metrics(ScoringLandmarks(world));
 
   v1::PoseEstimate estimate;
-  if (auto s = backend.Initialize(MakeInitialize(spec, world, options.particles), &estimate); !s.ok()) return s;
+  if (extras.world != nullptr) *extras.world = world;
+  if (auto s = backend.Initialize(MakeInitialize(spec, world, options.particles, extras), &estimate); !s.ok()) {
+    return s;
+  }
+  const auto collect = [&] {
+    if (extras.evidence != nullptr && estimate.has_landmark_evidence()) {
+      extras.evidence->push_back(estimate.landmark_evidence());
+    }
+  };
   v1::Truth truth;
   if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
 
@@ -117,6 +136,7 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
       (void)backend.SetTruthProbe(now.pose_given());
     }
     if (auto s = backend.Update(update, &estimate); !s.ok()) return s;
+    collect();
     if (auto s = backend.GetTruth(&truth); !s.ok()) return s;
     metrics.Add(MakeTickSample(estimate, truth.pose_given(), truth.distance_m()));
     if (trace) {
@@ -148,6 +168,16 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
                    e.dot(along), e.dot(across), std::sqrt(std::max(0.0, along.dot(cov * along))),
                    std::sqrt(std::max(0.0, across.dot(cov * across))));
     }
+  }
+  if (extras.audit) {
+    // The drive is over: its open passes are evidence too.
+    v1::UpdateRequest last;
+    last.set_session_id(estimate.session_id());
+    last.set_time_s(truth.time_s());
+    last.set_flush_evidence(true);
+    last.mutable_odometry_delta();
+    if (auto s = backend.Update(last, &estimate); !s.ok()) return s;
+    collect();
   }
   metrics.Fill(spec.mode == kModeGlobal, &record);
   record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

@@ -2,6 +2,7 @@
 #define ALTPILOT_CLIENTS_EVAL_OPEN_LOOP_RUN_H_
 
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "clients/eval/eval_types.h"
@@ -22,9 +23,22 @@ struct OpenLoopOptions {
   int particles = 0;  // 0: the localization service's default
 };
 
+// What a fleet evaluation (fleet_audit.h) adds to a run: the landmarks the car is given in place
+// of the simulator's (a healed map), and the landmark audit's evidence and world it gathers.
+struct RunExtras {
+  const std::vector<v1::SessionLandmark>* landmarks = nullptr;  // null: the given map's
+  bool audit = false;
+  std::vector<v1::EvidenceBatch>* evidence = nullptr;  // with audit: every batch of the drive
+  v1::ResetResponse* world = nullptr;                  // the simulator's answer to Reset
+};
+
+// The id the car's localization knows given landmark `index` of the simulator's Reset by.
+std::string GivenLandmarkId(int index);
+
 // `work_dir` receives the car's (given) map; it must be writable and unique to the run.
 absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scenario, RunBackend& backend,
-                                      const std::string& work_dir, const OpenLoopOptions& options = {});
+                                      const std::string& work_dir, const OpenLoopOptions& options = {},
+                                      const RunExtras& extras = {});
 
 }  // namespace altpilot::eval
 

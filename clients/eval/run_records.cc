@@ -74,6 +74,7 @@ json ToJson(const RunRecord& r) {
             {"wall_s", r.wall_s}};
   for (const NamedMetric& m : kMetrics) PutOptional(j, m.key, r.*(m.field));
   if (r.converged) j["converged"] = *r.converged;
+  if (!s.phase.empty()) j["phase"] = s.phase;
   json trace = json::array();
   for (const TracePoint& p : r.trace) {
     trace.push_back({p.distance_m, p.true_x, p.true_y, p.est_x, p.est_y, p.error_m, p.sigma_m});
@@ -97,6 +98,7 @@ RunRecord FromJson(const json& j) {
   s.condition.landmark_noise_m = j.at("landmark_noise_m").get<double>();
   s.scenario = j.at("scenario").get<int>();
   s.seed = j.at("seed").get<uint64_t>();
+  if (j.contains("phase")) s.phase = j.at("phase").get<std::string>();
   r.goal_category = j.at("goal_category").get<std::string>();
   r.route_length_m = j.at("route_length_m").get<double>();
   r.distance_m = j.at("distance_m").get<double>();
@@ -128,6 +130,7 @@ std::string PlanFingerprint(const std::vector<RunSpec>& runs) {
     const Condition& c = r.condition;
     mix(absl::StrFormat("%s|%s|%s|%.17g|%.17g|%.17g|%.17g|%.17g|%d|%d\n", r.map, r.method, r.mode, c.noise_pct,
                         c.warp_m, c.fp_pct, c.fn_pct, c.landmark_noise_m, r.scenario, r.seed));
+    if (!r.phase.empty()) mix(r.phase);
   }
   return absl::StrFormat("%016x", h);
 }

@@ -19,6 +19,13 @@ landmarks:
   # postgres://), so several map services can share one store. The schema is created and migrated
   # on start; the user needs CREATE on the database's schema the first time.
   store: altpilot-landmarks.db
+audit:
+  # The landmark audit (docs/landmark_audit.md): cars report evidence, the service lists findings;
+  # an operator accepts or rejects them. With auto_apply the service accepts ("policy") every
+  # finding at auto_apply_confidence or above as evidence arrives. Off: nothing changes the
+  # landmarks without an operator.
+  auto_apply: false
+  auto_apply_confidence: 0.95       # [0.5, 1]
 text_encoder:
   kind: wordnet                     # wordnet (lexical semantics) or hashing (exact words only)
   dimension: 512

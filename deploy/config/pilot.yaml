@@ -7,6 +7,13 @@ sim: 127.0.0.1:50056                # the vehicle: the simulator (or a bridge sp
 perception: 127.0.0.1:50052
 localization: 127.0.0.1:50053
 planner: 127.0.0.1:50054
+# The landmark audit (docs/landmark_audit.md): with a map service address, every mission gathers
+# evidence about the map's landmarks while localized and sends it there; batches wait in
+# spool_dir while the edge is unreachable (and across restarts). "" = no audit.
+audit:
+  map: ""
+  spool_dir: altpilot-evidence
+  vehicle_id: car-1
 stage_deadline_ms: 2000             # perception, localization, planner, per call; a miss = controlled stop
 vehicle_deadline_ms: 10000          # the vehicle's Step
 # Every mission's defaults (services/pilot/mission_machine.h; a mission's options override

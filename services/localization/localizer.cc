@@ -49,6 +49,7 @@ std::string QueryKey(const LandmarkEntry& e) { return e.feature.empty() ? "tag:"
 absl::Status ValidateLocalizerOptions(const LocalizerOptions& o) {
   if (auto s = ValidateFilterOptions(o.filter); !s.ok()) return s;
   if (auto s = ValidateObservationOptions(o.observation); !s.ok()) return s;
+  if (auto s = ValidateAuditorOptions(o.auditor); !s.ok()) return s;
   const CameraView& c = o.camera;
   if (!c.position.allFinite() || !std::isfinite(c.yaw) || !(c.horizontal_fov_rad > 0) ||
       !(c.horizontal_fov_rad <= 2 * M_PI) || !(c.max_range_m > 0) || !(c.max_range_m <= 500)) {
@@ -198,7 +199,7 @@ absl::Status Localizer::Update(const geo::Pose2& reported_delta, const FrameObse
     for (const FrameMatch& m : frame->matches) {
       auto it = groups_.find(m.id);
       if (it == groups_.end()) {
-        ++unknown;
+        unknown += m.id.rfind(kAuditQueryPrefix, 0) != 0;  // the audit's own queries are not the filter's
         continue;
       }
       const int detection = static_cast<int>(obs.detections.size());
@@ -220,11 +221,48 @@ absl::Status Localizer::Update(const geo::Pose2& reported_delta, const FrameObse
   }
   if (auto s = filter_->Predict(moved); !s.ok()) return s;
   if (auto s = filter_->Update(frame != nullptr ? &obs : nullptr); !s.ok()) return s;
+  if (auditor_ && frame != nullptr) Audit(*frame);
   pending_odometry_ = geo::Pose2();
   standing_ = false;
   unknown_matches_ = unknown;
   odometry_replacements_ += replace ? 1 : 0;
   return absl::OkStatus();
+}
+
+Localizer::Localizer(LocalizerOptions options, std::unique_ptr<ParticleFilter> filter,
+                     std::shared_ptr<const map::RoadMap> map)
+    : options_(std::move(options)), filter_(std::move(filter)), map_(std::move(map)) {
+  if (options_.audit) {
+    auditor_ = std::make_unique<LandmarkAuditor>(options_.auditor, options_.camera, map_->projection());
+  }
+}
+
+void Localizer::Audit(const FrameObservation& frame) {
+  const Estimate e = filter_->estimate();
+  const bool consistent = e.health == Health::kLocalized && !e.recovering &&
+                          e.position_variance_m2 <= options_.auditor.max_position_variance_m2;
+  std::vector<const LandmarkEntry*> all;
+  std::vector<AuditMatch> matches;
+  if (consistent) {
+    all.reserve(landmarks_.size());
+    for (const auto& [id, entry] : landmarks_) all.push_back(&entry);
+    for (const FrameMatch& m : frame.matches) {
+      if (m.id.rfind(kAuditQueryPrefix, 0) == 0) {
+        matches.push_back({m.id.substr(std::string_view(kAuditQueryPrefix).size()), {}, m.similarity, m.position,
+                           m.found});
+        continue;
+      }
+      auto it = groups_.find(m.id);
+      if (it == groups_.end() || it->second.empty()) continue;
+      matches.push_back({it->second.front()->tag, it->second, m.similarity, m.position, m.found});
+    }
+  }
+  auditor_->Add(e.mean, e.odometry_scale, consistent, all, matches);
+}
+
+map::EvidenceBatch Localizer::TakeAuditEvidence(bool flush) {
+  if (!auditor_) return {};
+  return auditor_->Take(flush);
 }
 
 void Localizer::SetProbe(const std::optional<geo::Pose2>& pose) {
@@ -296,6 +334,14 @@ std::vector<LandmarkQueryItem> Localizer::LandmarkQueries() const {
   for (int g : order) {
     const LandmarkEntry* first = groups_.at(*keys[g]).front();
     out.push_back({*keys[g], first->tag, first->feature});
+  }
+  if (auditor_) {
+    // The audit's vocabulary, where the map has no landmark of the tag, while there is room.
+    for (const std::string& tag : options_.auditor.vocabulary) {
+      if (out.size() >= static_cast<size_t>(options_.max_landmark_queries)) break;
+      if (groups_.count("tag:" + tag)) continue;
+      out.push_back({kAuditQueryPrefix + tag, tag, {}});
+    }
   }
   return out;
 }

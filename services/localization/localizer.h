@@ -12,6 +12,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "common/geo/se2.h"
+#include "services/localization/landmark_auditor.h"
 #include "services/localization/particle_filter.h"
 #include "services/map/road_map.h"
 #include "services/perception/perception_types.h"
@@ -67,6 +68,9 @@ struct LocalizerOptions {
   // to 1.9 m (docs/localization.md). 0 disables; ratio in [0, 1], min in [0, 100] m.
   double odometry_check_ratio = 0.5;
   double odometry_check_min_m = 0.2;
+  // The landmark audit (landmark_auditor.h): off unless asked for (SessionConfig.audit_landmarks).
+  bool audit = false;
+  AuditorOptions auditor;
 };
 
 absl::Status ValidateLocalizerOptions(const LocalizerOptions& options);
@@ -120,6 +124,9 @@ class Localizer {
   // when the caller has it.
   absl::Status Update(const geo::Pose2& odometry_delta, const FrameObservation* frame,
                       std::optional<double> wheel_distance_m = std::nullopt);
+  // Audit evidence completed since the last call (empty unless options.audit); `flush` ends every
+  // open pass first (the drive is over).
+  map::EvidenceBatch TakeAuditEvidence(bool flush);
   // Ticks whose odometry translation was replaced by the wheels' (odometry_check_ratio).
   int odometry_replacements() const { return odometry_replacements_; }
 
@@ -141,14 +148,15 @@ class Localizer {
   int wanted_ground_samples() const;
 
  private:
-  Localizer(LocalizerOptions options, std::unique_ptr<ParticleFilter> filter, std::shared_ptr<const map::RoadMap> map)
-      : options_(std::move(options)), filter_(std::move(filter)), map_(std::move(map)) {}
+  Localizer(LocalizerOptions options, std::unique_ptr<ParticleFilter> filter, std::shared_ptr<const map::RoadMap> map);
+  void Audit(const FrameObservation& frame);
   absl::Status ValidateEntry(const LandmarkEntry& entry) const;
   void RebuildGroups();
 
   const LocalizerOptions options_;
   std::unique_ptr<ParticleFilter> filter_;
   std::shared_ptr<const map::RoadMap> map_;
+  std::unique_ptr<LandmarkAuditor> auditor_;  // options_.audit
   std::map<std::string, LandmarkEntry> landmarks_;
   // Query key → the landmarks that share it (pointers into landmarks_, rebuilt on every change).
   std::map<std::string, std::vector<const LandmarkEntry*>> groups_;

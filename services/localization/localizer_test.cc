@@ -55,6 +55,7 @@ struct RunResult {
   std::vector<double> distance_m;  // driven
   std::vector<Health> health;
   std::vector<bool> converged;  // median particle within 5 m and variance < 10 m²
+  std::vector<map::EvidenceBatch> evidence;  // the audit's, per tick (RunSpec::audit)
   bool ok = true;
 };
 
@@ -94,6 +95,7 @@ struct RunSpec {
   uint64_t seed = 1;
   int kidnap_at = -1;  // tick at which the car is teleported
   geo::Pose2 kidnap_to;
+  bool audit = false;
 };
 
 RunResult DriveRun(const RunSpec& spec) {
@@ -127,6 +129,7 @@ RunResult DriveRun(const RunSpec& spec) {
   o.observation.shared_sensor_scale = false;
   o.filter.particles = spec.particles;
   o.filter.seed = spec.seed;
+  o.audit = spec.audit;
   auto loc = Localizer::Create(o, *map);
   EXPECT_TRUE(loc.ok()) << loc.status();
   if (!loc.ok()) return r.ok = false, r;
@@ -168,6 +171,7 @@ RunResult DriveRun(const RunSpec& spec) {
           frame->matches.empty() ? 0.0 : frame->matches[0].similarity, frame->road_samples.size());
     }
     r.converged.push_back(MedianParticleDistance((*loc)->filter(), truth) < 5.0 && e.position_variance_m2 < 10.0);
+    r.evidence.push_back((*loc)->TakeAuditEvidence(t + 1 == spec.ticks));
   }
   return r;
 }
@@ -209,6 +213,56 @@ TEST(Localizer, AltPilotConvergesFromAGlobalStartAndTracks) {
   EXPECT_LT(worst, 6.0);
   EXPECT_LT(r.error_m.back(), 3.0);
   EXPECT_EQ(r.health.back(), Health::kLocalized);
+}
+
+// The landmark audit on a known-start drive of the oracle world (the map is the world): passes of
+// the landmarks the car drove by, mostly matched, at small offsets; the vocabulary asked for too.
+TEST(Localizer, AuditReportsPassesOfTheLandmarksItDroveBy) {
+  RunSpec s;
+  s.map_path = TownPath();
+  s.particles = 1000;
+  s.ticks = 150;
+  s.start = RoadStart(s.map_path, {-120, -40});
+  s.audit = true;
+  const RunResult r = DriveRun(s);
+  ASSERT_TRUE(r.ok);
+  int passes = 0, likely = 0, matched = 0, detections = 0;
+  double offset = 0;
+  for (const map::EvidenceBatch& b : r.evidence) {
+    for (const map::LandmarkPass& p : b.passes) {
+      ++passes;
+      if (p.detection_probability < 0.5) continue;
+      ++likely;
+      if (p.matched_frames > 0) ++matched, offset += std::hypot(p.offset_east_m, p.offset_north_m);
+    }
+    detections += static_cast<int>(b.detections.size());
+  }
+  std::printf("audit: %d passes, %d likely to see, %d matched (mean offset %.2f m), %d unexplained tracks\n", passes,
+              likely, matched, matched ? offset / matched : 0.0, detections);
+  ASSERT_GE(likely, 3);
+  EXPECT_GE(matched, likely * 7 / 10);
+  EXPECT_LT(offset / std::max(1, matched), 3.0);
+}
+
+TEST(Localizer, AuditAsksForItsVocabularyBesideTheMapsTags) {
+  auto map = map::RoadMap::Load(StraightPath());
+  ASSERT_TRUE(map.ok());
+  LocalizerOptions o;
+  o.filter.particles = 200;
+  o.audit = true;
+  o.auditor.vocabulary = {"bench", "fountain"};
+  auto loc = Localizer::Create(o, *map);
+  ASSERT_TRUE(loc.ok());
+  ASSERT_TRUE((*loc)->SetLandmarks({{"ahead", {120, 5}, "bench", {}}}).ok());
+  ASSERT_TRUE((*loc)->InitializeAround(geo::Pose2(100, 0, 0), Eigen::Vector3d(0.01, 0.01, 1e-4).asDiagonal()).ok());
+  std::vector<std::string> ids;
+  for (const auto& q : (*loc)->LandmarkQueries()) ids.push_back(q.id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"tag:bench", "audit:fountain"}));  // bench is the map's already
+  // Perception's answer to an audit query is not a landmark the filter lost track of.
+  FrameObservation frame;
+  frame.matches.push_back({"audit:fountain", 0.5f, {10, 2}, true});
+  ASSERT_TRUE((*loc)->Update(geo::Pose2(1.0, 0, 0), &frame).ok());
+  EXPECT_EQ((*loc)->unknown_matches(), 0);
 }
 
 TEST(Localizer, DeadReckoningErrorGrowsWithDistance) {

@@ -4,7 +4,7 @@ altpilot_library(altpilot_osm_tags SRCS osm_tag_mapping.cc internal/osm_tag_tabl
 altpilot_library(altpilot_map
   SRCS road_graph.cc road_graph_builder.cc road_index.cc road_map.cc osm_reader.cc
        landmark.cc internal/store_rules.cc sqlite_landmark_store.cc postgres_landmark_store.cc internal/pg_connection.cc
-       landmark_store_factory.cc landmark_catalog.cc geojson.cc map_state.cc walk_network.cc
+       landmark_store_factory.cc landmark_catalog.cc geojson.cc map_state.cc walk_network.cc landmark_audit.cc
   DEPS altpilot_geo altpilot_text Eigen3::Eigen absl::status absl::statusor absl::synchronization
   PRIVATE_DEPS altpilot_osm_tags altpilot_osmium altpilot_logging SQLite::SQLite3 PostgreSQL::PostgreSQL
                nlohmann_json::nlohmann_json altpilot_untrusted_json absl::strings absl::str_format)
@@ -34,12 +34,13 @@ file(GLOB TOWN_INTERNAL_SRCS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/inter
 altpilot_library(altpilot_town SRCS town_generator.cc ${TOWN_INTERNAL_SRCS}
   DEPS absl::status absl::statusor
   PRIVATE_DEPS altpilot_geographiclib absl::strings absl::str_format)
+altpilot_test(landmark_audit_test SRCS landmark_audit_test.cc DEPS altpilot_map)
 altpilot_test(walk_network_test SRCS walk_network_test.cc DEPS altpilot_map altpilot_map_test_fixtures)
 altpilot_test(town_generator_test SRCS town_generator_test.cc DEPS altpilot_town altpilot_osmium)
 
 add_subdirectory(server)
 
 # The car side of the map service: its map and landmarks mirrored for the services that need them.
-altpilot_library(altpilot_map_client SRCS client/map_source.cc
+altpilot_library(altpilot_map_client SRCS client/map_source.cc client/evidence_codec.cc client/evidence_spool.cc
   DEPS altpilot_map altpilot_map_proto altpilot_rpc absl::synchronization
   PRIVATE_DEPS absl::strings altpilot_logging altpilot_atomic_file nlohmann_json::nlohmann_json)

@@ -29,6 +29,7 @@ std::string_view LandmarkSourceName(LandmarkSource source) {
     case LandmarkSource::kOsm: return "osm";
     case LandmarkSource::kUser: return "user";
     case LandmarkSource::kFleet: return "fleet";
+    case LandmarkSource::kAudit: return "audit";
   }
   return "user";
 }
@@ -37,7 +38,8 @@ absl::StatusOr<LandmarkSource> ParseLandmarkSource(std::string_view name) {
   if (name == "osm") return LandmarkSource::kOsm;
   if (name == "user") return LandmarkSource::kUser;
   if (name == "fleet") return LandmarkSource::kFleet;
-  return absl::InvalidArgumentError(absl::StrCat("landmark source '", std::string(name), "' is not one of osm, user, fleet"));
+  if (name == "audit") return LandmarkSource::kAudit;
+  return absl::InvalidArgumentError(absl::StrCat("landmark source '", std::string(name), "' is not one of osm, user, fleet, audit"));
 }
 
 std::string NormalizeTag(std::string_view tag) {

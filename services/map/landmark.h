@@ -11,9 +11,10 @@
 
 namespace altpilot::map {
 
-enum class LandmarkSource { kOsm = 1, kUser = 2, kFleet = 3 };
+// kAudit: applied from an accepted audit finding (landmark_audit.h).
+enum class LandmarkSource { kOsm = 1, kUser = 2, kFleet = 3, kAudit = 4 };
 
-std::string_view LandmarkSourceName(LandmarkSource source);  // "osm", "user", "fleet"
+std::string_view LandmarkSourceName(LandmarkSource source);  // "osm", "user", "fleet", "audit"
 absl::StatusOr<LandmarkSource> ParseLandmarkSource(std::string_view name);
 
 // A language-only landmark: a position and a short text tag ("bench", "stop sign").

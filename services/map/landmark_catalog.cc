@@ -1,7 +1,9 @@
 #include "services/map/landmark_catalog.h"
 
 #include <algorithm>
+#include <chrono>
 #include <numeric>
+#include <set>
 
 #include "absl/strings/str_cat.h"
 #include "common/logging.h"
@@ -36,7 +38,153 @@ absl::StatusOr<std::unique_ptr<LandmarkCatalog>> LandmarkCatalog::Create(
       ALTPILOT_LOG(WARNING) << "could not cache " << fresh.size() << " landmark features: " << s;
     }
   }
+  // The audit's state is its log replayed.
+  auto evidence = c->store_->ListEvidence();
+  if (!evidence.ok()) return evidence.status();
+  auto decisions = c->store_->ListDecisions();
+  if (!decisions.ok()) return decisions.status();
+  absl::MutexLock audit_lock(&c->audit_mu_);
+  for (const auto& [body, revision] : *evidence) {
+    auto batch = EvidenceFromJson(body);
+    if (!batch.ok()) return batch.status();
+    c->audit_.Add(*batch, revision);
+  }
+  c->counts_.batches = evidence->size();
+  for (FindingDecision& d : *decisions) c->decisions_[d.finding_id] = std::move(d);
   return c;
+}
+
+absl::StatusOr<LandmarkCatalog::EvidenceResult> LandmarkCatalog::ReportEvidence(
+    const std::vector<EvidenceBatch>& batches) {
+  for (size_t i = 0; i < batches.size(); ++i) {
+    if (auto s = ValidateEvidenceBatch(batches[i]); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("batches[", i, "]: ", s.message()));
+    }
+  }
+  EvidenceResult out;
+  absl::MutexLock lock(&audit_mu_);
+  for (const EvidenceBatch& b : batches) {
+    const uint64_t rev = revision();
+    auto stored = store_->PutEvidence(b.Key(), EvidenceToJson(b), rev);
+    if (!stored.ok()) return stored.status();
+    if (*stored) {
+      audit_.Add(b, rev);
+      ++out.accepted;
+      ++counts_.batches;
+    } else {
+      ++out.duplicates;
+      ++counts_.duplicates;
+    }
+  }
+  return out;
+}
+
+std::vector<Finding> LandmarkCatalog::Findings(const std::optional<LatLonBox>& box,
+                                               const std::vector<FindingKind>& kinds, bool include_resolved) const {
+  const std::vector<Landmark> landmarks = List(std::nullopt, 0);
+  const auto wanted = [&](const Finding& f) {
+    if (!kinds.empty() && std::find(kinds.begin(), kinds.end(), f.kind) == kinds.end()) return false;
+    return !box || box->Contains(f.position) || box->Contains(f.proposed_position);
+  };
+  std::vector<Finding> out;
+  absl::MutexLock lock(&audit_mu_);
+  std::set<std::string> listed;
+  for (Finding& f : audit_.Findings(landmarks, decisions_)) {
+    if ((f.status != FindingStatus::kOpen && !include_resolved) || !wanted(f)) continue;
+    listed.insert(f.id);
+    out.push_back(std::move(f));
+  }
+  if (include_resolved) {
+    // A decided finding whose landmark has changed since (an accept moved it) is no longer
+    // computed: its decision stands for it.
+    for (const auto& [id, d] : decisions_) {
+      if (listed.count(id)) continue;
+      Finding f;
+      f.id = id;
+      const size_t colon = id.find(':');
+      const std::string prefix = id.substr(0, colon);
+      f.kind = prefix == "new" ? FindingKind::kCandidateNew : ParseFindingKind(prefix).value_or(FindingKind::kMissing);
+      if (f.kind != FindingKind::kCandidateNew && colon != std::string::npos) f.landmark_id = id.substr(colon + 1);
+      f.status = d.status;
+      f.resolved_by = d.by;
+      f.applied_revision = d.revision;
+      if (!kinds.empty() && std::find(kinds.begin(), kinds.end(), f.kind) == kinds.end()) continue;
+      out.push_back(std::move(f));
+    }
+    std::sort(out.begin(), out.end(), [](const Finding& a, const Finding& b) { return a.id < b.id; });
+  }
+  return out;
+}
+
+absl::StatusOr<Finding> LandmarkCatalog::ResolveFinding(const std::string& id, bool accept, const std::string& by) {
+  if (by.empty() || by.size() > 64 || !std::all_of(by.begin(), by.end(), [](char c) { return c >= ' ' && c <= '~'; })) {
+    return absl::InvalidArgumentError("resolved_by must be 1-64 printable ASCII characters");
+  }
+  absl::MutexLock resolving(&resolve_mu_);
+  std::optional<Finding> found;
+  for (Finding& f : Findings(std::nullopt, {}, /*include_resolved=*/true)) {
+    if (f.id == id) found = std::move(f);
+  }
+  if (!found) return absl::NotFoundError(absl::StrCat("no finding '", id, "'"));
+  if (found->status != FindingStatus::kOpen) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("finding '", id, "' was ", std::string(FindingStatusName(found->status)), " by ", found->resolved_by));
+  }
+  FindingDecision d;
+  d.finding_id = id;
+  d.status = accept ? FindingStatus::kAccepted : FindingStatus::kRejected;
+  d.by = by;
+  d.time_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+                  std::chrono::system_clock::now().time_since_epoch()).count();
+  if (accept) {
+    absl::StatusOr<LandmarkChange> change = absl::InternalError("no change");
+    if (found->kind == FindingKind::kCandidateNew) {
+      Landmark lm;
+      lm.tag = found->proposed_tag;
+      lm.position = found->proposed_position;
+      lm.source = LandmarkSource::kAudit;
+      change = Add(lm);
+    } else if (found->kind == FindingKind::kMissing) {
+      change = Remove(found->landmark_id);
+    } else {
+      auto lm = Get(found->landmark_id);
+      if (!lm.ok()) return lm.status();
+      if (found->kind == FindingKind::kMisplaced) lm->position = found->proposed_position;
+      if (found->kind == FindingKind::kMislabeled) lm->tag = found->proposed_tag;
+      lm->source = LandmarkSource::kAudit;
+      change = Update(*lm);
+    }
+    if (!change.ok()) return change.status();
+    d.revision = change->revision;
+  }
+  // Applied before it is recorded: a crash in between leaves the change without its decision
+  // (the finding then no longer appears, its landmark having changed), never a decision
+  // claiming a change that was not made.
+  if (auto s = store_->PutDecision(d); !s.ok()) return s;
+  absl::MutexLock lock(&audit_mu_);
+  decisions_[id] = d;
+  ++(accept ? counts_.accepted : counts_.rejected);
+  found->status = d.status;
+  found->resolved_by = d.by;
+  found->applied_revision = d.revision;
+  return *found;
+}
+
+absl::StatusOr<int> LandmarkCatalog::AutoApply(double min_confidence) {
+  int applied = 0;
+  for (const Finding& f : Findings(std::nullopt, {}, false)) {
+    if (f.confidence < min_confidence) continue;
+    auto r = ResolveFinding(f.id, true, "policy");
+    // Another finding's change may have made this one moot (its landmark changed meanwhile).
+    if (!r.ok() && !absl::IsNotFound(r.status()) && !absl::IsFailedPrecondition(r.status())) return r.status();
+    applied += r.ok();
+  }
+  return applied;
+}
+
+LandmarkCatalog::AuditCounts LandmarkCatalog::audit_counts() const {
+  absl::MutexLock lock(&audit_mu_);
+  return counts_;
 }
 
 std::string LandmarkCatalog::encoder_key() const { return absl::StrCat(encoder_->name(), "/", encoder_->dimension()); }

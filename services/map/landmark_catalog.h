@@ -71,6 +71,32 @@ class LandmarkCatalog {
   // is taken, so a listener may call it.
   absl::StatusOr<std::vector<LandmarkChange>> ChangesSince(uint64_t after, size_t limit) const;
 
+  // The landmark audit (landmark_audit.h), kept in the store and aggregated in memory.
+  // Every batch is validated first (INVALID_ARGUMENT naming the first bad one, nothing stored);
+  // a batch whose key is stored already is a duplicate and changes nothing.
+  struct EvidenceResult {
+    int accepted = 0;
+    int duplicates = 0;
+  };
+  absl::StatusOr<EvidenceResult> ReportEvidence(const std::vector<EvidenceBatch>& batches);
+  // Findings about the current landmarks in `box` (a candidate by its position; all when
+  // nullopt), of `kinds` (empty: every kind), open ones only unless `include_resolved` (then
+  // decided ones too, as their decision records them), by id.
+  std::vector<Finding> Findings(const std::optional<LatLonBox>& box, const std::vector<FindingKind>& kinds,
+                                bool include_resolved) const;
+  // Accept applies the finding's change to the store (source kAudit): a missing landmark is
+  // removed, a misplaced one moved, a mislabeled one retagged, a candidate created; the
+  // decision records who and the change's revision. Reject records it. NOT_FOUND for an id no
+  // finding has, FAILED_PRECONDITION when it was decided already. `by`: 1–64 printable characters.
+  absl::StatusOr<Finding> ResolveFinding(const std::string& id, bool accept, const std::string& by);
+  // The audit.auto_apply policy: accepts (by "policy") every open finding whose confidence is at
+  // least `min_confidence`; returns how many it applied.
+  absl::StatusOr<int> AutoApply(double min_confidence);
+  struct AuditCounts {
+    uint64_t batches = 0, duplicates = 0, accepted = 0, rejected = 0;
+  };
+  AuditCounts audit_counts() const;
+
   size_t size() const;
   uint64_t revision() const;
   const text::TextEncoder& encoder() const { return *encoder_; }
@@ -97,6 +123,13 @@ class LandmarkCatalog {
 
   std::unique_ptr<LandmarkStore> store_;
   std::shared_ptr<const text::TextEncoder> encoder_;
+
+  // The audit: taken after resolve_mu_ (which serializes ResolveFinding) and before write_mu_.
+  absl::Mutex resolve_mu_;
+  mutable absl::Mutex audit_mu_;
+  LandmarkAudit audit_ ABSL_GUARDED_BY(audit_mu_);
+  std::map<std::string, FindingDecision> decisions_ ABSL_GUARDED_BY(audit_mu_);
+  AuditCounts counts_ ABSL_GUARDED_BY(audit_mu_);
 
   // Serializes writes and subscription; taken before mu_.
   absl::Mutex write_mu_;

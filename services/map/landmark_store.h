@@ -9,6 +9,7 @@
 
 #include "absl/status/statusor.h"
 #include "services/map/landmark.h"
+#include "services/map/landmark_audit.h"
 
 namespace altpilot::map {
 
@@ -50,6 +51,16 @@ class LandmarkStore {
                                    const std::vector<std::pair<std::string, std::vector<float>>>& features) = 0;
   virtual absl::StatusOr<std::unordered_map<std::string, std::vector<float>>> GetFeatures(
       const std::string& encoder_key) const = 0;
+
+  // The landmark audit's log (landmark_audit.h). Stores an evidence batch (EvidenceToJson) under
+  // its key, with the store revision it arrived at, once: false when the key is stored already
+  // (nothing changes: a retried batch). Durable when it returns.
+  virtual absl::StatusOr<bool> PutEvidence(const std::string& key, const std::string& body, uint64_t revision) = 0;
+  // Every stored batch in arrival order: (body, revision).
+  virtual absl::StatusOr<std::vector<std::pair<std::string, uint64_t>>> ListEvidence() const = 0;
+  // Decisions about findings: one per finding id (a new one replaces it).
+  virtual absl::Status PutDecision(const FindingDecision& decision) = 0;
+  virtual absl::StatusOr<std::vector<FindingDecision>> ListDecisions() const = 0;
 };
 
 }  // namespace altpilot::map

@@ -273,6 +273,38 @@ TEST_P(LandmarkStoreTest, DurableAcrossReopen) {
   store_ = std::move(*reopened);
 }
 
+TEST_P(LandmarkStoreTest, AuditLogKeepsEachBatchOnceAndTheDecisions) {
+  ASSERT_TRUE(*store_->PutEvidence("car-1/d1/1", "{\"a\":1}", 4));
+  ASSERT_TRUE(*store_->PutEvidence("car-1/d1/2", "{\"a\":2}", 5));
+  EXPECT_FALSE(*store_->PutEvidence("car-1/d1/1", "{\"other\":1}", 9));  // a replay changes nothing
+  FindingDecision d;
+  d.finding_id = "likely_missing:lm_1";
+  d.status = FindingStatus::kRejected;
+  d.by = "alice";
+  d.time_ms = 1234;
+  ASSERT_TRUE(store_->PutDecision(d).ok());
+  d.status = FindingStatus::kAccepted;  // a later decision replaces it
+  d.revision = 17;
+  ASSERT_TRUE(store_->PutDecision(d).ok());
+  store_.reset();
+  auto reopened = OpenLandmarkStore(spec_);
+  ASSERT_TRUE(reopened.ok()) << reopened.status();
+  auto log = (*reopened)->ListEvidence();
+  ASSERT_TRUE(log.ok()) << log.status();
+  ASSERT_EQ(log->size(), 2u);
+  EXPECT_EQ((*log)[0].first, "{\"a\":1}");
+  EXPECT_EQ((*log)[0].second, 4u);
+  EXPECT_EQ((*log)[1].second, 5u);
+  auto decisions = (*reopened)->ListDecisions();
+  ASSERT_TRUE(decisions.ok());
+  ASSERT_EQ(decisions->size(), 1u);
+  EXPECT_EQ((*decisions)[0].status, FindingStatus::kAccepted);
+  EXPECT_EQ((*decisions)[0].by, "alice");
+  EXPECT_EQ((*decisions)[0].revision, 17u);
+  EXPECT_EQ((*decisions)[0].time_ms, 1234);
+  store_ = std::move(*reopened);
+}
+
 TEST(LandmarkStoreOpen, UnopenablePathIsAClearError) {
   auto s = OpenLandmarkStore("/nonexistent/dir/x.db");
   EXPECT_EQ(s.status().code(), absl::StatusCode::kUnavailable);
@@ -431,9 +463,10 @@ TEST_F(PostgresLandmarkStoreTest, ClientsShareOneSchemaAndSeeEachOthersWrites) {
   const std::string migrations_sql = "SELECT version, applied_at FROM schema_migrations ORDER BY version";
   auto migrations = server_->Query(db_, migrations_sql);
   ASSERT_TRUE(migrations.ok()) << migrations.status();
-  ASSERT_EQ(migrations->size(), 2u);
+  ASSERT_EQ(migrations->size(), 3u);
   EXPECT_EQ((*migrations)[0][0], "1");
   EXPECT_EQ((*migrations)[1][0], "2");
+  EXPECT_EQ((*migrations)[2][0], "3");
 
   auto late = Open();  // a later start finds the schema current and migrates nothing
   ASSERT_NE(late, nullptr);

@@ -23,7 +23,7 @@ using internal::PgQuery;
 using internal::PgResult;
 using internal::PgText;
 
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
 // pg_advisory_xact_lock key that serializes schema migrations ("altplmk1").
 constexpr int64_t kMigrationLockKey = 0x616c74706c6d6b31;
 
@@ -59,6 +59,18 @@ constexpr const char* kMigrations[] = {
     R"sql(
     CREATE INDEX changes_id ON changes (id);
     DELETE FROM changes WHERE revision NOT IN (SELECT MAX(revision) FROM changes GROUP BY id);
+    )sql",
+    // 3: the landmark audit's evidence log and the decisions about its findings.
+    R"sql(
+    CREATE TABLE audit_evidence (
+      seq bigserial PRIMARY KEY,
+      batch_key text COLLATE "C" NOT NULL UNIQUE,
+      revision bigint NOT NULL,
+      body text NOT NULL);
+    CREATE TABLE audit_decisions (
+      finding_id text COLLATE "C" PRIMARY KEY,
+      status text NOT NULL, decided_by text NOT NULL,
+      revision bigint NOT NULL, time_ms bigint NOT NULL);
     )sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);
@@ -459,6 +471,76 @@ absl::StatusOr<std::unordered_map<std::string, std::vector<float>>> PostgresLand
       std::vector<float> vec(static_cast<size_t>(PQgetlength(r.get(), i, 1)) / sizeof(float));
       if (!vec.empty()) std::memcpy(vec.data(), PQgetvalue(r.get(), i, 1), vec.size() * sizeof(float));
       out[PgText(r.get(), i, 0)] = std::move(vec);
+    }
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+absl::StatusOr<bool> PostgresLandmarkStore::PutEvidence(const std::string& key, const std::string& body,
+                                                        uint64_t revision) {
+  if (HasNul(key) || HasNul(body)) return absl::InvalidArgumentError("evidence must not contain NUL bytes");
+  absl::MutexLock lock(&mu_);
+  bool inserted = false;
+  auto s = db_->InTransaction(options_.max_attempts, [&]() -> absl::Status {
+    ALTPILOT_ASSIGN_OR_RETURN(
+        PgResult r, PgQuery(db_->get(),
+                            "INSERT INTO audit_evidence (batch_key, revision, body) VALUES ($1, $2, $3) "
+                            "ON CONFLICT (batch_key) DO NOTHING RETURNING seq",
+                            PgParams().Text(key).Int(static_cast<int64_t>(revision)).Text(body)));
+    inserted = PQntuples(r.get()) > 0;
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return inserted;
+}
+
+absl::StatusOr<std::vector<std::pair<std::string, uint64_t>>> PostgresLandmarkStore::ListEvidence() const {
+  absl::MutexLock lock(&mu_);
+  std::vector<std::pair<std::string, uint64_t>> out;
+  auto s = db_->Read([&]() -> absl::Status {
+    ALTPILOT_ASSIGN_OR_RETURN(PgResult r, PgQuery(db_->get(), "SELECT body, revision FROM audit_evidence ORDER BY seq"));
+    out.clear();
+    for (int i = 0; i < PQntuples(r.get()); ++i) out.emplace_back(PgText(r.get(), i, 0), PgNum<uint64_t>(r.get(), i, 1));
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+absl::Status PostgresLandmarkStore::PutDecision(const FindingDecision& d) {
+  if (HasNul(d.finding_id) || HasNul(d.by)) return absl::InvalidArgumentError("decision must not contain NUL bytes");
+  absl::MutexLock lock(&mu_);
+  return db_->InTransaction(options_.max_attempts, [&]() -> absl::Status {
+    PgParams p;
+    p.Text(d.finding_id).Text(std::string(FindingStatusName(d.status))).Text(d.by);
+    p.Int(static_cast<int64_t>(d.revision)).Int(d.time_ms);
+    return PgQuery(db_->get(),
+                   "INSERT INTO audit_decisions (finding_id, status, decided_by, revision, time_ms) "
+                   "VALUES ($1, $2, $3, $4, $5) ON CONFLICT (finding_id) DO UPDATE SET status = EXCLUDED.status, "
+                   "decided_by = EXCLUDED.decided_by, revision = EXCLUDED.revision, time_ms = EXCLUDED.time_ms",
+                   p)
+        .status();
+  });
+}
+
+absl::StatusOr<std::vector<FindingDecision>> PostgresLandmarkStore::ListDecisions() const {
+  absl::MutexLock lock(&mu_);
+  std::vector<FindingDecision> out;
+  auto s = db_->Read([&]() -> absl::Status {
+    ALTPILOT_ASSIGN_OR_RETURN(
+        PgResult r, PgQuery(db_->get(), "SELECT finding_id, status, decided_by, revision, time_ms FROM audit_decisions "
+                                        "ORDER BY finding_id"));
+    out.clear();
+    for (int i = 0; i < PQntuples(r.get()); ++i) {
+      FindingDecision d;
+      d.finding_id = PgText(r.get(), i, 0);
+      d.status = ParseFindingStatus(PgText(r.get(), i, 1));
+      d.by = PgText(r.get(), i, 2);
+      d.revision = PgNum<uint64_t>(r.get(), i, 3);
+      d.time_ms = PgNum<int64_t>(r.get(), i, 4);
+      out.push_back(std::move(d));
     }
     return absl::OkStatus();
   });

@@ -61,6 +61,10 @@ class PostgresLandmarkStore : public LandmarkStore {
                            const std::vector<std::pair<std::string, std::vector<float>>>& features) override;
   absl::StatusOr<std::unordered_map<std::string, std::vector<float>>> GetFeatures(
       const std::string& encoder_key) const override;
+  absl::StatusOr<bool> PutEvidence(const std::string& key, const std::string& body, uint64_t revision) override;
+  absl::StatusOr<std::vector<std::pair<std::string, uint64_t>>> ListEvidence() const override;
+  absl::Status PutDecision(const FindingDecision& decision) override;
+  absl::StatusOr<std::vector<FindingDecision>> ListDecisions() const override;
 
   // "host=... port=... dbname=... user=..." of the server (no password), for messages and logs.
   const std::string& target() const;

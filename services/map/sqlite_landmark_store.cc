@@ -13,7 +13,7 @@
 namespace altpilot::map {
 namespace {
 
-constexpr int kSchemaVersion = 2;
+constexpr int kSchemaVersion = 3;
 
 // Migrations, applied in order; migration i takes the schema from version i to i + 1.
 constexpr const char* kMigrations[] = {
@@ -45,6 +45,18 @@ constexpr const char* kMigrations[] = {
     R"sql(
     CREATE INDEX changes_id ON changes(id);
     DELETE FROM changes WHERE revision NOT IN (SELECT MAX(revision) FROM changes GROUP BY id);
+    )sql",
+    // 3: the landmark audit's evidence log and the decisions about its findings.
+    R"sql(
+    CREATE TABLE audit_evidence (
+      seq INTEGER PRIMARY KEY AUTOINCREMENT,
+      batch_key TEXT NOT NULL UNIQUE,
+      revision INTEGER NOT NULL,
+      body TEXT NOT NULL);
+    CREATE TABLE audit_decisions (
+      finding_id TEXT PRIMARY KEY,
+      status TEXT NOT NULL, decided_by TEXT NOT NULL,
+      revision INTEGER NOT NULL, time_ms INTEGER NOT NULL);
     )sql",
 };
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);
@@ -468,6 +480,60 @@ absl::StatusOr<std::unordered_map<std::string, std::vector<float>>> SqliteLandma
   int rc;
   while ((rc = s.Step()) == SQLITE_ROW) out[s.Text(0)] = s.Floats(1);
   if (rc != SQLITE_DONE) return s.Error(rc);
+  return out;
+}
+
+absl::StatusOr<bool> SqliteLandmarkStore::PutEvidence(const std::string& key, const std::string& body,
+                                                      uint64_t revision) {
+  absl::MutexLock lock(&mu_);
+  Stmt s(db_, "INSERT INTO audit_evidence (batch_key, revision, body) VALUES (?1, ?2, ?3) ON CONFLICT DO NOTHING");
+  if (auto st = s.ok(); !st.ok()) return st;
+  s.Bind(1, key).Bind(2, static_cast<int64_t>(revision)).Bind(3, body);
+  if (auto st = s.Run(); !st.ok()) return st;
+  return sqlite3_changes(db_) > 0;
+}
+
+absl::StatusOr<std::vector<std::pair<std::string, uint64_t>>> SqliteLandmarkStore::ListEvidence() const {
+  absl::MutexLock lock(&mu_);
+  Stmt s(db_, "SELECT body, revision FROM audit_evidence ORDER BY seq");
+  if (auto st = s.ok(); !st.ok()) return st;
+  std::vector<std::pair<std::string, uint64_t>> out;
+  for (int rc = s.Step();; rc = s.Step()) {
+    if (rc == SQLITE_DONE) break;
+    if (rc != SQLITE_ROW) return s.Error(rc);
+    out.emplace_back(s.Text(0), static_cast<uint64_t>(s.Int(1)));
+  }
+  return out;
+}
+
+absl::Status SqliteLandmarkStore::PutDecision(const FindingDecision& d) {
+  absl::MutexLock lock(&mu_);
+  Stmt s(db_,
+         "INSERT INTO audit_decisions (finding_id, status, decided_by, revision, time_ms) VALUES (?1, ?2, ?3, ?4, ?5) "
+         "ON CONFLICT (finding_id) DO UPDATE SET status = excluded.status, decided_by = excluded.decided_by, "
+         "revision = excluded.revision, time_ms = excluded.time_ms");
+  if (auto st = s.ok(); !st.ok()) return st;
+  s.Bind(1, d.finding_id).Bind(2, std::string(FindingStatusName(d.status))).Bind(3, d.by);
+  s.Bind(4, static_cast<int64_t>(d.revision)).Bind(5, d.time_ms);
+  return s.Run();
+}
+
+absl::StatusOr<std::vector<FindingDecision>> SqliteLandmarkStore::ListDecisions() const {
+  absl::MutexLock lock(&mu_);
+  Stmt s(db_, "SELECT finding_id, status, decided_by, revision, time_ms FROM audit_decisions ORDER BY finding_id");
+  if (auto st = s.ok(); !st.ok()) return st;
+  std::vector<FindingDecision> out;
+  for (int rc = s.Step();; rc = s.Step()) {
+    if (rc == SQLITE_DONE) break;
+    if (rc != SQLITE_ROW) return s.Error(rc);
+    FindingDecision d;
+    d.finding_id = s.Text(0);
+    d.status = ParseFindingStatus(s.Text(1));
+    d.by = s.Text(2);
+    d.revision = static_cast<uint64_t>(s.Int(3));
+    d.time_ms = s.Int(4);
+    out.push_back(std::move(d));
+  }
   return out;
 }
 

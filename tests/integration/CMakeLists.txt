@@ -3,6 +3,8 @@ altpilot_library(altpilot_test_probes SRCS grpc_probe.cc child_process.cc
 
 altpilot_test(map_service_test SRCS map_service_test.cc
   DEPS altpilot_map_server altpilot_map_test_fixtures altpilot_test_probes LABELS integration)
+altpilot_test(landmark_audit_integration_test SRCS landmark_audit_test.cc
+  DEPS altpilot_map_server altpilot_map_client altpilot_map_test_fixtures altpilot_test_probes LABELS integration)
 altpilot_test(map_process_test SRCS map_process_test.cc
   DEPS altpilot_map_proto altpilot_rpc altpilot_map_test_fixtures altpilot_test_probes LABELS integration)
 # The process test runs the CLI binary.

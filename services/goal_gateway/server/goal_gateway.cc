@@ -314,6 +314,24 @@ absl::StatusOr<v1::DeleteLandmarkResponse> GoalGateway::DeleteLandmark(std::stri
       options_.deadline, options_.map_service);
 }
 
+absl::StatusOr<v1::ListFindingsResponse> GoalGateway::ListFindings(std::string_view authorization,
+                                                                   const v1::ListFindingsRequest& request) {
+  if (auto p = auth_->Authorize(authorization, auth::Role::kOperator); !p.ok()) return p.status();
+  return CallMap<v1::ListFindingsResponse>(
+      [&](grpc::ClientContext* c, v1::ListFindingsResponse* r) { return map_rpc_->ListFindings(c, request, r); },
+      options_.deadline, options_.map_service);
+}
+
+absl::StatusOr<v1::Finding> GoalGateway::ResolveFinding(std::string_view authorization,
+                                                        v1::ResolveFindingRequest request) {
+  auto p = auth_->Authorize(authorization, auth::Role::kOperator);
+  if (!p.ok()) return p.status();
+  request.set_resolved_by(p->name);
+  return CallMap<v1::Finding>(
+      [&](grpc::ClientContext* c, v1::Finding* r) { return map_rpc_->ResolveFinding(c, request, r); },
+      options_.deadline, options_.map_service);
+}
+
 absl::StatusOr<v1::MapInfo> GoalGateway::GetMapInfo(std::string_view authorization,
                                                     const v1::GetMapInfoRequest& request) {
   if (auto p = auth_->Authorize(authorization, auth::Role::kRider); !p.ok()) return p.status();

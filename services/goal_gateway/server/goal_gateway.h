@@ -59,6 +59,11 @@ class GoalGateway {
   absl::StatusOr<v1::Landmark> UpdateLandmark(std::string_view authorization, const v1::UpdateLandmarkRequest& request);
   absl::StatusOr<v1::DeleteLandmarkResponse> DeleteLandmark(std::string_view authorization,
                                                             const v1::DeleteLandmarkRequest& request);
+  // The landmark audit's findings (operators only: a rider sees nothing of them), and an
+  // operator's decision about one (recorded under the operator's name).
+  absl::StatusOr<v1::ListFindingsResponse> ListFindings(std::string_view authorization,
+                                                        const v1::ListFindingsRequest& request);
+  absl::StatusOr<v1::Finding> ResolveFinding(std::string_view authorization, v1::ResolveFindingRequest request);
   absl::StatusOr<v1::MapInfo> GetMapInfo(std::string_view authorization, const v1::GetMapInfoRequest& request);
   absl::StatusOr<v1::RoadNetwork> GetRoads(std::string_view authorization, const v1::GetRoadsRequest& request);
   absl::StatusOr<v1::ListVehiclesResponse> ListVehicles(std::string_view authorization,

@@ -195,6 +195,24 @@ const std::vector<Operation>& Operations() {
       {"delete", "/v1/landmarks/{id}", "deleteLandmark", "Remove a landmark", "operator", nullptr,
        "DeleteLandmarkResponse", {PathParameter("id", "^[A-Za-z0-9_\\-/]{1,80}$", "the landmark's id")},
        {401, 403, 404, 429, 503}},
+      {"get", "/v1/findings", "listFindings",
+       "What the fleet's drives say about the landmarks (the landmark audit): likely missing, misplaced, mislabeled "
+       "landmarks and candidate new ones, with their evidence and confidence; open ones unless include_resolved",
+       "operator", nullptr, "ListFindingsResponse",
+       {QueryParameter("bbox", {{"type", "string"}, {"pattern", "^[-0-9.eE+]+(,[-0-9.eE+]+){3}$"}},
+                       "min_lat,min_lon,max_lat,max_lon (degrees)"),
+        QueryParameter("kinds", {{"type", "string"}},
+                       "comma list of likely_missing, likely_misplaced, likely_mislabeled, candidate_new"),
+        QueryParameter("include_resolved", {{"type", "boolean"}}, "also accepted and rejected findings")},
+       {400, 401, 403, 429, 503}},
+      {"post", "/v1/findings/{id}:accept", "acceptFinding",
+       "Apply a finding to the landmark store (source audit, recorded under the operator's name); every car gets "
+       "the change through the landmark stream",
+       "operator", nullptr, "Finding",
+       {PathParameter("id", "^[A-Za-z0-9_\\-:#/.]{1,200}$", "the finding's id")}, {401, 403, 404, 409, 429, 503}},
+      {"post", "/v1/findings/{id}:reject", "rejectFinding", "Record that a finding is wrong (nothing changes)",
+       "operator", nullptr, "Finding",
+       {PathParameter("id", "^[A-Za-z0-9_\\-:#/.]{1,200}$", "the finding's id")}, {401, 403, 404, 409, 429, 503}},
       {"get", "/v1/map", "getMapInfo", "The loaded map: extent, projection, road and landmark counts", "rider",
        nullptr, "MapInfo", {}, {401, 409, 429, 503}},
       {"get", "/v1/map/roads", "getRoads", "The road network in the map frame (polylines)", "rider", nullptr,
@@ -227,7 +245,7 @@ const char* Reason(int code) {
     case 403: return "The token's role may not do this (PERMISSION_DENIED)";
     case 404: return "Not found (NOT_FOUND): no such goal / landmark / vehicle, or nothing matches the text";
     case 409: return "Not possible now (FAILED_PRECONDITION): a mission is running, no map is loaded, a retry of a "
-                     "deleted landmark's create";
+                     "deleted landmark's create, a finding decided already";
     case 413: return "The body is larger than rest.max_body_bytes (decided from Content-Length)";
     case 415: return "The body's media type is not application/json";
     case 429: return "Over the token's rate, or too many event streams (RESOURCE_EXHAUSTED)";

@@ -413,6 +413,42 @@ void RestServer::Routes() {
     q.set_id(req.matches[1]);
     Answer(res, g->DeleteLandmark(auth(req), q));
   });
+  route("GET", "/v1/findings", "/v1/findings", [g, auth](const httplib::Request& req, httplib::Response& res) {
+    v1::ListFindingsRequest q;
+    absl::Status s = absl::OkStatus();
+    if (req.has_param("bbox")) s = ParseBbox(req.get_param_value("bbox"), q.mutable_box());
+    if (s.ok() && req.has_param("kinds")) {
+      for (const std::string& k : std::vector<std::string>(absl::StrSplit(req.get_param_value("kinds"), ','))) {
+        v1::FindingKind kind;
+        if (!v1::FindingKind_Parse(absl::AsciiStrToUpper(k), &kind) || kind == v1::FINDING_KIND_UNSPECIFIED) {
+          s = absl::InvalidArgumentError(absl::StrCat(
+              "kinds: '", k, "' is not one of likely_missing, likely_misplaced, likely_mislabeled, candidate_new"));
+          break;
+        }
+        q.add_kinds(kind);
+      }
+    }
+    if (s.ok() && req.has_param("include_resolved")) {
+      const std::string v = req.get_param_value("include_resolved");
+      if (v != "true" && v != "false") s = absl::InvalidArgumentError("include_resolved must be true or false");
+      q.set_include_resolved(v == "true");
+    }
+    if (!s.ok()) return Error(res, s);
+    Answer(res, g->ListFindings(auth(req), q));
+  });
+  using Decision = std::pair<const char*, v1::ResolveFindingRequest::Decision>;
+  for (const Decision& d : {Decision{"accept", v1::ResolveFindingRequest::ACCEPT},
+                            Decision{"reject", v1::ResolveFindingRequest::REJECT}}) {
+    const auto [verb, decision] = d;
+    route("POST", absl::StrCat("/v1/findings/{id}:", verb).c_str(),
+          absl::StrCat(R"(/v1/findings/([A-Za-z0-9_\-:#/.]{1,200}):)", verb),
+          [g, auth, decision](const httplib::Request& req, httplib::Response& res) {
+            v1::ResolveFindingRequest q;
+            q.set_id(req.matches[1]);
+            q.set_decision(decision);
+            Answer(res, g->ResolveFinding(auth(req), q));
+          });
+  }
   route("GET", "/v1/map", "/v1/map", [g, auth](const httplib::Request& req, httplib::Response& res) {
     Answer(res, g->GetMapInfo(auth(req), v1::GetMapInfoRequest()));
   });

@@ -206,6 +206,7 @@ absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& c, const Loc
       c.has_max_landmark_queries(), c.max_landmark_queries(), "max_landmark_queries", "[0, 1000]",
       [](double q) { return q <= 1000; }, &o.max_landmark_queries));
   if (!s.ok()) return s;
+  o.audit = c.audit_landmarks();
   if (auto st = ValidateLocalizerOptions(o); !st.ok()) return st;
   return o;
 }

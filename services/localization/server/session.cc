@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "services/localization/server/serialization.h"
+#include "services/map/client/evidence_codec.h"
 
 namespace altpilot::localization::server {
 
@@ -126,7 +127,13 @@ absl::StatusOr<v1::PoseEstimate> Session::Update(const v1::UpdateRequest& req) {
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   current_ = MakeEstimate(req.time_s(), ms);
   Publish(current_);
-  return current_;
+  // The audit evidence goes to this caller once (not to Current() or the watchers): it sends it on.
+  v1::PoseEstimate out = current_;
+  const map::EvidenceBatch evidence = localizer_->TakeAuditEvidence(req.flush_evidence());
+  if (!evidence.passes.empty() || !evidence.detections.empty()) {
+    *out.mutable_landmark_evidence() = map::client::EvidenceToProto(evidence);
+  }
+  return out;
 }
 
 void Session::Publish(const v1::PoseEstimate& e) {

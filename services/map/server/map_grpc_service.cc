@@ -9,7 +9,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "common/rpc/reactors.h"
+#include "common/logging.h"
 #include "common/rpc/status.h"
+#include "services/map/client/evidence_codec.h"
 #include "services/map/geojson.h"
 #include "services/map/server/serialization.h"
 
@@ -123,12 +125,20 @@ class WatchReactor : public grpc::ServerWriteReactor<v1::LandmarkChange> {
 
 }  // namespace
 
-MapGrpcService::MapGrpcService(MapState* state, MapServiceLimits limits)
+MapGrpcService::MapGrpcService(MapState* state, MapServiceLimits limits, AuditMetrics metrics)
     : state_(state),
       limits_(limits),
+      metrics_(std::move(metrics)),
       executor_(std::make_unique<rpc::BoundedExecutor>(limits.worker_threads, limits.max_queued)) {}
 
 MapGrpcService::~MapGrpcService() = default;
+
+void MapGrpcService::UpdateFindingGauges() {
+  if (metrics_.open_findings.empty()) return;
+  std::map<FindingKind, int> open;
+  for (const Finding& f : state_->catalog().Findings(std::nullopt, {}, false)) ++open[f.kind];
+  for (const auto& [kind, gauge] : metrics_.open_findings) gauge->Set(open[kind]);
+}
 
 grpc::ServerUnaryReactor* MapGrpcService::Offload(grpc::CallbackServerContext* ctx,
                                                   std::function<absl::Status()> work) {
@@ -468,6 +478,82 @@ grpc::ServerUnaryReactor* MapGrpcService::SearchLandmarks(grpc::CallbackServerCo
       out->set_score(r.score);
     }
     resp->set_encoder(state_->catalog().encoder_key());
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* MapGrpcService::ReportLandmarkEvidence(grpc::CallbackServerContext* ctx,
+                                                                 const v1::ReportLandmarkEvidenceRequest* req,
+                                                                 v1::ReportLandmarkEvidenceResponse* resp) {
+  if (req->batches_size() > limits_.max_evidence_batches) {
+    return rpc::FinishNow(ctx, absl::InvalidArgumentError(absl::StrCat(
+                                   "at most ", limits_.max_evidence_batches, " batches per request; send the rest in another")));
+  }
+  std::vector<EvidenceBatch> batches;
+  batches.reserve(static_cast<size_t>(req->batches_size()));
+  for (const auto& b : req->batches()) batches.push_back(client::EvidenceFromProto(b));
+  return Offload(ctx, [this, resp, batches = std::move(batches)]() -> absl::Status {
+    auto r = state_->catalog().ReportEvidence(batches);
+    if (!r.ok()) return r.status();
+    resp->set_accepted(static_cast<uint32_t>(r->accepted));
+    resp->set_duplicates(static_cast<uint32_t>(r->duplicates));
+    if (metrics_.batches) metrics_.batches->Increment(r->accepted);
+    if (metrics_.duplicates) metrics_.duplicates->Increment(r->duplicates);
+    if (limits_.audit_auto_apply && r->accepted > 0) {
+      auto applied = state_->catalog().AutoApply(limits_.audit_auto_apply_confidence);
+      if (!applied.ok()) {
+        ALTPILOT_LOG(WARNING) << "audit auto-apply: " << applied.status();
+      } else if (metrics_.applied) {
+        metrics_.applied->Increment(*applied);
+      }
+    }
+    if (r->accepted > 0) UpdateFindingGauges();
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* MapGrpcService::ListFindings(grpc::CallbackServerContext* ctx,
+                                                       const v1::ListFindingsRequest* req,
+                                                       v1::ListFindingsResponse* resp) {
+  std::optional<LatLonBox> box;
+  if (req->has_box()) {
+    auto b = FromProto(req->box(), "box");
+    if (!b.ok()) return rpc::FinishNow(ctx, b.status());
+    box = *b;
+  }
+  std::vector<FindingKind> kinds;
+  for (int k : req->kinds()) {
+    auto kind = FromProto(static_cast<v1::FindingKind>(k));
+    if (!kind.ok()) return rpc::FinishNow(ctx, kind.status());
+    kinds.push_back(*kind);
+  }
+  const bool include_resolved = req->include_resolved();
+  return Offload(ctx, [this, box, kinds, include_resolved, resp]() -> absl::Status {
+    const auto current = state_->CurrentOrNull();
+    const geo::MapProjection* projection = current ? &current->projection() : nullptr;
+    for (const Finding& f : state_->catalog().Findings(box, kinds, include_resolved)) {
+      *resp->add_findings() = ToProto(f, projection);
+    }
+    return absl::OkStatus();
+  });
+}
+
+grpc::ServerUnaryReactor* MapGrpcService::ResolveFinding(grpc::CallbackServerContext* ctx,
+                                                         const v1::ResolveFindingRequest* req, v1::Finding* resp) {
+  if (req->id().empty() || req->id().size() > 200) {
+    return rpc::FinishNow(ctx, absl::InvalidArgumentError("id must be 1-200 characters"));
+  }
+  if (req->decision() != v1::ResolveFindingRequest::ACCEPT && req->decision() != v1::ResolveFindingRequest::REJECT) {
+    return rpc::FinishNow(ctx, absl::InvalidArgumentError("decision must be ACCEPT or REJECT"));
+  }
+  return Offload(ctx, [this, req, resp]() -> absl::Status {
+    auto f = state_->catalog().ResolveFinding(req->id(), req->decision() == v1::ResolveFindingRequest::ACCEPT,
+                                              req->resolved_by());
+    if (!f.ok()) return f.status();
+    const auto current = state_->CurrentOrNull();
+    *resp = ToProto(*f, current ? &current->projection() : nullptr);
+    if (f->status == FindingStatus::kAccepted && metrics_.applied) metrics_.applied->Increment();
+    UpdateFindingGauges();
     return absl::OkStatus();
   });
 }

@@ -1,9 +1,13 @@
 #ifndef ALTPILOT_SERVICES_MAP_SERVER_MAP_GRPC_SERVICE_H_
 #define ALTPILOT_SERVICES_MAP_SERVER_MAP_GRPC_SERVICE_H_
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <prometheus/counter.h>
+#include <prometheus/gauge.h>
 
 #include "altpilot/v1/map.grpc.pb.h"
 #include "common/rpc/bounded_executor.h"
@@ -28,6 +32,10 @@ struct MapServiceLimits {
   // Worker pool for loads and durable writes.
   int worker_threads = 2;
   int max_queued = 64;
+  // ReportLandmarkEvidence: batches per request; the audit.auto_apply policy and its confidence.
+  int max_evidence_batches = 64;
+  bool audit_auto_apply = false;
+  double audit_auto_apply_confidence = 0.95;
 };
 
 // The thin gRPC adapter of the map service (callback API): validates, converts, calls the domain,
@@ -35,9 +43,17 @@ struct MapServiceLimits {
 // landmark) answer on the callback thread; loads, fsync'ed writes, semantic search (a new phrase
 // goes through WordNet), GeoJSON and road-network exports run on a bounded worker pool
 // (RESOURCE_EXHAUSTED when it is full).
+// The audit's Prometheus series (null members: not exported).
+struct AuditMetrics {
+  prometheus::Counter* batches = nullptr;     // evidence batches stored
+  prometheus::Counter* duplicates = nullptr;  // batches received again (changed nothing)
+  prometheus::Counter* applied = nullptr;     // findings accepted (by an operator or the policy)
+  std::map<FindingKind, prometheus::Gauge*> open_findings;  // by kind, after each change
+};
+
 class MapGrpcService final : public v1::MapService::CallbackService {
  public:
-  MapGrpcService(MapState* state, MapServiceLimits limits = {});
+  MapGrpcService(MapState* state, MapServiceLimits limits = {}, AuditMetrics metrics = {});
   ~MapGrpcService() override;
 
   grpc::ServerUnaryReactor* LoadMap(grpc::CallbackServerContext*, const v1::LoadMapRequest*, v1::MapInfo*) override;
@@ -55,6 +71,13 @@ class MapGrpcService final : public v1::MapService::CallbackService {
                                               v1::ListIntersectionsResponse*) override;
   grpc::ServerUnaryReactor* SampleRoadPoses(grpc::CallbackServerContext*, const v1::SampleRoadPosesRequest*,
                                             v1::SampleRoadPosesResponse*) override;
+  grpc::ServerUnaryReactor* ReportLandmarkEvidence(grpc::CallbackServerContext*,
+                                                   const v1::ReportLandmarkEvidenceRequest*,
+                                                   v1::ReportLandmarkEvidenceResponse*) override;
+  grpc::ServerUnaryReactor* ListFindings(grpc::CallbackServerContext*, const v1::ListFindingsRequest*,
+                                         v1::ListFindingsResponse*) override;
+  grpc::ServerUnaryReactor* ResolveFinding(grpc::CallbackServerContext*, const v1::ResolveFindingRequest*,
+                                           v1::Finding*) override;
   grpc::ServerUnaryReactor* CreateLandmark(grpc::CallbackServerContext*, const v1::CreateLandmarkRequest*,
                                            v1::Landmark*) override;
   grpc::ServerUnaryReactor* GetLandmark(grpc::CallbackServerContext*, const v1::GetLandmarkRequest*,
@@ -82,6 +105,9 @@ class MapGrpcService final : public v1::MapService::CallbackService {
 
   MapState* state_;
   const MapServiceLimits limits_;
+  const AuditMetrics metrics_;
+  // Sets the open-findings gauges from the catalog (after evidence or a decision).
+  void UpdateFindingGauges();
   std::unique_ptr<rpc::BoundedExecutor> executor_;
 };
 

@@ -1,6 +1,8 @@
 #include "services/map/server/map_server.h"
 
+#include <prometheus/counter.h>
 #include <prometheus/gauge.h>
+#include <prometheus/registry.h>
 
 #include "absl/strings/str_cat.h"
 #include "common/status_macros.h"
@@ -32,6 +34,12 @@ absl::StatusOr<MapServerConfig> MapServerConfigFrom(const Config& c) {
   }
   if (auto s = ValidateMapOptions(m.map); !s.ok()) return s;
   ALTPILOT_ASSIGN_OR_RETURN(m.store_path, c.GetString("landmarks.store", m.store_path));
+  ALTPILOT_ASSIGN_OR_RETURN(m.limits.audit_auto_apply, c.GetBool("audit.auto_apply", false));
+  ALTPILOT_ASSIGN_OR_RETURN(m.limits.audit_auto_apply_confidence,
+                            c.GetDouble("audit.auto_apply_confidence", m.limits.audit_auto_apply_confidence));
+  if (!(m.limits.audit_auto_apply_confidence >= 0.5 && m.limits.audit_auto_apply_confidence <= 1)) {
+    return absl::InvalidArgumentError("audit.auto_apply_confidence must be in [0.5, 1]");
+  }
   ALTPILOT_ASSIGN_OR_RETURN(m.encoder.kind, c.GetString("text_encoder.kind", m.encoder.kind));
   int64_t dim = 0;
   ALTPILOT_ASSIGN_OR_RETURN(dim, c.GetInt("text_encoder.dimension", m.encoder.dimension));
@@ -57,11 +65,33 @@ absl::StatusOr<std::unique_ptr<MapServer>> MapServer::Start(const MapServerConfi
     auto m = s->state_->Load(config.osm_path, config.import_landmarks);
     if (!m.ok()) return m.status();
   }
-  s->service_ = std::make_unique<MapGrpcService>(s->state_.get(), config.limits);
+  // The audit's series (docs/landmark_audit.md), in the registry the server exports.
+  auto registry = std::make_shared<prometheus::Registry>();
+  AuditMetrics audit;
+  auto& batches = prometheus::BuildCounter()
+                      .Name("altpilot_audit_evidence_batches_total")
+                      .Help("Landmark audit evidence batches received, by outcome")
+                      .Register(*registry);
+  audit.batches = &batches.Add({{"outcome", "stored"}});
+  audit.duplicates = &batches.Add({{"outcome", "duplicate"}});
+  audit.applied = &prometheus::BuildCounter()
+                       .Name("altpilot_audit_applied_total")
+                       .Help("Audit findings accepted into the landmark store (operator or policy)")
+                       .Register(*registry)
+                       .Add({});
+  auto& open = prometheus::BuildGauge()
+                   .Name("altpilot_audit_open_findings")
+                   .Help("Open landmark audit findings, by kind")
+                   .Register(*registry);
+  for (FindingKind k : {FindingKind::kMissing, FindingKind::kMisplaced, FindingKind::kMislabeled,
+                        FindingKind::kCandidateNew}) {
+    audit.open_findings[k] = &open.Add({{"kind", std::string(FindingKindName(k))}});
+  }
+  s->service_ = std::make_unique<MapGrpcService>(s->state_.get(), config.limits, audit);
   rpc::ServerOptions server_options = config.server;
   server_options.name = "map service";
   server_options.health_names = {v1::MapService::service_full_name()};
-  auto runner = rpc::ServerRunner::Start(server_options, {s->service_.get()});
+  auto runner = rpc::ServerRunner::Start(server_options, {s->service_.get()}, registry);
   if (!runner.ok()) return runner.status();
   s->runner_ = std::move(*runner);
   // altpilot_landmarks: the store's landmark count, kept by its change stream (a listener only

@@ -103,6 +103,7 @@ v1::LandmarkSource ToProto(LandmarkSource source) {
     case LandmarkSource::kOsm: return v1::LANDMARK_SOURCE_OSM;
     case LandmarkSource::kUser: return v1::LANDMARK_SOURCE_USER;
     case LandmarkSource::kFleet: return v1::LANDMARK_SOURCE_FLEET;
+    case LandmarkSource::kAudit: return v1::LANDMARK_SOURCE_AUDIT;
   }
   return v1::LANDMARK_SOURCE_UNSPECIFIED;
 }
@@ -112,6 +113,7 @@ LandmarkSource FromProto(v1::LandmarkSource source, LandmarkSource fallback) {
     case v1::LANDMARK_SOURCE_OSM: return LandmarkSource::kOsm;
     case v1::LANDMARK_SOURCE_USER: return LandmarkSource::kUser;
     case v1::LANDMARK_SOURCE_FLEET: return LandmarkSource::kFleet;
+    case v1::LANDMARK_SOURCE_AUDIT: return LandmarkSource::kAudit;
     default: return fallback;
   }
 }
@@ -174,6 +176,57 @@ absl::StatusOr<Box> FromProto(const v1::Box2& box, const char* field) {
 absl::StatusOr<LatLonBox> FromProto(const v1::LatLonBox& box, const char* field) {
   LatLonBox out{{box.min().lat(), box.min().lon()}, {box.max().lat(), box.max().lon()}};
   if (auto s = ValidateBox(out); !s.ok()) return absl::InvalidArgumentError(absl::StrCat(field, ": ", s.message()));
+  return out;
+}
+
+v1::FindingKind ToProto(FindingKind kind) {
+  switch (kind) {
+    case FindingKind::kMissing: return v1::LIKELY_MISSING;
+    case FindingKind::kMisplaced: return v1::LIKELY_MISPLACED;
+    case FindingKind::kMislabeled: return v1::LIKELY_MISLABELED;
+    case FindingKind::kCandidateNew: return v1::CANDIDATE_NEW;
+  }
+  return v1::FINDING_KIND_UNSPECIFIED;
+}
+
+absl::StatusOr<FindingKind> FromProto(v1::FindingKind kind) {
+  switch (kind) {
+    case v1::LIKELY_MISSING: return FindingKind::kMissing;
+    case v1::LIKELY_MISPLACED: return FindingKind::kMisplaced;
+    case v1::LIKELY_MISLABELED: return FindingKind::kMislabeled;
+    case v1::CANDIDATE_NEW: return FindingKind::kCandidateNew;
+    default: break;
+  }
+  return absl::InvalidArgumentError(absl::StrCat("finding kind ", static_cast<int>(kind), " is not one of 1-4"));
+}
+
+v1::Finding ToProto(const Finding& f, const geo::MapProjection* projection) {
+  v1::Finding out;
+  out.set_id(f.id);
+  out.set_kind(ToProto(f.kind));
+  out.set_landmark_id(f.landmark_id);
+  out.set_tag(f.tag);
+  const bool located = f.status == FindingStatus::kOpen || f.confidence > 0;
+  if (located) {
+    *out.mutable_position() = ToProto(f.position);
+    *out.mutable_proposed_position() = ToProto(f.proposed_position);
+    if (projection != nullptr) {
+      *out.mutable_position_map() = ToProto(projection->ToMap(f.position));
+      *out.mutable_proposed_position_map() = ToProto(projection->ToMap(f.proposed_position));
+    }
+  }
+  out.set_proposed_tag(f.proposed_tag);
+  out.set_confidence(f.confidence);
+  out.set_passes(static_cast<uint32_t>(f.passes));
+  out.set_seen(static_cast<uint32_t>(f.seen));
+  out.set_drives(static_cast<uint32_t>(f.drives));
+  out.set_detections(static_cast<uint32_t>(f.detections));
+  out.set_position_sd_m(f.position_sd_m);
+  out.set_status(f.status == FindingStatus::kAccepted   ? v1::ACCEPTED
+                 : f.status == FindingStatus::kRejected ? v1::REJECTED
+                                                        : v1::OPEN);
+  out.set_resolved_by(f.resolved_by);
+  out.set_applied_revision(f.applied_revision);
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include "common/geo/geodesy.h"
 #include "common/geo/se2.h"
 #include "services/map/landmark.h"
+#include "services/map/landmark_audit.h"
 #include "services/map/road_map.h"
 
 // Proto <-> domain conversion for the map service, in one place.
@@ -22,6 +23,10 @@ v1::RoadEdge ToProto(const RoadEdge& edge, int id);
 v1::Landmark ToProto(const Landmark& lm, const geo::MapProjection* projection);
 v1::LandmarkChange ToProto(const LandmarkChange& change, const geo::MapProjection* projection);
 v1::LandmarkSource ToProto(LandmarkSource source);
+v1::Finding ToProto(const Finding& finding, const geo::MapProjection* projection);
+v1::FindingKind ToProto(FindingKind kind);
+// INVALID_ARGUMENT for FINDING_KIND_UNSPECIFIED or an unknown number.
+absl::StatusOr<FindingKind> FromProto(v1::FindingKind kind);
 
 // Validating conversions for request data (INVALID_ARGUMENT naming the field).
 absl::StatusOr<Eigen::Vector2d> FromProto(const v1::Point2& p, const char* field);

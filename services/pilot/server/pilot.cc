@@ -131,8 +131,9 @@ struct Pilot::Clients {
   std::unique_ptr<v1::PlannerService::Stub> planner;
 };
 
-Pilot::Pilot(PilotConfig config)
+Pilot::Pilot(PilotConfig config, std::shared_ptr<map::client::EvidenceSpool> evidence)
     : config_(std::move(config)),
+      evidence_(std::move(evidence)),
       clients_(std::make_unique<Clients>()),
       run_id_(absl::StrFormat("%06x", std::random_device{}() & 0xffffffu)) {
   clients_->sim = v1::SimService::NewStub(rpc::MakeChannel(config_.sim));
@@ -264,6 +265,19 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   init.mutable_config()->set_method(o.method());
   if (o.seed() != 0) init.mutable_config()->mutable_filter()->set_seed(o.seed());
   if (o.particles() != 0) init.mutable_config()->mutable_filter()->set_particles(o.particles());
+  init.mutable_config()->set_audit_landmarks(evidence_ != nullptr);
+  // The audit's evidence of this mission: batches numbered in order, spooled for the map service.
+  uint64_t evidence_sequence = 0;
+  const auto spool = [&](const v1::PoseEstimate& e) {
+    if (evidence_ == nullptr || !e.has_landmark_evidence()) return;
+    v1::EvidenceBatch batch = e.landmark_evidence();
+    batch.set_vehicle_id(config_.vehicle_id);
+    batch.set_drive_id(id);
+    batch.set_sequence(++evidence_sequence);
+    if (auto s = evidence_->Enqueue(batch); !s.ok()) {
+      ALTPILOT_LOG(WARNING) << "pilot: audit evidence lost: " << s;
+    }
+  };
   if (o.global_start()) {
     init.set_global(true);
   } else {
@@ -381,6 +395,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       const grpc::Status st = clients_->localization->Update(ctx.get(), up, &next);
       latency.set_localization_ms(MsSince(t));
       if (st.ok()) {
+        spool(next);
         estimate = std::move(next);
         have_estimate = true;
         updated = true;
@@ -561,6 +576,17 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   }
   // Terminal: release the session and the route.
   if (!vehicle_gone && machine.state() == MissionState::kCancelled) finish(MissionState::kCancelled, "cancelled");
+  if (evidence_ != nullptr && updated) {
+    // The passes still open are evidence too.
+    v1::UpdateRequest last;
+    last.set_session_id(id);
+    last.set_time_s(estimate.time_s());
+    last.mutable_odometry_delta();
+    last.set_flush_evidence(true);
+    v1::PoseEstimate flushed;
+    auto ctx = rpc::MakeClientContext(config_.stage_deadline);
+    if (clients_->localization->Update(ctx.get(), last, &flushed).ok()) spool(flushed);
+  }
   {
     v1::CloseSessionRequest close;
     close.set_session_id(id);

@@ -15,6 +15,7 @@
 #include "altpilot/v1/pilot.pb.h"
 #include "altpilot/v1/planner.grpc.pb.h"
 #include "altpilot/v1/sim.grpc.pb.h"
+#include "services/map/client/evidence_spool.h"
 #include "services/pilot/mission_machine.h"
 
 namespace altpilot::pilot::server {
@@ -32,6 +33,9 @@ struct PilotConfig {
   int max_vehicle_failures = 50;
   // Every mission's defaults (MissionOptions overrides some of them per mission).
   MissionConfig mission;
+  // The landmark audit (docs/landmark_audit.md): with a spool, every mission's localization
+  // session gathers evidence, and each batch goes to the spool under this vehicle's id.
+  std::string vehicle_id = "car-1";
 };
 
 // The per-vehicle executive: one mission at a time, run by a tick loop on its own thread:
@@ -56,7 +60,8 @@ class Pilot {
   using Listener = std::function<void(const v1::MissionStatus&)>;
   using TickObserver = std::function<void(const TickRecord&)>;
 
-  explicit Pilot(PilotConfig config);
+  // `evidence`: the audit's outbox to the map service (null: no audit).
+  explicit Pilot(PilotConfig config, std::shared_ptr<map::client::EvidenceSpool> evidence = nullptr);
   ~Pilot();  // cancels a running mission and joins its thread
 
   // FAILED_PRECONDITION while a mission runs; INVALID_ARGUMENT for a goal or options that cannot
@@ -79,6 +84,7 @@ class Pilot {
   void Publish(const v1::MissionStatus& status);
 
   const PilotConfig config_;
+  const std::shared_ptr<map::client::EvidenceSpool> evidence_;
   std::unique_ptr<Clients> clients_;
   absl::Mutex start_mu_;  // serializes Start (it joins the previous mission's thread)
   absl::Mutex mu_;

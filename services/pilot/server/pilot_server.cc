@@ -111,6 +111,13 @@ absl::StatusOr<PilotServerConfig> PilotServerConfigFrom(const Config& c) {
   ALTPILOT_ASSIGN_OR_RETURN(ms, c.GetInt("vehicle_deadline_ms", p.pilot.vehicle_deadline.count()));
   if (ms < 10 || ms > 600000) return absl::InvalidArgumentError("vehicle_deadline_ms must be in [10, 600000]");
   p.pilot.vehicle_deadline = std::chrono::milliseconds(ms);
+  ALTPILOT_ASSIGN_OR_RETURN(p.evidence.map_address, c.GetString("audit.map", ""));
+  ALTPILOT_ASSIGN_OR_RETURN(p.evidence.dir, c.GetString("audit.spool_dir", "altpilot-evidence"));
+  ALTPILOT_ASSIGN_OR_RETURN(p.pilot.vehicle_id, c.GetString("audit.vehicle_id", p.pilot.vehicle_id));
+  if (p.pilot.vehicle_id.empty() || p.pilot.vehicle_id.size() > 64 ||
+      p.pilot.vehicle_id.find_first_of("/ ") != std::string::npos) {
+    return absl::InvalidArgumentError("audit.vehicle_id must be 1-64 characters without '/' or spaces");
+  }
   MissionConfig& m = p.pilot.mission;
   ALTPILOT_ASSIGN_OR_RETURN(m.arrival_radius_m, c.GetDouble("mission.arrival_radius_m", m.arrival_radius_m));
   ALTPILOT_ASSIGN_OR_RETURN(m.arrival_offset_m, c.GetDouble("mission.arrival_offset_m", m.arrival_offset_m));
@@ -129,7 +136,13 @@ absl::StatusOr<PilotServerConfig> PilotServerConfigFrom(const Config& c) {
 
 absl::StatusOr<std::unique_ptr<PilotServer>> PilotServer::Start(const PilotServerConfig& config) {
   std::unique_ptr<PilotServer> s(new PilotServer());
-  s->pilot_ = std::make_shared<Pilot>(config.pilot);
+  std::shared_ptr<map::client::EvidenceSpool> evidence;
+  if (!config.evidence.map_address.empty()) {
+    auto spool = map::client::EvidenceSpool::Open(config.evidence);
+    if (!spool.ok()) return spool.status();
+    evidence = std::move(*spool);
+  }
+  s->pilot_ = std::make_shared<Pilot>(config.pilot, evidence);
   s->service_ = std::make_unique<PilotGrpcService>(s->pilot_);
   rpc::ServerOptions named = config.server;
   named.name = "pilot service";

@@ -38,6 +38,8 @@ class PilotGrpcService final : public v1::PilotService::CallbackService {
 struct PilotServerConfig {
   rpc::ServerOptions server;
   PilotConfig pilot;
+  // The landmark audit's outbox (audit.map: the map service; "" = no audit).
+  map::client::EvidenceSpoolOptions evidence;
 };
 
 absl::StatusOr<PilotServerConfig> PilotServerConfigFrom(const Config& config);

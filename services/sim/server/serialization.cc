@@ -1,6 +1,7 @@
 #include "services/sim/server/serialization.h"
 
 #include <cmath>
+#include <unordered_map>
 
 #include <google/protobuf/util/time_util.h>
 
@@ -116,11 +117,18 @@ v1::ResetResponse ToResetResponse(const Simulator& sim) {
   out.mutable_corruption_center()->set_x(sim.corruption().center.x());
   out.mutable_corruption_center()->set_y(sim.corruption().center.y());
   out.set_corruption_scale(sim.corruption().scale);
+  std::unordered_map<int, int> world_index;  // world object → index in world_landmarks
+  for (int k = 0; k < static_cast<int>(sim.world_landmarks().size()); ++k) {
+    world_index[sim.world_landmarks()[k].world_object] = k;
+  }
   for (const auto& g : sim.given_landmarks().landmarks) {
     auto* lm = out.add_given_landmarks();
     lm->set_tag(g.tag);
     lm->mutable_position()->set_x(g.position.x());
     lm->mutable_position()->set_y(g.position.y());
+    const auto it = world_index.find(g.world_object);
+    lm->set_world_landmark(it == world_index.end() ? -1 : it->second);
+    lm->set_relabeled(g.false_positive);
   }
   out.set_build_ms(sim.build_ms());
   return out;
@@ -142,7 +150,8 @@ absl::StatusOr<Scenario> FromProto(const v1::ResetRequest& r) {
   for (const auto& p : r.points()) {
     if (!Finite(p.x()) || !Finite(p.y())) return absl::InvalidArgumentError("points must be finite numbers");
   }
-  s.seed = r.seed();
+  // The sensors' seed: another drive through the same world and map when drive_seed is set.
+  s.seed = r.has_drive_seed() ? r.drive_seed() : r.seed();
   const auto& w = r.world();
   if (w.sidewalk_width_m() != 0) s.world.sidewalk_width_m = w.sidewalk_width_m();
   if (w.curb_height_m() != 0) s.world.curb_height_m = w.curb_height_m();
