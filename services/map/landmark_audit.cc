@@ -156,8 +156,8 @@ absl::Status ValidateAuditOptions(const AuditOptions& o) {
         "audit: min_pass_detection in [0, 1], min_passes ≥ 1, min_seen_passes ≥ 2, candidate minimums ≥ 1");
   }
   if (!in(o.misplaced_min_m, 0, 100) || !in(o.cluster_radius_m, 0.5, 100) || !in(o.relabel_radius_m, 0, 100) ||
-      !in(o.move_radius_m, 0, 500)) {
-    return absl::InvalidArgumentError("audit: radii must be in [0, 100] m (cluster ≥ 0.5 m, move ≤ 500 m)");
+      !in(o.move_radius_m, 0, 500) || !(o.candidate_ratio > 0)) {
+    return absl::InvalidArgumentError("audit: radii must be in [0, 100] m (cluster ≥ 0.5 m, move ≤ 500 m), candidate_ratio > 0");
   }
   return absl::OkStatus();
 }
@@ -203,44 +203,103 @@ bool LandmarkAudit::Add(const EvidenceBatch& batch, uint64_t store_revision) {
   return true;
 }
 
-double LandmarkAudit::DetectionEfficiency() const {
-  double seen = 0, expected = 0;
-  for (const auto& [id, records] : passes_) {
-    bool any = false;
-    for (const PassRecord& r : records) any |= r.pass.matched_frames > 0;
-    if (!any) continue;
-    for (const PassRecord& r : records) {
-      if (r.pass.detection_probability < options_.min_pass_detection) continue;
-      seen += r.pass.matched_frames > 0;
-      expected += r.pass.detection_probability;
-    }
+std::vector<const LandmarkPass*> LandmarkAudit::Counted(const Landmark& lm) const {
+  std::vector<const LandmarkPass*> out;
+  const auto it = passes_.find(lm.id);
+  if (it == passes_.end()) return out;
+  for (const PassRecord& r : it->second) {
+    // Evidence about the landmark before its last change was about another position or tag.
+    if (r.revision < lm.revision || r.pass.detection_probability < options_.min_pass_detection) continue;
+    out.push_back(&r.pass);
   }
-  if (expected < 10) return 1.0;  // too little evidence to recalibrate
-  return std::clamp(seen / expected, 0.05, 1.0);
+  return out;
+}
+
+double LandmarkAudit::LogRatio(const std::vector<const LandmarkPass*>& passes, const Calibration& c) {
+  double lr = 0;
+  for (const LandmarkPass* p : passes) {
+    const double there = std::clamp(c.efficiency * p->detection_probability, 0.02, 0.98);
+    const double clutter = std::clamp(c.clutter * p->detection_probability, 0.005, there - 0.01);
+    lr += p->matched_frames > 0 ? std::log(clutter / there) : std::log((1 - clutter) / (1 - there));
+  }
+  return lr;
+}
+
+LandmarkAudit::Calibration LandmarkAudit::Calibrate(const std::vector<Landmark>& landmarks) const {
+  Calibration c;
+  c.clutter = options_.false_match_rate;
+  c.prior_wrong = options_.prior_wrong;
+  struct Evidence {
+    std::vector<const LandmarkPass*> passes;
+    double seen = 0, expected = 0;  // matched passes, Σ p_pass
+  };
+  std::vector<Evidence> data;
+  for (const Landmark& lm : landmarks) {
+    Evidence e{Counted(lm)};
+    if (e.passes.empty()) continue;
+    for (const LandmarkPass* p : e.passes) e.seen += p->matched_frames > 0, e.expected += p->detection_probability;
+    data.push_back(std::move(e));
+  }
+  c.landmarks = static_cast<int>(data.size());
+  if (data.size() < 10) return c;
+  // EM: responsibilities of "wrong", then the rates as matched passes over Σ p_pass in each part
+  // (the proportional model's estimate), the wrong part's rate kept below the right one's.
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    double wrong = 0, s_there = 0, e_there = 0, s_wrong = 0, e_wrong = 0;
+    for (const Evidence& e : data) {
+      const double r = Sigmoid(Logit(c.prior_wrong) + LogRatio(e.passes, c));
+      wrong += r;
+      s_wrong += r * e.seen, e_wrong += r * e.expected;
+      s_there += (1 - r) * e.seen, e_there += (1 - r) * e.expected;
+    }
+    c.prior_wrong = std::clamp(wrong / data.size(), 0.02, 0.8);
+    c.efficiency = std::clamp(e_there > 0 ? s_there / e_there : 1.0, 0.05, 2.0);
+    c.clutter = std::clamp(e_wrong > 0 ? s_wrong / e_wrong : options_.false_match_rate, 0.005, 0.5 * c.efficiency);
+  }
+  return c;
 }
 
 std::vector<Finding> LandmarkAudit::Findings(const std::vector<Landmark>& landmarks,
                                              const std::map<std::string, FindingDecision>& decisions) const {
   const AuditOptions& o = options_;
-  const double eta = DetectionEfficiency();
-  // Clusters with enough support, and their confidence of being a real object of their tag.
-  std::vector<const Cluster*> eligible;
-  for (const Cluster& c : clusters_) {
-    if (c.detections >= o.candidate_min_detections && static_cast<int>(c.drives.size()) >= o.candidate_min_drives) {
-      eligible.push_back(&c);
+  const Calibration calibration = Calibrate(landmarks);
+
+  // Per landmark: its counted passes, how many saw it, and the posterior that it is not there.
+  struct State {
+    const Landmark* landmark = nullptr;
+    int counted = 0, seen = 0;
+    std::set<std::string> drives;
+    std::vector<Eigen::Vector2d> offsets;
+    double p_wrong = 0;
+    bool assigned = false;  // a finding is about it already
+  };
+  std::vector<State> states;
+  std::map<std::string, int> mapped_of_tag;
+  for (const Landmark& lm : landmarks) {
+    ++mapped_of_tag[lm.tag];
+    State st;
+    st.landmark = &lm;
+    const std::vector<const LandmarkPass*> counted = Counted(lm);
+    st.counted = static_cast<int>(counted.size());
+    for (const LandmarkPass* p : counted) {
+      if (p->matched_frames == 0) continue;
+      ++st.seen;
+      st.offsets.emplace_back(p->offset_east_m, p->offset_north_m);
     }
+    if (const auto it = passes_.find(lm.id); it != passes_.end()) {
+      for (const PassRecord& r : it->second) {
+        if (r.revision >= lm.revision && r.pass.detection_probability >= o.min_pass_detection) st.drives.insert(r.drive);
+      }
+    }
+    st.p_wrong = Sigmoid(Logit(calibration.prior_wrong) + LogRatio(counted, calibration));
+    states.push_back(std::move(st));
   }
-  const auto cluster_confidence = [&](const Cluster& c) {
-    return 1 - std::pow(1 - o.detection_precision, static_cast<double>(c.drives.size()));
-  };
-  const auto cluster_sd = [](const Cluster& c) {
-    const Eigen::Vector2d m = c.mean();
-    const Eigen::Vector2d var = (c.sum_sq / c.weight - m.cwiseProduct(m)).cwiseMax(0.0);
-    return std::sqrt(var.sum() / 2 / std::max(1, c.detections));
-  };
-  std::set<const Cluster*> consumed;
+
   std::vector<Finding> out;
-  const auto decide = [&](Finding f) {
+  const auto emit = [&](Finding f) {
+    if (f.confidence < o.min_confidence) return;
+    f.id = f.kind == FindingKind::kCandidateNew ? f.id : absl::StrCat(std::string(FindingKindName(f.kind)), ":",
+                                                                     f.landmark_id);
     if (auto it = decisions.find(f.id); it != decisions.end()) {
       f.status = it->second.status;
       f.resolved_by = it->second.by;
@@ -248,112 +307,106 @@ std::vector<Finding> LandmarkAudit::Findings(const std::vector<Landmark>& landma
     }
     out.push_back(std::move(f));
   };
-
-  for (const Landmark& lm : landmarks) {
-    const auto it = passes_.find(lm.id);
-    if (it == passes_.end()) continue;
-    int counted = 0, seen = 0;
-    std::set<std::string> drives;
-    double log_odds = Logit(o.prior_wrong);
-    std::vector<Eigen::Vector2d> offsets;
-    for (const PassRecord& r : it->second) {
-      if (r.revision < lm.revision) continue;  // evidence about the landmark before its last change
-      const LandmarkPass& p = r.pass;
-      if (p.detection_probability < o.min_pass_detection) continue;
-      ++counted;
-      drives.insert(r.drive);
-      const double q = std::clamp(eta * p.detection_probability, o.false_match_rate + 0.01, 0.98);
-      if (p.matched_frames > 0) {
-        ++seen;
-        log_odds += std::log(o.false_match_rate / q);
-        offsets.emplace_back(p.offset_east_m, p.offset_north_m);
-      } else {
-        log_odds += std::log((1 - o.false_match_rate) / (1 - q));
-      }
-    }
-    if (counted < o.min_passes) continue;
+  const auto about = [](const State& st, FindingKind kind, double confidence) {
     Finding f;
-    f.landmark_id = lm.id;
-    f.tag = lm.tag;
-    f.position = f.proposed_position = lm.position;
-    f.passes = counted;
-    f.seen = seen;
-    f.drives = static_cast<int>(drives.size());
-    const double p_wrong = Sigmoid(log_odds);
-    if (p_wrong >= o.min_confidence) {
-      // Not where the map says with its tag. A cluster of another tag at its place: mislabeled;
-      // one of its own tag nearby (outside the car's gate): moved; else gone.
-      if (!frame_) {
-        f.kind = FindingKind::kMissing;
-      } else {
-        const Eigen::Vector2d x = Local(lm.position);
-        const Cluster* relabel = nullptr;
-        const Cluster* moved = nullptr;
-        for (const Cluster* c : eligible) {
-          if (consumed.count(c)) continue;
-          const double d = (c->mean() - x).norm();
-          if (c->tag != lm.tag && d <= o.relabel_radius_m &&
-              (relabel == nullptr || c->detections > relabel->detections)) {
-            relabel = c;
-          } else if (c->tag == lm.tag && d <= o.move_radius_m && (moved == nullptr || c->detections > moved->detections)) {
-            moved = c;
-          }
-        }
-        if (relabel != nullptr) {
-          f.kind = FindingKind::kMislabeled;
-          f.proposed_tag = relabel->tag;
-          f.detections = relabel->detections;
-          consumed.insert(relabel);
-        } else if (moved != nullptr) {
-          f.kind = FindingKind::kMisplaced;
-          f.proposed_position = Global(moved->mean());
-          f.position_sd_m = cluster_sd(*moved);
-          f.detections = moved->detections;
-          consumed.insert(moved);
-        } else {
-          f.kind = FindingKind::kMissing;
-        }
-      }
-      f.confidence = p_wrong;
-      f.id = absl::StrCat(std::string(FindingKindName(f.kind)), ":", lm.id);
-      decide(std::move(f));
+    f.kind = kind;
+    f.landmark_id = st.landmark->id;
+    f.tag = st.landmark->tag;
+    f.position = f.proposed_position = st.landmark->position;
+    f.passes = st.counted;
+    f.seen = st.seen;
+    f.drives = static_cast<int>(st.drives.size());
+    f.confidence = confidence;
+    return f;
+  };
+
+  // Clusters of unexplained detections. A kind seen unexplained far more often than the map has
+  // it is clutter more than missing landmarks (parked cars read as "car dealership"): its
+  // detections are trusted in proportion (AuditOptions::candidate_ratio).
+  std::map<std::string, int> clusters_of_tag;
+  for (const Cluster& c : clusters_) ++clusters_of_tag[c.tag];
+  std::vector<const Cluster*> eligible;
+  for (const Cluster& c : clusters_) {
+    if (c.detections >= o.candidate_min_detections && static_cast<int>(c.drives.size()) >= o.candidate_min_drives) {
+      eligible.push_back(&c);
+    }
+  }
+  std::stable_sort(eligible.begin(), eligible.end(),
+                   [](const Cluster* a, const Cluster* b) { return a->drives.size() > b->drives.size(); });
+  const auto cluster_sd = [](const Cluster& c) {
+    const Eigen::Vector2d m = c.mean();
+    const Eigen::Vector2d var = (c.sum_sq / c.weight - m.cwiseProduct(m)).cwiseMax(0.0);
+    return std::sqrt(var.sum() / 2 / std::max(1, c.detections));
+  };
+  for (const Cluster* c : eligible) {
+    const double trust = std::min(1.0, o.candidate_ratio * (mapped_of_tag[c->tag] + 1) / clusters_of_tag[c->tag]);
+    const double confidence = 1 - std::pow(1 - o.detection_precision * trust, static_cast<double>(c->drives.size()));
+    const Eigen::Vector2d x = c->mean();
+    State* nearest = nullptr;  // the nearest landmark within relabel_radius_m
+    State* same = nullptr;     // the nearest of the cluster's tag within move_radius_m
+    double nearest_d = o.relabel_radius_m, same_d = o.move_radius_m;
+    for (State& st : states) {
+      const double d = (Local(st.landmark->position) - x).norm();
+      if (d <= nearest_d) nearest_d = d, nearest = &st;
+      if (st.landmark->tag == c->tag && d <= same_d) same_d = d, same = &st;
+    }
+    if (nearest != nullptr && nearest->landmark->tag == c->tag) continue;  // that landmark, seen from a pose off
+    if (nearest != nullptr && !nearest->assigned && nearest->counted > 0 && nearest->seen == 0) {
+      // Its own tag is never seen there and another is, consistently: mislabeled.
+      nearest->assigned = true;
+      Finding f = about(*nearest, FindingKind::kMislabeled, confidence * nearest->p_wrong);
+      f.proposed_tag = c->tag;
+      f.detections = c->detections;
+      emit(std::move(f));
       continue;
     }
-    // Seen: is it where the map says? Hotelling's T² of the per-pass offsets against zero.
-    const int k = static_cast<int>(offsets.size());
-    if (k < o.min_seen_passes) continue;
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-    for (const auto& v : offsets) mean += v;
-    mean /= k;
-    if (mean.norm() < o.misplaced_min_m) continue;
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Identity();  // (1 m)² floor: the car's own error
-    for (const auto& v : offsets) cov += (v - mean) * (v - mean).transpose() / std::max(1, k - 1);
-    const double t2 = k * mean.dot(cov.ldlt().solve(mean));
-    const double confidence = 1 - std::exp(-t2 / 2);  // χ²(2) CDF
-    if (confidence < o.min_confidence) continue;
-    f.kind = FindingKind::kMisplaced;
-    f.confidence = confidence;
-    auto here = geo::MapProjection::ForCenter(lm.position);  // east/north meters about the landmark
-    if (!here.ok()) continue;
-    f.proposed_position = here->ToLatLon(mean);
-    f.position_sd_m = std::sqrt(cov.trace() / 2 / k);
-    f.id = absl::StrCat(std::string(FindingKindName(f.kind)), ":", lm.id);
-    decide(std::move(f));
-  }
-  for (const Cluster* c : eligible) {
-    if (consumed.count(c)) continue;
-    const double confidence = cluster_confidence(*c);
-    if (confidence < o.min_confidence) continue;
+    if (same != nullptr) {
+      if (!same->assigned && same->counted > 0 && same->seen == 0) {
+        // Never seen where the map has it, and its tag is seen consistently nearby: moved.
+        same->assigned = true;
+        Finding f = about(*same, FindingKind::kMisplaced, confidence * same->p_wrong);
+        f.proposed_position = Global(x);
+        f.position_sd_m = cluster_sd(*c);
+        f.detections = c->detections;
+        emit(std::move(f));
+        continue;
+      }
+      if (same->seen == 0) continue;  // no pass says whether it is that landmark or another
+    }
     Finding f;
     f.id = absl::StrCat("new:", c->id);
     f.kind = FindingKind::kCandidateNew;
     f.tag = f.proposed_tag = c->tag;
-    f.position = f.proposed_position = Global(c->mean());
+    f.position = f.proposed_position = Global(x);
     f.position_sd_m = cluster_sd(*c);
     f.detections = c->detections;
     f.drives = static_cast<int>(c->drives.size());
     f.confidence = confidence;
-    decide(std::move(f));
+    emit(std::move(f));
+  }
+
+  for (State& st : states) {
+    if (st.assigned || st.counted < o.min_passes) continue;
+    if (st.p_wrong >= o.min_confidence) {
+      emit(about(st, FindingKind::kMissing, st.p_wrong));  // not there, and nothing like it nearby
+      continue;
+    }
+    // Seen: is it where the map says? Hotelling's T² of the per-pass offsets against zero.
+    const int k = static_cast<int>(st.offsets.size());
+    if (k < o.min_seen_passes) continue;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const auto& v : st.offsets) mean += v;
+    mean /= k;
+    if (mean.norm() < o.misplaced_min_m) continue;
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Identity();  // (1 m)² floor: the car's own error
+    for (const auto& v : st.offsets) cov += (v - mean) * (v - mean).transpose() / std::max(1, k - 1);
+    const double t2 = k * mean.dot(cov.ldlt().solve(mean));
+    auto here = geo::MapProjection::ForCenter(st.landmark->position);  // east/north meters about it
+    if (!here.ok()) continue;
+    Finding f = about(st, FindingKind::kMisplaced, 1 - std::exp(-t2 / 2));  // χ²(2) CDF
+    f.proposed_position = here->ToLatLon(mean);
+    f.position_sd_m = std::sqrt(cov.trace() / 2 / k);
+    emit(std::move(f));
   }
   std::sort(out.begin(), out.end(), [](const Finding& a, const Finding& b) { return a.id < b.id; });
   return out;

@@ -98,10 +98,12 @@ struct Finding {
 };
 
 struct AuditOptions {
-  // Prior probability that a mapped landmark is not (or no longer) where the map says.
+  // Prior probability that a mapped landmark is not (or no longer) where the map says, and
+  // P(a pass matches the landmark's tag inside the car's gate | no such object there) per unit of
+  // the pass's detection probability (clutter): the starting point of the fleet's own fit
+  // (Calibrate), and what is used while there is too little evidence for one.
   double prior_wrong = 0.2;
-  // P(a pass matches the landmark's tag inside the car's gate | no such object there): clutter.
-  double false_match_rate = 0.03;
+  double false_match_rate = 0.1;
   // Passes whose detection probability is below this say too little and are not counted.
   double min_pass_detection = 0.2;
   // A finding is made at this confidence, with at least min_passes counted passes (min_seen_passes
@@ -116,10 +118,14 @@ struct AuditOptions {
   double cluster_radius_m = 5.0;
   int candidate_min_detections = 2;
   int candidate_min_drives = 2;
-  // A doubtful landmark and a cluster: within relabel_radius_m (m) a cluster of another tag
-  // makes it mislabeled; within move_radius_m one of its own tag makes it misplaced.
+  // A landmark never seen on its passes and a cluster: within relabel_radius_m (m) a cluster of
+  // another tag makes it mislabeled; within move_radius_m one of its own tag makes it misplaced.
   double relabel_radius_m = 8.0;
-  double move_radius_m = 30.0;
+  double move_radius_m = 20.0;
+  // A tag's clusters are trusted fully while they number at most candidate_ratio × (landmarks of
+  // the tag + 1), and in proportion beyond: a kind the fleet sees unexplained far more often than
+  // the map has it is clutter (a look-alike) more than missing landmarks.
+  double candidate_ratio = 3.0;
   // P(a detection track of one drive is a real object of its tag): a cluster seen on k drives
   // is real with confidence 1 − (1 − p)^k (clutter does not come back to the same place on
   // another drive). 0.75: perception's measured precision at similarity ≥ 0.40, the car's
@@ -148,13 +154,29 @@ class LandmarkAudit {
   std::vector<Finding> Findings(const std::vector<Landmark>& landmarks,
                                 const std::map<std::string, FindingDecision>& decisions) const;
 
-  // The fleet's detection efficiency: matched passes over the sum of their detection
-  // probabilities, over landmarks seen at least once (1 until enough evidence).
-  double DetectionEfficiency() const;
+  // What the fleet's passes say about its own detector, fitted by EM over the landmarks with
+  // counted passes (a two-part mixture: the landmark is where the map says, and a pass matches it
+  // with probability efficiency × p_pass; or it is not, and a pass matches clutter in the car's
+  // gate with probability clutter × p_pass). The car's detection model is thereby recalibrated
+  // against what cars actually see, and so is the clutter rate, which depends on the scene. With
+  // evidence on fewer than 10 landmarks: efficiency 1, the options' false_match_rate and
+  // prior_wrong.
+  struct Calibration {
+    double efficiency = 1.0;
+    double clutter = 0.1;
+    double prior_wrong = 0.2;
+    int landmarks = 0;  // landmarks the fit used
+  };
+  Calibration Calibrate(const std::vector<Landmark>& landmarks) const;
 
   const AuditOptions& options() const { return options_; }
 
  private:
+  // The passes of `lm` that count: after its last change, with enough detection probability.
+  std::vector<const LandmarkPass*> Counted(const Landmark& lm) const;
+  // log P(passes | wrong) − log P(passes | there) under a calibration.
+  static double LogRatio(const std::vector<const LandmarkPass*>& passes, const Calibration& c);
+
   struct PassRecord {
     LandmarkPass pass;
     std::string drive;  // vehicle/drive

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 
 namespace altpilot::map {
@@ -184,6 +185,37 @@ TEST(LandmarkAudit, RepeatedUnexplainedDetectionsOverDrivesAreACandidate) {
   EXPECT_EQ(audit.Findings({}, {}).at(0).id, id);
 }
 
+TEST(LandmarkAudit, AKindSeenUnexplainedEverywhereIsClutterNotCandidates) {
+  // Parked cars read as "car dealership" all over town, where the map has one: no candidates.
+  LandmarkAudit audit;
+  const Landmark dealer = MakeLandmark("lm_d", "car dealership", 0, 0);
+  for (int d = 0; d < 4; ++d) {
+    std::vector<UnexplainedDetection> seen;
+    for (int spot = 0; spot < 20; ++spot) seen.push_back(Detection("car dealership", 100 + 40 * spot, 50));
+    audit.Add(Batch(d, {}, seen), 1);
+  }
+  EXPECT_TRUE(audit.Findings({dealer}, {}).empty());
+}
+
+TEST(LandmarkAudit, ASecondObjectBesideASeenLandmarkIsACandidateNotARelabel) {
+  LandmarkAudit audit;
+  const Landmark bench = MakeLandmark("lm_b", "bench", 0, 0);
+  for (int d = 0; d < 4; ++d) audit.Add(Batch(d, {Pass("lm_b", "bench", true)}, {Detection("fountain", 5, 1)}), 1);
+  const auto findings = audit.Findings({bench}, {});
+  ASSERT_EQ(findings.size(), 1u);
+  EXPECT_EQ(findings[0].kind, FindingKind::kCandidateNew);
+  EXPECT_EQ(findings[0].proposed_tag, "fountain");
+}
+
+TEST(LandmarkAudit, ItsOwnTagDetectedBesideALandmarkIsThatLandmark) {
+  // Seen from a pose a few meters off, the landmark's own detections fall outside the car's gate:
+  // they are no new landmark.
+  LandmarkAudit audit;
+  const Landmark bench = MakeLandmark("lm_b", "bench", 0, 0);
+  for (int d = 0; d < 4; ++d) audit.Add(Batch(d, {Pass("lm_b", "bench", true)}, {Detection("bench", 7, 0)}), 1);
+  EXPECT_TRUE(audit.Findings({bench}, {}).empty());
+}
+
 TEST(LandmarkAudit, OneDrivesDetectionsAloneAreNoCandidate) {
   LandmarkAudit audit;
   EvidenceBatch b = Batch(0, {});
@@ -213,19 +245,34 @@ TEST(LandmarkAudit, DecisionsAreReported) {
   EXPECT_EQ(findings[0].resolved_by, "alice");
 }
 
-TEST(LandmarkAudit, DetectionEfficiencyRecalibratesTheCarsModel) {
-  // The car claims 0.8 per pass; existing landmarks are matched on 2 passes in 5 (0.4): the
-  // fleet's efficiency is 0.5, and a landmark missed 4 times is then no surprise.
+TEST(LandmarkAudit, CalibrationLearnsTheFleetsDetectionAndClutterRates) {
+  // 20 landmarks that are there, matched on 3 passes in 5 (the car claims 0.8 per pass: an
+  // efficiency of 0.75), and 10 that are not, matched by clutter on 1 pass in 10.
   LandmarkAudit audit;
   std::vector<Landmark> landmarks;
-  for (int j = 0; j < 10; ++j) {
-    landmarks.push_back(MakeLandmark(absl::StrCat("lm_a", j), "bench", 30 * j, 0));
-    for (int d = 0; d < 5; ++d) audit.Add(Batch(100 * j + d, {Pass(landmarks.back().id, "bench", d < 2)}), 1);
+  int drive = 0;
+  for (int j = 0; j < 30; ++j) {
+    const bool there = j < 20;
+    landmarks.push_back(MakeLandmark(absl::StrCat("lm_", j), "bench", 30 * j, 0));
+    for (int d = 0; d < 10; ++d) {
+      const bool seen = there ? (d * 7 + j) % 5 < 3 : (d + j) % 10 == 0;
+      audit.Add(Batch(drive++, {Pass(landmarks.back().id, "bench", seen)}), 1);
+    }
   }
-  EXPECT_NEAR(audit.DetectionEfficiency(), 0.5, 1e-9);
-  landmarks.push_back(MakeLandmark("lm_b", "bench", -50, 0));
-  for (int d = 0; d < 4; ++d) audit.Add(Batch(5000 + d, {Pass("lm_b", "bench", false)}), 1);
-  EXPECT_EQ(Find(audit.Findings(landmarks, {}), "likely_missing:lm_b"), nullptr);
+  const LandmarkAudit::Calibration c = audit.Calibrate(landmarks);
+  EXPECT_EQ(c.landmarks, 30);
+  EXPECT_NEAR(c.efficiency, 0.75, 0.1);
+  EXPECT_NEAR(c.clutter, 0.125, 0.08);
+  EXPECT_NEAR(c.prior_wrong, 1.0 / 3, 0.1);
+  int missing_there = 0, missing_gone = 0;
+  for (const Finding& f : audit.Findings(landmarks, {})) {
+    if (f.kind != FindingKind::kMissing) continue;
+    int j = 0;
+    ASSERT_TRUE(absl::SimpleAtoi(f.landmark_id.substr(3), &j));
+    (j < 20 ? missing_there : missing_gone) += 1;
+  }
+  EXPECT_EQ(missing_there, 0);
+  EXPECT_EQ(missing_gone, 10);
 }
 
 TEST(EvidenceJson, RoundTripsAndRejectsDamage) {

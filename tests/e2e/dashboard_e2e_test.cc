@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
@@ -17,7 +18,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "absl/strings/str_cat.h"
+#include "altpilot/v1/map.grpc.pb.h"
 #include "clients/cli/stack.h"
+#include "common/rpc/client.h"
 #include "common/config.h"
 #include "services/map/testing/osm_fixtures.h"
 #include "services/map/town_generator.h"
@@ -43,6 +47,62 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+// Evidence as a fleet would have sent it about the demo town's landmarks, so that the findings
+// layer has one finding of each kind to show, accept and reject: a landmark never seen on four
+// drives (missing), one never seen with another tag seen where it stands (mislabeled), one never
+// seen with its own tag seen 14 m away (misplaced), and a kind seen four times where the map has
+// nothing (a candidate).
+void SeedAuditEvidence(const std::string& map_address) {
+  auto stub = v1::MapService::NewStub(rpc::MakeChannel(map_address));
+  v1::ListLandmarksResponse all;
+  {
+    auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(10000));
+    ASSERT_TRUE(stub->ListLandmarks(ctx.get(), v1::ListLandmarksRequest(), &all).ok());
+  }
+  ASSERT_GE(all.landmarks_size(), 3);
+  const auto moved = [](const v1::LatLon& p, double east_m, double north_m) {
+    v1::LatLon out;
+    out.set_lat(p.lat() + north_m / 111320.0);
+    out.set_lon(p.lon() + east_m / (111320.0 * std::cos(p.lat() * M_PI / 180)));
+    return out;
+  };
+  v1::ReportLandmarkEvidenceRequest req;
+  for (int d = 0; d < 4; ++d) {
+    v1::EvidenceBatch* b = req.add_batches();
+    b->set_vehicle_id("e2e-car");
+    b->set_drive_id(absl::StrCat("drive-", d));
+    b->set_sequence(1);
+    for (int j = 0; j < 3; ++j) {
+      auto* p = b->add_passes();
+      p->set_landmark_id(all.landmarks(j).id());
+      p->set_tag(all.landmarks(j).tag());
+      p->set_expected_frames(12);
+      p->set_detection_probability(0.9);
+      p->set_closest_range_m(8);
+    }
+    auto* relabel = b->add_detections();
+    *relabel->mutable_position() = moved(all.landmarks(1).position(), 0.5, 0.5);
+    relabel->set_tag(all.landmarks(1).tag() == "fire hydrant" ? "mailbox" : "fire hydrant");
+    relabel->set_similarity(0.5f);
+    relabel->set_frames(4);
+    auto* move = b->add_detections();
+    *move->mutable_position() = moved(all.landmarks(2).position(), 14, 0);
+    move->set_tag(all.landmarks(2).tag());
+    move->set_similarity(0.5f);
+    move->set_frames(4);
+    auto* candidate = b->add_detections();
+    *candidate->mutable_position() = moved(all.landmarks(0).position(), 0, 60);
+    candidate->set_tag("drinking fountain");
+    candidate->set_similarity(0.5f);
+    candidate->set_frames(4);
+  }
+  v1::ReportLandmarkEvidenceResponse resp;
+  auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(10000));
+  const grpc::Status st = stub->ReportLandmarkEvidence(ctx.get(), req, &resp);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  ASSERT_EQ(resp.accepted(), 4u);
+}
+
 TEST(DashboardE2e, ADriveAndAnAnnotationInARealBrowser) {
   const std::string dashboard = std::string(ALTPILOT_SOURCE_DIR) + "/clients/dashboard";
   if (!Exists("/usr/bin/chromium") || std::system("node --version > /dev/null 2>&1") != 0) {
@@ -55,17 +115,21 @@ TEST(DashboardE2e, ADriveAndAnAnnotationInARealBrowser) {
   testing::ChildProcess demo(
       {testing::BinDir() + "/altpilot", "demo", "--wait-for-goal", "--dashboard", "--seed", "1", "--known-start", "--oracle-world", "--dir", dir});
   ASSERT_TRUE(demo.started());
+  const std::string map_line = demo.WaitForLine("service  map: ", seconds(120));  // "HOST:PORT (metrics :N)"
+  const std::string map_address = map_line.substr(0, map_line.find(' '));
+  ASSERT_FALSE(map_address.empty()) << "the demo printed no map service line";
   const std::string url = demo.WaitForLine("service  dashboard: ", seconds(120));
   ASSERT_FALSE(url.empty()) << "the demo printed no dashboard line";
   const std::string rider = demo.WaitForLine("service  token rider: ", seconds(10));
   const std::string op = demo.WaitForLine("service  token operator: ", seconds(10));
   ASSERT_FALSE(demo.WaitForLine("waiting  ", seconds(120)).empty()) << "the world was not prepared";
+  SeedAuditEvidence(map_address);
 
   const std::string artifacts = std::string(ALTPILOT_BINARY_DIR) + "/tests/artifacts";
   ASSERT_EQ(std::system(("mkdir -p " + artifacts).c_str()), 0);
   const std::string out = artifacts + "/dashboard_e2e.log";
   const std::string cmd = "cd " + dashboard + " && DASHBOARD_URL='" + url + "' RIDER_TOKEN='" + rider +
-                          "' OPERATOR_TOKEN='" + op + "' SCREENSHOT='" + artifacts +
+                          "' OPERATOR_TOKEN='" + op + "' E2E_FINDINGS=require SCREENSHOT='" + artifacts +
                           "/dashboard.png' TIMEOUT_S=400 node test/e2e.mjs > " + out + " 2>&1";
   const int rc = std::system(cmd.c_str());
   const std::string log = ReadFile(out);

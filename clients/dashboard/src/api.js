@@ -1,6 +1,7 @@
 // The gateway's REST API (/v1/, same origin): bearer token on every call but healthz, and the
 // {"error": {code, status, message}} body of a failure turned into an ApiError whose message is
 // the gateway's own sentence for the person.
+import { decisionPath, findingsQuery } from './findings.js';
 
 export class ApiError extends Error {
   // httpStatus 0 = no answer at all (gateway down, network, timeout).
@@ -83,6 +84,12 @@ export class Api {
     return this.request('PATCH', `/landmarks/${idPath(id)}`, { body: { tag, updateMask: ['tag'] } });
   }
   deleteLandmark(id) { return this.request('DELETE', `/landmarks/${idPath(id)}`); }
+  // The landmark audit (operator role; a rider's token gets 403). findings({bbox, kinds,
+  // includeResolved}): see findingsQuery; answers {findings: [Finding]}. accept/reject answer the
+  // Finding as decided; 409 when it was decided before, 404 when the id is unknown.
+  findings(options = {}) { return this.request('GET', '/findings', { query: findingsQuery(options) }); }
+  acceptFinding(id) { return this.request('POST', decisionPath(id, 'accept')); }
+  rejectFinding(id) { return this.request('POST', decisionPath(id, 'reject')); }
   resolveGoal(request) { return this.request('POST', '/goals:resolve', { body: request }); }
   submitGoal(request) { return this.request('POST', '/goals', { body: request }); }
 

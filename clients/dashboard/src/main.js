@@ -1,9 +1,11 @@
-// The dashboard's wiring: the token, the gateway connection, loading the map, landmarks and
-// vehicles, and the map's click modes (annotate / go here). window.__dashboard = {map, state}
-// exposes the live state for tests and for a person at the console.
+// The dashboard's wiring: the token, the gateway connection, loading the map, landmarks, audit
+// findings (operators) and vehicles, and the map's click modes (annotate / go here).
+// window.__dashboard = {map, state, …} exposes the live state for tests and for a person at the console.
 import { Api } from './api.js';
+import { AuditTools } from './audit.js';
 import { ConnectionMonitor } from './connection.js';
 import { Fleet } from './fleet.js';
+import { FindingsLayer } from './findings_layer.js';
 import { MapView } from './map_view.js';
 import { OperatorTools } from './operator.js';
 import { LatencyPlot, UncertaintyPlot } from './plots.js';
@@ -67,6 +69,7 @@ function showAuth() {
 function learnRole(role) {
   state.role = role.toLowerCase();
   showAuth();
+  audit.roleChanged(state.role);
 }
 
 const api = new Api({ token: () => token, onUnreachable: () => monitor.check(), onRole: learnRole });
@@ -87,6 +90,13 @@ const operator = new OperatorTools({
     await loadLandmarks().catch((e) => say(`the landmark list did not reload: ${e.message}`, 'error'));
   },
 });
+const audit = new AuditTools({
+  api, layer: new FindingsLayer(mapView), say, learnRole,
+  reloadLandmarks: () => loadLandmarks(),
+  ui: { panel: byTestId('findings-panel'), count: byTestId('findings-count'), list: byTestId('findings-list'),
+        toggle: byTestId('findings-toggle'), legend: byTestId('findings-legend') },
+});
+state.findings = audit.state;
 const fleet = new Fleet({
   api, mapView, state, panel: new StatusPanel(byTestId('vehicle-panel')),
   uncertainty: new UncertaintyPlot(byTestId('uncertainty-plot')),
@@ -144,6 +154,7 @@ function loadAll() {
     }
     state.auth = 'accepted';
     showAuth();
+    if (state.role !== 'rider') audit.load();  // says nothing; its answer also tells the role
     const [info, roads, vehicles] = await Promise.allSettled([api.mapInfo(), api.roads(), api.vehicles()]);
     const problems = [];
     if (info.status === 'fulfilled') {
@@ -179,7 +190,10 @@ const monitor = new ConnectionMonitor(api, {
     } else setPill(ui.connection, 'connecting…', '');
     if (s === 'connected' && was !== 'connected') {
       if (!state.loaded) loadAll();
-      else loadLandmarks().catch(() => {});
+      else {
+        loadLandmarks().catch(() => {});
+        audit.load();
+      }
     }
   },
 });
@@ -230,6 +244,7 @@ document.getElementById('token-form').addEventListener('submit', (event) => {
   state.role = null;
   state.loaded = false;
   fleet.closeAll();
+  audit.reset();
   (loading ?? Promise.resolve()).then(() => loadAll());  // after a load with the old token ends
 });
 document.getElementById('goal-form').addEventListener('submit', (event) => {
@@ -249,7 +264,7 @@ document.addEventListener('keydown', (event) => {
 });
 
 window.__dashboard = {
-  map: mapView.map, state, mapView, fleet, plots: { uncertainty: fleet.uncertainty, latency: fleet.latency },
+  map: mapView.map, state, mapView, fleet, audit, plots: { uncertainty: fleet.uncertainty, latency: fleet.latency },
   roadMidpoints: () => state.roads.map((e) => ({ edgeId: e.id, ...polylineMidpoint(e.polyline ?? []) })),
 };
 showAuth();

@@ -7,7 +7,8 @@ import { el } from './util.js';
 
 const MAJOR = new Set(['motorway', 'trunk', 'primary', 'secondary', 'tertiary',
                        'motorway_link', 'trunk_link', 'primary_link', 'secondary_link']);
-const SOURCE_COLORS = { LANDMARK_SOURCE_OSM: '#1c64b4', LANDMARK_SOURCE_USER: '#d9480f', LANDMARK_SOURCE_FLEET: '#2b8a3e' };
+const SOURCE_COLORS = { LANDMARK_SOURCE_OSM: '#1c64b4', LANDMARK_SOURCE_USER: '#d9480f', LANDMARK_SOURCE_FLEET: '#2b8a3e',
+                        LANDMARK_SOURCE_AUDIT: '#1098ad' };
 
 export class MapView {
   // onClick({x, y}) for a click on the map itself (not on a marker).

@@ -5,9 +5,12 @@
 // Optional: GOAL_TEXT (default "take me somewhere I can sit"), TIMEOUT_S (300: for the drive),
 // EXPECT_ARRIVED (1; 0 = the drive only has to start and move), CHROMIUM (/usr/bin/chromium),
 // E2E_MODE=unreachable (see unreachable()) or E2E_MODE=bad-token (BAD_TOKEN, default "not-a-token":
-// the page must say the token is rejected). Exit 0 = pass, 1 = a check failed, 2 = bad usage.
+// the page must say the token is rejected), E2E_FINDINGS (auto: the findings layer is checked with
+// whatever the gateway lists, and skipped, saying so, when it has no /v1/findings; require: at least
+// 3 findings on the map must be listed, as the mock does). Exit 0 = pass, 1 = a check failed, 2 = bad usage.
 // Prints "landmark-id: <id>" for the landmark it adds and "ok" last.
 import { Failure, landmarksTagged, launch, rest, roadPoint, step, text, waitFor, withToken } from './e2e_lib.mjs';
+import { findingsAsOperator, findingsHiddenFromRider } from './e2e_findings.mjs';
 
 const env = process.env;
 const MODE = env.E2E_MODE || 'full';
@@ -16,6 +19,7 @@ const SCREENSHOT = env.SCREENSHOT || 'dashboard-e2e.png';
 const GOAL_TEXT = env.GOAL_TEXT || 'take me somewhere I can sit';
 const TIMEOUT_S = Number(env.TIMEOUT_S || 300);
 const EXPECT_ARRIVED = (env.EXPECT_ARRIVED ?? '1') !== '0';
+const FINDINGS = env.E2E_FINDINGS || 'auto';
 const LOAD_S = 60;
 const TAG = 'e2e fountain';
 // A tag as a hostile writer would store it: shown as text, it must never run (stored XSS).
@@ -24,12 +28,14 @@ const HOSTILE_TAG = '<img src=x onerror=__xssRan=1>';
 function usage(problem) {
   console.error(`e2e: ${problem}\nusage: DASHBOARD_URL=http://HOST:PORT/ RIDER_TOKEN=… OPERATOR_TOKEN=… `
     + 'SCREENSHOT=out.png [GOAL_TEXT=…] [TIMEOUT_S=300] [EXPECT_ARRIVED=1] [E2E_MODE=unreachable|bad-token] '
+    + '[E2E_FINDINGS=auto|require] '
     + 'node test/e2e.mjs');
   process.exit(2);
 }
 if (!URL_) usage('DASHBOARD_URL is not set');
 if (MODE === 'full' && (!env.RIDER_TOKEN || !env.OPERATOR_TOKEN)) usage('RIDER_TOKEN and OPERATOR_TOKEN are needed');
 if (!['full', 'unreachable', 'bad-token'].includes(MODE)) usage(`unknown E2E_MODE "${MODE}" (full, unreachable, bad-token)`);
+if (!['auto', 'require'].includes(FINDINGS)) usage(`unknown E2E_FINDINGS "${FINDINGS}" (auto, require)`);
 if (!Number.isFinite(TIMEOUT_S) || TIMEOUT_S <= 0) usage(`TIMEOUT_S must be a positive number of seconds, not "${env.TIMEOUT_S}"`);
 
 const shotBeside = (suffix) => SCREENSHOT.replace(/(\.png)?$/i, `-${suffix}.png`);
@@ -250,9 +256,13 @@ async function full() {
     if (!(off < 3)) throw new Failure(`"${TAG}" is at (${at.x}, ${at.y}), ${off.toFixed(1)} m from the click at (${point.x}, ${point.y})`);
     await waitFor(`the "${TAG}" marker`, async () => ({ done: await page.locator(`path.landmark[data-tag="${TAG}"]`).count() >= 1 }), 10);
     console.log(`landmark-id: ${added[0].id}`);
+    const findings = { url: URL_, operatorToken: env.OPERATOR_TOKEN, riderToken: env.RIDER_TOKEN, mode: FINDINGS,
+                       screenshot: shotBeside };
+    const audited = await findingsAsOperator(page, findings);
 
     await open(page, env.RIDER_TOKEN);
     await mapLoaded(page);
+    if (audited) await findingsHiddenFromRider(page, findings);
     const denied = await annotate(page, 1);
     if (!/operator role needed/.test(denied.message)) throw new Failure(`a rider saving a landmark: the page says "${denied.message}"`);
     const still = await landmarksTagged(URL_, env.OPERATOR_TOKEN, TAG);

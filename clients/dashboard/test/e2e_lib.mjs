@@ -61,6 +61,18 @@ export async function rest(baseUrl, path, token) {
   return JSON.parse(body);
 }
 
+// A call to the gateway's REST API from node that may fail: {status, body} (body: parsed JSON,
+// or the text when it is not JSON).
+export async function call(baseUrl, method, path, token) {
+  const res = await fetch(new URL(`/v1${path}`, baseUrl), { method, headers: { Authorization: `Bearer ${token}` } });
+  const text = await res.text();
+  try {
+    return { status: res.status, body: JSON.parse(text) };
+  } catch {
+    return { status: res.status, body: text };
+  }
+}
+
 export async function landmarksTagged(baseUrl, token, tag) {
   const answer = await rest(baseUrl, '/landmarks?limit=100000', token);
   return (answer.landmarks ?? []).filter((l) => l.tag === tag);
@@ -73,7 +85,7 @@ export async function roadPoint(page, skip = 0) {
   const found = await page.evaluate(([skipCount, clearancePx]) => {
     const { map } = window.__dashboard;
     const size = map.getSize();
-    const taken = [...document.querySelectorAll('.landmark, .vehicle-arrow, .goal-marker, .landmark-hit')]
+    const taken = [...document.querySelectorAll('.landmark, .vehicle-arrow, .goal-marker, .landmark-hit, .finding-marker')]
       .map((node) => node.getBoundingClientRect());
     const box = map.getContainer().getBoundingClientRect();
     const center = { x: size.x / 2, y: size.y / 2 };

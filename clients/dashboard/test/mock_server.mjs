@@ -3,25 +3,30 @@
 // bodies and {"error": {...}} failures) and the vehicles' SSE status streams.
 //   PORT=0 RIDER_TOKEN=rider-secret OPERATOR_TOKEN=operator-secret node test/mock_server.mjs
 // prints "mock gateway on http://127.0.0.1:PORT/" once it listens. MOCK_FAIL_AFTER_S=N makes every
-// mission FAIL N seconds after it starts.
+// mission FAIL N seconds after it starts. The landmark audit starts with one open finding of each
+// kind (mock_world.mjs); deciding one applies it as the map service would.
 import { createServer } from 'node:http';
 import { readFile } from 'node:fs/promises';
 import { dirname, extname, join, normalize } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { BBOX, MAX_SNAP_M, MockVehicle, describe, initialLandmarks, makeRoads, nearestRoadPoint, similarity,
-         toLatLon } from './mock_world.mjs';
+import { BBOX, MAX_SNAP_M, MockVehicle, describe, initialFindings, initialLandmarks, makeRoads, nearestRoadPoint,
+         similarity, toLatLon } from './mock_world.mjs';
 
 const DIST = join(dirname(fileURLToPath(import.meta.url)), '..', 'dist');
 const TOKENS = { [process.env.RIDER_TOKEN ?? 'rider-secret']: 'rider',
                  [process.env.OPERATOR_TOKEN ?? 'operator-secret']: 'operator' };
 const TYPES = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.png': 'image/png',
                 '.map': 'application/json', '.svg': 'image/svg+xml' };
-const CODES = { 400: 'INVALID_ARGUMENT', 401: 'UNAUTHENTICATED', 403: 'PERMISSION_DENIED', 404: 'NOT_FOUND', 415: 'INVALID_ARGUMENT' };
+const CODES = { 400: 'INVALID_ARGUMENT', 401: 'UNAUTHENTICATED', 403: 'PERMISSION_DENIED', 404: 'NOT_FOUND',
+                409: 'FAILED_PRECONDITION', 415: 'INVALID_ARGUMENT' };
+const NAMES = { operator: 'mock-operator', rider: 'mock-rider' };  // the tokens' names (resolvedBy)
 
 const roads = makeRoads();
 let landmarks = initialLandmarks();
 let revision = landmarks.length;
+const findings = initialFindings(landmarks);
 let userIds = 0;
+let auditIds = 0;
 let goalIds = 0;
 const failAfterS = Number(process.env.MOCK_FAIL_AFTER_S || Infinity);
 const vehicles = new Map([['car-1', new MockVehicle('car-1', { x: -200, y: -150 }, { failAfterS })],
@@ -111,6 +116,62 @@ function resolve(request) {
              : `the ${best.landmark.tag} fits "${description}" best`, ...onRoad(best.landmark.positionMap) };
 }
 
+const FINDING_KINDS = ['likely_missing', 'likely_misplaced', 'likely_mislabeled', 'candidate_new'];
+
+// An open finding is about a landmark that is still there (as the map service computes them).
+const current = (f) => f.kind === 'CANDIDATE_NEW' || landmarks.some((l) => l.id === f.landmarkId);
+
+// GET /v1/findings: bbox (min_lat,min_lon,max_lat,max_lon), kinds (comma list), include_resolved.
+function listFindings(params) {
+  let box = null;
+  if (params.has('bbox')) {
+    const v = params.get('bbox').split(',').map(Number);
+    if (v.length !== 4 || !v.every(Number.isFinite)) {
+      throw new HttpError(400, `bbox must be min_lat,min_lon,max_lat,max_lon in degrees, got '${params.get('bbox')}'`);
+    }
+    box = v;
+  }
+  const kinds = params.has('kinds') ? params.get('kinds').split(',') : [];
+  const unknown = kinds.find((k) => !FINDING_KINDS.includes(k.toLowerCase()));
+  if (unknown !== undefined) throw new HttpError(400, `kinds: '${unknown}' is not one of ${FINDING_KINDS.join(', ')}`);
+  const resolved = params.get('include_resolved');
+  if (resolved !== null && resolved !== 'true' && resolved !== 'false') {
+    throw new HttpError(400, 'include_resolved must be true or false');
+  }
+  const inBox = (p) => !box || (p && p.lat >= box[0] && p.lon >= box[1] && p.lat <= box[2] && p.lon <= box[3]);
+  return findings.filter((f) => (f.status === 'OPEN' ? current(f) : resolved === 'true')
+    && (!kinds.length || kinds.some((k) => k.toUpperCase() === f.kind))
+    && (inBox(f.position) || inBox(f.proposedPosition)));
+}
+
+// POST /v1/findings/{id}:accept|:reject, as the map service's ResolveFinding: an accept changes
+// the landmarks (source AUDIT); the finding as decided.
+function decide(id, verb, by) {
+  const f = findings.find((x) => x.id === id);
+  if (!f || (f.status === 'OPEN' && !current(f))) throw new HttpError(404, `no finding '${id}'`);
+  if (f.status !== 'OPEN') throw new HttpError(409, `finding '${id}' was ${f.status.toLowerCase()} by ${f.resolvedBy}`);
+  if (verb === 'accept') {
+    const landmark = landmarks.find((l) => l.id === f.landmarkId);
+    if (f.kind === 'LIKELY_MISSING') landmarks = landmarks.filter((l) => l !== landmark);
+    else if (f.kind === 'CANDIDATE_NEW') {
+      landmarks.push({ id: `audit-${++auditIds}`, position: f.proposedPosition, positionMap: { ...f.proposedPositionMap },
+                       tag: f.proposedTag, source: 'LANDMARK_SOURCE_AUDIT', osmRef: '', revision: String(revision + 1) });
+    } else {
+      if (f.kind === 'LIKELY_MISPLACED') {
+        landmark.position = f.proposedPosition;
+        landmark.positionMap = { ...f.proposedPositionMap };
+      }
+      if (f.kind === 'LIKELY_MISLABELED') landmark.tag = f.proposedTag;
+      landmark.source = 'LANDMARK_SOURCE_AUDIT';
+      landmark.revision = String(revision + 1);
+    }
+    f.appliedRevision = String(++revision);
+  }
+  f.status = verb === 'accept' ? 'ACCEPTED' : 'REJECTED';
+  f.resolvedBy = by;
+  return f;
+}
+
 function vehicleOf(id) {
   const vehicle = vehicles.get(id || 'car-1');
   if (!vehicle) throw new HttpError(404, `no vehicle "${id}" (known: ${[...vehicles.keys()].join(', ')})`);
@@ -123,7 +184,8 @@ function submit(request) {
   const record = { id: `goal-${++goalIds}`, vehicleId: vehicle.id, missionId: '', request, resolution,
                    created: new Date().toISOString(), missionError: '' };
   if (resolution.ambiguous && !request.acceptAmbiguous) return { ...record, state: 'GOAL_STATE_NEEDS_CHOICE' };
-  record.missionId = vehicle.start(resolution.goalOnRoad, resolution.description, resolution.landmark?.landmark?.id ?? '');
+  record.missionId = vehicle.start(resolution.goalOnRoad, resolution.description, resolution.landmark?.landmark?.id ?? '',
+                                   record.id);
   return { ...record, state: 'GOAL_STATE_SUBMITTED', mission: vehicle.status({ particles: false }) };
 }
 
@@ -135,7 +197,13 @@ async function api(req, res, url) {
   if (m === 'GET' && path === '/v1/healthz') return send(res, 200, { status: 'SERVING' });
   const r = role(req, url);
   const history = path.match(/^\/v1\/vehicles\/([^/]+)\/history$/);
-  if (m === 'GET' && history) return send(res, 200, { vehicleId: vehicleOf(decodeURIComponent(history[1])).id });
+  if (m === 'GET' && history) {
+    const vehicle = vehicleOf(decodeURIComponent(history[1]));
+    const mission = url.searchParams.get('mission') ?? '';
+    const h = vehicle.history(mission);
+    if (!h) throw new HttpError(404, `no mission "${mission}" of ${vehicle.id} is kept`);
+    return send(res, 200, h);
+  }
   const events = path.match(/^\/v1\/vehicles\/([^/]+)\/events$/);
   if (m === 'GET' && events) return watch(req, res, vehicleOf(decodeURIComponent(events[1])));
   if (m === 'GET' && path === '/v1/map') {
@@ -180,6 +248,15 @@ async function api(req, res, url) {
     landmark.revision = String(++revision);
     return send(res, 200, landmark);
   }
+  if (m === 'GET' && path === '/v1/findings') {
+    needOperator(r);
+    return send(res, 200, { findings: listFindings(url.searchParams) });
+  }
+  const decision = path.match(/^\/v1\/findings\/(.+):(accept|reject)$/);
+  if (m === 'POST' && decision) {
+    needOperator(r);
+    return send(res, 200, decide(decodeURIComponent(decision[1]), decision[2], NAMES[r]));
+  }
   if (m === 'POST' && (path === '/v1/goals' || path === '/v1/goals:resolve')) {
     const request = await body(req, GOAL_FIELDS);
     if (request.options && r !== 'operator') throw new HttpError(403, 'mission options need the operator role');
@@ -219,6 +296,7 @@ setInterval(() => {
   for (const vehicle of vehicles.values()) {
     const driving = vehicle.active();
     vehicle.step(0.1);
+    if (driving) vehicle.record(vehicle.status({ particles: false }));
     for (const w of watchers.get(vehicle.id)) {
       if (driving || Date.now() - w.sentAt >= 1000) {
         w.sentAt = Date.now();

@@ -92,6 +92,34 @@ export function initialLandmarks() {
                                         source: 'LANDMARK_SOURCE_OSM', osmRef: `node/${1001 + k}`, revision: String(k + 1) }));
 }
 
+// The landmark audit's open findings about initialLandmarks(), as the gateway prints a Finding
+// (protobuf JSON with every primitive field; appliedRevision, a uint64, as a string): one of each
+// kind. Ids hold ':', '/' and '#', as real ones do.
+export function initialFindings(landmarks) {
+  const byId = new Map(landmarks.map((l) => [l.id, l]));
+  const finding = (fields) => ({ landmarkId: '', tag: '', proposedTag: '', confidence: 0, passes: 0, seen: 0, drives: 0,
+                                 detections: 0, positionSdM: 0, status: 'OPEN', resolvedBy: '', appliedRevision: '0',
+                                 ...fields });
+  const about = (kind, id, fields = {}) => {
+    const l = byId.get(id);
+    const proposed = fields.proposedPositionMap ?? l.positionMap;
+    return finding({ id: `${kind.toLowerCase()}:${id}`, kind, landmarkId: id, tag: l.tag, position: l.position,
+                     proposedPosition: toLatLon(proposed), positionMap: l.positionMap, proposedPositionMap: proposed,
+                     ...fields });
+  };
+  const cluster = { x: 30, y: -62 };
+  return [
+    about('LIKELY_MISSING', 'node/1008', { confidence: 0.97, passes: 6, seen: 0, drives: 4 }),
+    about('LIKELY_MISPLACED', 'node/1003', { confidence: 0.94, passes: 5, seen: 5, drives: 3, detections: 9,
+                                             positionSdM: 1.3, proposedPositionMap: { x: 118, y: -112 } }),
+    about('LIKELY_MISLABELED', 'node/1007', { proposedTag: 'playground', confidence: 0.92, passes: 7, seen: 1, drives: 4,
+                                              detections: 5, positionSdM: 1.6 }),
+    finding({ id: 'new:car-1/car-1-m0/3#0', kind: 'CANDIDATE_NEW', proposedTag: 'bike rack', confidence: 0.98, drives: 3,
+              detections: 6, positionSdM: 1.1, position: toLatLon(cluster), proposedPosition: toLatLon(cluster),
+              positionMap: cluster, proposedPositionMap: cluster }),
+  ];
+}
+
 // Grid route from a road point to another: to the nearest node, along x, then along y, to the goal.
 function planRoute(from, to) {
   const snap = (p) => ({ x: X0 + Math.round((p.x - X0) / BLOCK) * BLOCK, y: Y0 + Math.round((p.y - Y0) / BLOCK) * BLOCK });
@@ -121,6 +149,8 @@ function gaussian() {
   return Math.sqrt(-2 * Math.log(1 - Math.random())) * Math.cos(2 * Math.PI * Math.random());
 }
 
+const KEPT_MISSIONS = 8;  // as the gateway: the last 8 missions per vehicle, newest first
+
 export class MockVehicle {
   // failAfterS: a mission FAILS this long after it starts (to test how failures are reported).
   constructor(id, start, { failAfterS = Infinity } = {}) {
@@ -130,15 +160,46 @@ export class MockVehicle {
     this.tick = 0;
     this.mission = null;
     this.missions = 0;
+    this.kept = [];  // {summary, track, samples}, newest first
   }
 
   // Starts a mission to a road point; returns the mission id.
-  start(goal, description, landmarkId) {
+  start(goal, description, landmarkId, goalId = '') {
     this.missions += 1;
     const route = planRoute(this.pose, goal);
     this.mission = { id: `${this.id}-m${this.missions}`, goal, description, landmarkId, route, length: routeLength(route),
                      s: 0, t: 0, speed: 0, state: 'MISSION_STATE_LOCALIZING', localizedAfterM: -1 };
+    this.kept.unshift({ summary: { missionId: this.mission.id, state: this.mission.state, timeS: 0, distanceM: 0, samples: 0,
+                                   started: new Date().toISOString(), goalId, description, kept: true },
+                        track: [], samples: [] });
+    this.kept.length = Math.min(this.kept.length, KEPT_MISSIONS);
     return this.mission.id;
+  }
+
+  // Adds a status of the current mission to its history, as the gateway records what it streams:
+  // a sample per status, the estimate's track while LOCALIZED (a point per 1 m).
+  record(status) {
+    const h = this.kept[0];
+    if (!h || h.summary.missionId !== status.missionId) return;
+    const pose = status.estimate.pose.pose;
+    h.samples.push({ tick: status.tick, timeS: status.timeS, distanceM: status.distanceM,
+                     spreadM: Math.sqrt(status.estimate.positionVarianceM2),
+                     errorM: Math.hypot(pose.x - status.truthPose.x, pose.y - status.truthPose.y), latency: status.latency });
+    const last = h.track[h.track.length - 1];
+    if (status.estimate.health === 'LOCALIZED' && (!last || Math.hypot(pose.x - last.x, pose.y - last.y) >= 1)) {
+      h.track.push({ x: pose.x, y: pose.y });
+    }
+    Object.assign(h.summary, { state: status.state, timeS: status.timeS, distanceM: status.distanceM,
+                               samples: h.samples.length });
+  }
+
+  // VehicleHistory of `missionId` ('' = the newest); null when it is not kept.
+  history(missionId = '') {
+    const h = missionId ? this.kept.find((k) => k.summary.missionId === missionId) : this.kept[0];
+    const missions = this.kept.map((k) => ({ ...k.summary }));
+    if (!h) return missionId ? null : { vehicleId: this.id, missionId: '', track: [], samples: [], missions };
+    return { vehicleId: this.id, missionId: h.summary.missionId, state: h.summary.state, track: h.track,
+             samples: h.samples, missions };
   }
 
   active() {

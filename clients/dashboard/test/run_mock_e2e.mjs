@@ -1,4 +1,5 @@
-// Runs e2e.mjs against the mock gateway (test/mock_server.mjs): the full flow; a mission that
+// Runs e2e.mjs against the mock gateway (test/mock_server.mjs): the full flow (with the findings
+// layer, E2E_FINDINGS=require: the mock lists one finding of each kind); a mission that
 // fails (e2e.mjs must fail, naming the reason); a bad token; and an unreachable gateway (the mock
 // is stopped once the page says "page-loaded").
 // Screenshots go to test-output/. Ends with "N passed, N failed"; exit 0 only when all passed.
@@ -55,7 +56,7 @@ const cases = [
     const mock = await startMock();
     try {
       const r = await runE2e('full', { ...TOKENS, DASHBOARD_URL: mock.url, SCREENSHOT: join(out, 'mock-full.png'),
-                                       TIMEOUT_S: '60' });
+                                       TIMEOUT_S: '60', E2E_FINDINGS: 'require' });
       if (r.code === 0 && !r.lines.some((l) => /^landmark-id: \S+/.test(l))) r.code = 1;
       return r;
     } finally {
