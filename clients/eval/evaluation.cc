@@ -173,12 +173,9 @@ absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& o) {
                                         " scenarios found within the route bounds"));
     }
     const std::string name = fs::path(o.maps[mi]).filename().string();
-    if (o.fleet_drives > 0) {
-      // The fleet drives other start/goal pairs than the ones evaluated.
-      auto fleet = MakeScenarios(*map, o.fleet_drives, o.seed + 104729, o.scenario);
-      if (!fleet.ok()) return fleet.status();
-      plan.fleet_scenarios.push_back(std::move(*fleet));
-    }
+    // A fleet drives the same streets every day: its audited drives go over the evaluated
+    // start/goal pairs in turn (drive k: scenario k mod the count), each with its own sensors.
+    if (o.fleet_drives > 0) plan.fleet_scenarios.push_back(*scenarios);
     for (int si = 0; si < static_cast<int>(scenarios->size()); ++si) {
       for (int k = 0; k < o.seeds; ++k) {
         for (const Condition& c : conditions) {

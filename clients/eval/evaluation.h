@@ -69,7 +69,8 @@ struct EvalPlan {
   int total_runs = 0;         // runs of the whole evaluation (every shard)
   std::string fingerprint;    // of the whole run list (PlanFingerprint): shards of one evaluation share it
   std::vector<std::vector<Scenario>> scenarios;  // [map index][scenario]
-  std::vector<std::vector<Scenario>> fleet_scenarios;  // [map index]: the audited drives' (fleet_drives)
+  // [map index]: the audited drives' start/goal pairs (fleet_drives): the evaluated ones, in turn.
+  std::vector<std::vector<Scenario>> fleet_scenarios;
   std::vector<std::string> notes;                // e.g. a map with fewer scenarios than asked
 };
 absl::StatusOr<EvalPlan> PlanEvaluation(const EvalOptions& options);

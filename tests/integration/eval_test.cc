@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_split.h"
 #include "clients/eval/evaluation.h"
 #include "clients/eval/open_loop_run.h"
@@ -127,6 +128,65 @@ TEST(Eval, ASmallEvaluationWritesItsResultsAndReports) {
   EXPECT_GT(fs::file_size(o.out_dir + "/tables.md"), 100u);
   EXPECT_GT(fs::file_size(o.out_dir + "/report.html"), 1000u);
   EXPECT_FALSE(fs::exists(o.out_dir + "/.work-" + std::to_string(getpid()))) << "run directories are removed";
+}
+
+// --combine and --fleet-drives on a small town: one corrupted map with every error at once, the
+// audited drives first, and every landmark run before / healed / clean, with the findings scored.
+TEST(Eval, AFleetPhaseHealsTheMapBeforeTheHealedRuns) {
+  EvalOptions o;
+  o.maps = {Town()};
+  o.methods = {"deadreck", "altpilot"};
+  o.noise_pct = {0};
+  o.fp_pct = {40};
+  o.fn_pct = {40};
+  o.landmark_noise_m = {5};
+  o.combine = true;
+  o.fleet_drives = 2;
+  o.global = false;
+  o.scenarios = 1;
+  o.seeds = 1;
+  o.jobs = 2;
+  o.open_loop.max_ticks = 150;
+  o.out_dir = TempDir("eval_fleet_out");
+  auto plan = PlanEvaluation(o);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  // One condition (everything together); ALT-Pilot three times; dead reckoning uses no landmarks, so
+  // landmark errors are not run for it.
+  ASSERT_EQ(plan->runs.size(), 3u);
+  std::vector<std::string> phases;
+  for (const RunSpec& r : plan->runs) {
+    phases.push_back(r.method + "/" + r.phase);
+    if (r.phase != "clean") {
+      EXPECT_EQ(r.condition.fp_pct, 40);
+      EXPECT_EQ(r.condition.fn_pct, 40);
+      EXPECT_EQ(r.condition.landmark_noise_m, 5);
+    } else {
+      EXPECT_EQ(r.condition.fp_pct + r.condition.fn_pct + r.condition.landmark_noise_m, 0);
+    }
+  }
+  EXPECT_EQ(phases, (std::vector<std::string>{"altpilot/before", "altpilot/healed", "altpilot/clean"}));
+  FleetReport fleet;
+  const auto records = RunEvaluation(o, *plan, nullptr, &fleet);
+  for (const RunRecord& r : records) EXPECT_TRUE(r.error.empty()) << r.error;
+  EXPECT_TRUE(fleet.errors.empty()) << fleet.errors.front();
+  EXPECT_EQ(fleet.worlds, 1);
+  EXPECT_EQ(fleet.drives, 2);
+  EXPECT_GT(fleet.evidence_batches, 0) << "localized drives past landmarks report evidence";
+  const std::string csv = FindingsCsv(fleet.by_map);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "map,kind,proposed,correct,precision,recall");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;  // one row per kind
+  const std::string results = ResultsCsv(records);
+  const std::string header = results.substr(0, results.find('\n'));
+  EXPECT_TRUE(absl::EndsWith(header, ",phase")) << header;
+  EXPECT_NE(results.find(",healed\n"), std::string::npos);
+  EXPECT_NE(FleetMarkdown(records, fleet).find("| before | healed | clean |"), std::string::npos);
+  // --combine takes one value per sweep.
+  EvalOptions two = o;
+  two.fp_pct = {20, 40};
+  EXPECT_EQ(ValidateEvalOptions(two).code(), absl::StatusCode::kInvalidArgument);
+  EvalOptions closed = o;
+  closed.closed_loop = true;
+  EXPECT_EQ(ValidateEvalOptions(closed).code(), absl::StatusCode::kInvalidArgument);
 }
 
 TEST(Eval, BadInputIsRefusedBeforeAnyRun) {

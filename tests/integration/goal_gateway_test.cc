@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "absl/strings/str_cat.h"
 #include "altpilot/v1/goal.grpc.pb.h"
+#include "altpilot/v1/map.grpc.pb.h"
 #include "altpilot/v1/pilot.grpc.pb.h"
 #include "altpilot/v1/sim.grpc.pb.h"
 #include "clients/cli/stack.h"
@@ -248,6 +250,58 @@ TEST_F(GoalGatewayTest, OperatorsAnnotateTheMap) {
   ASSERT_EQ(first->status, 200) << first->body;
   ASSERT_EQ(retried->status, 200) << retried->body;
   EXPECT_EQ(Body(retried)["id"], Body(first)["id"]);
+}
+
+// The landmark audit over REST: operators list and decide findings, riders get 403 for both.
+TEST_F(GoalGatewayTest, OperatorsListAndDecideFindingsRidersSeeNone) {
+  const auto [lat, lon] = At(250, 6);
+  auto made = Post("/v1/landmarks", json({{"position", {{"lat", lat}, {"lon", lon}}}, {"tag", "fountain"}}).dump(),
+                   kOperator);
+  ASSERT_EQ(made->status, 200) << made->body;
+  const std::string id = Body(made)["id"];
+  auto map_stub = v1::MapService::NewStub(rpc::MakeChannel(stack_->map()));
+  v1::ReportLandmarkEvidenceRequest req;
+  for (int d = 0; d < 4; ++d) {
+    v1::EvidenceBatch* b = req.add_batches();
+    b->set_vehicle_id("car-1");
+    b->set_drive_id(absl::StrCat("rest-", d));
+    b->set_sequence(1);
+    auto* p = b->add_passes();
+    p->set_landmark_id(id);
+    p->set_tag("fountain");
+    p->set_expected_frames(10);
+    p->set_detection_probability(0.9);
+  }
+  v1::ReportLandmarkEvidenceResponse reported;
+  auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(5000));
+  ASSERT_TRUE(map_stub->ReportLandmarkEvidence(ctx.get(), req, &reported).ok());
+
+  EXPECT_EQ(Get("/v1/findings", kRider)->status, 403);
+  auto listed = Get("/v1/findings?kinds=likely_missing", kOperator);
+  ASSERT_EQ(listed->status, 200) << listed->body;
+  const json findings = Body(listed)["findings"];
+  ASSERT_TRUE(findings.is_array()) << listed->body;
+  std::string finding;
+  for (const auto& f : findings) {
+    if (f["landmarkId"] == id) finding = f["id"];
+  }
+  ASSERT_EQ(finding, "likely_missing:" + id) << listed->body;
+  EXPECT_EQ(Get("/v1/findings?kinds=nonsense", kOperator)->status, 400);
+  EXPECT_EQ(Get("/v1/findings?bbox=1,2,3", kOperator)->status, 400);
+  // An empty list is still an array.
+  auto none = Get("/v1/findings?kinds=likely_mislabeled", kOperator);
+  ASSERT_EQ(none->status, 200);
+  EXPECT_TRUE(Body(none)["findings"].is_array()) << none->body;
+
+  EXPECT_EQ(Post("/v1/findings/" + finding + ":accept", "", kRider)->status, 403);
+  auto accepted = Post("/v1/findings/" + finding + ":accept", "", kOperator);
+  ASSERT_EQ(accepted->status, 200) << accepted->body;
+  EXPECT_EQ(Body(accepted)["status"], "ACCEPTED");
+  EXPECT_FALSE(Body(accepted)["resolvedBy"].get<std::string>().empty());
+  EXPECT_EQ(Post("/v1/findings/" + finding + ":reject", "", kOperator)->status, 409);
+  EXPECT_EQ(Post("/v1/findings/likely_missing:nope:accept", "", kOperator)->status, 404);
+  httplib::Headers op{{"Authorization", kOperator}};
+  EXPECT_EQ(http_->Delete(("/v1/landmarks/" + id).c_str(), op)->status, 404);  // accepted: the landmark is gone
 }
 
 TEST_F(GoalGatewayTest, BadInputGetsAClearStatus) {
