@@ -123,6 +123,10 @@ absl::StatusOr<std::unique_ptr<Stack>> Stack::Start(const StackOptions& options)
       p.perception = s->perception_config_.server.address;
       p.localization = s->localization_config_.server.address;
       p.planner = s->planner_config_.server.address;
+      // pilot.audit.map: auto — the landmark audit's evidence goes to this stack's map service.
+      if (s->pilot_config_.evidence.map_address == "auto") {
+        s->pilot_config_.evidence.map_address = s->map_config_.server.address;
+      }
     }
     if (service == "goal_gateway") {
       s->gateway_config_.gateway.map_service = s->map_config_.server.address;

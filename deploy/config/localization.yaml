@@ -54,3 +54,14 @@ odometry_check_ratio: 0.5           # odometry below this share of the wheels' d
 max_landmark_queries: 64            # one per distinct landmark tag; perception matches each once per frame
 text_encoder:
   dimension: 512                    # a landmark feature given to a session must have this dimension
+# The landmark audit (docs/landmark_audit.md), for sessions that ask for it
+# (SessionConfig.audit_landmarks; the pilot does when it has an evidence spool).
+audit:
+  match_min_similarity: 0.35        # a detection of a landmark's tag explains it from this score ...
+  gate_m: 6.0                       # ... within this (+ 5 % of the range) of its map position
+  detection_min_similarity: 0.40    # an unexplained detection counts from this score
+  expected_range_m: 25.0            # a landmark in the camera's view this close is expected
+  frame_detection_probability: 0.5  # a frame's detection chance at the camera (0 at expected_range_m)
+  max_position_variance_m2: 4.0     # evidence only while LOCALIZED with the spread below this
+  vocabulary: [bench, street lamp, stop sign, traffic signals, bus stop, fountain, mailbox, fire hydrant,
+               trash can, atm, information board, bicycle parking, telephone booth]

@@ -9,7 +9,8 @@ localization: 127.0.0.1:50053
 planner: 127.0.0.1:50054
 # The landmark audit (docs/landmark_audit.md): with a map service address, every mission gathers
 # evidence about the map's landmarks while localized and sends it there; batches wait in
-# spool_dir while the edge is unreachable (and across restarts). "" = no audit.
+# spool_dir while the edge is unreachable (and across restarts). "" = no audit; in `altpilot up`,
+# "auto" = the stack's own map service.
 audit:
   map: ""
   spool_dir: altpilot-evidence

@@ -272,6 +272,7 @@ std::vector<Finding> LandmarkAudit::Findings(const std::vector<Landmark>& landma
     std::vector<Eigen::Vector2d> offsets;
     double p_wrong = 0;
     bool assigned = false;  // a finding is about it already
+    Eigen::Vector2d local = Eigen::Vector2d::Zero();  // in the clusters' frame (when there are clusters)
   };
   std::vector<State> states;
   std::map<std::string, int> mapped_of_tag;
@@ -292,6 +293,7 @@ std::vector<Finding> LandmarkAudit::Findings(const std::vector<Landmark>& landma
       }
     }
     st.p_wrong = Sigmoid(Logit(calibration.prior_wrong) + LogRatio(counted, calibration));
+    if (frame_) st.local = Local(lm.position);
     states.push_back(std::move(st));
   }
 
@@ -346,7 +348,7 @@ std::vector<Finding> LandmarkAudit::Findings(const std::vector<Landmark>& landma
     State* same = nullptr;     // the nearest of the cluster's tag within move_radius_m
     double nearest_d = o.relabel_radius_m, same_d = o.move_radius_m;
     for (State& st : states) {
-      const double d = (Local(st.landmark->position) - x).norm();
+      const double d = (st.local - x).norm();
       if (d <= nearest_d) nearest_d = d, nearest = &st;
       if (st.landmark->tag == c->tag && d <= same_d) same_d = d, same = &st;
     }

@@ -28,7 +28,8 @@ altpilot_test(planner_service_test SRCS planner_service_test.cc
   DEPS altpilot_planner_server altpilot_map_server altpilot_town altpilot_map_test_fixtures altpilot_sim
   LABELS integration)
 altpilot_test(pilot_service_test SRCS pilot_service_test.cc
-  DEPS altpilot_stack altpilot_pilot_proto altpilot_goal_proto altpilot_town altpilot_map_test_fixtures LABELS integration)
+  DEPS altpilot_stack altpilot_pilot_proto altpilot_goal_proto altpilot_town altpilot_map_test_fixtures altpilot_map
+  LABELS integration)
 altpilot_test(eval_test SRCS eval_test.cc
   DEPS altpilot_eval altpilot_town altpilot_map_test_fixtures altpilot_test_probes absl::strings LABELS integration)
 if(TARGET eval_test)

@@ -11,14 +11,18 @@
 #include <sstream>
 #include <thread>
 
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include "altpilot/v1/goal.grpc.pb.h"
 #include "altpilot/v1/pilot.grpc.pb.h"
 #include "clients/cli/mission_runner.h"
 #include "clients/cli/stack.h"
+#include "common/config.h"
 #include "common/rpc/client.h"
 #include "services/map/road_map.h"
+#include "services/map/sqlite_landmark_store.h"
 #include "services/map/testing/osm_fixtures.h"
 #include "services/map/town_generator.h"
 
@@ -103,6 +107,44 @@ TEST_F(PilotServiceTest, DrivesAMissionToTheGoalOverGrpc) {
   ASSERT_GE(history.states_size(), 3);
   EXPECT_EQ(history.states(history.states_size() - 1).state(), v1::MISSION_STATE_ARRIVED);
   ASSERT_EQ(history.missions_size(), 1);
+}
+
+// With the audit on, the pilot's mission sends the localization's evidence to the map service
+// through its spool: the map service has stored batches, and the spool is empty afterwards.
+TEST_F(PilotServiceTest, AnAuditedMissionSendsItsEvidenceToTheMapService) {
+  const std::string spool = map::testing::TempPath("pilot_spool");
+  const std::string store = map::testing::TempPath("pilot_audit_landmarks.db");
+  std::filesystem::remove_all(spool);
+  for (const char* suffix : {"", "-wal", "-shm"}) std::remove((store + suffix).c_str());
+  auto config = Config::FromYaml("pilot:\n  audit: {map: auto, spool_dir: " + spool + ", vehicle_id: car-7}\n");
+  ASSERT_TRUE(config.ok()) << config.status();
+  cli::StackOptions so;
+  so.store_path = store;
+  so.config = *config;
+  auto s = cli::Stack::Start(so);
+  ASSERT_TRUE(s.ok()) << s.status();
+  std::ostringstream log;
+  auto r = cli::RunMission(Spec(150), **s, log);
+  ASSERT_TRUE(r.ok()) << r.status() << "\n" << log.str();
+  EXPECT_EQ(r->state, "ARRIVED") << r->reason;
+  // Delivered by the sender thread: the spool empties, and the map service's store has the batches
+  // under this vehicle's id.
+  for (int i = 0; i < 100 && !std::filesystem::is_empty(spool); ++i) std::this_thread::sleep_for(milliseconds(100));
+  EXPECT_TRUE(std::filesystem::is_empty(spool));
+  auto reader = map::SqliteLandmarkStore::Open(store);  // WAL: a second reader beside the service
+  ASSERT_TRUE(reader.ok()) << reader.status();
+  auto evidence = (*reader)->ListEvidence();
+  ASSERT_TRUE(evidence.ok()) << evidence.status();
+  ASSERT_FALSE(evidence->empty()) << "no evidence reached the map service";
+  for (const auto& [body, revision] : *evidence) {
+    auto batch = map::EvidenceFromJson(body);
+    ASSERT_TRUE(batch.ok()) << batch.status();
+    EXPECT_EQ(batch->vehicle_id, "car-7");
+  }
+  reader->reset();
+  s->reset();
+  std::filesystem::remove_all(spool);
+  for (const char* suffix : {"", "-wal", "-shm"}) std::remove((store + suffix).c_str());
 }
 
 // One service killed mid-mission and started again (same ports, nothing kept in memory).

@@ -95,6 +95,12 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
            {"observation.evidence_length_m", &obs.evidence_length_m},
            {"observation.temperature", &obs.temperature},
            {"observation.miss_range_m", &obs.miss_range_m},
+           {"audit.match_min_similarity", &p.defaults.auditor.match_min_similarity},
+           {"audit.detection_min_similarity", &p.defaults.auditor.detection_min_similarity},
+           {"audit.gate_m", &p.defaults.auditor.gate_m},
+           {"audit.expected_range_m", &p.defaults.auditor.expected_range_m},
+           {"audit.frame_detection_probability", &p.defaults.auditor.frame_detection_probability},
+           {"audit.max_position_variance_m2", &p.defaults.auditor.max_position_variance_m2},
        }) {
     ALTPILOT_ASSIGN_OR_RETURN(*field, c.GetDouble(key, *field));
   }
@@ -113,6 +119,8 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("filter.global_particles", filter.global_particles));
   if (auto s = InRange("filter.global_particles", v, 0, 1000000); !s.ok()) return s;
   filter.global_particles = static_cast<int>(v);
+  ALTPILOT_ASSIGN_OR_RETURN(p.defaults.auditor.vocabulary,
+                            c.GetStringList("audit.vocabulary", p.defaults.auditor.vocabulary));
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("filter.lost_after_updates", filter.lost_after_updates));
   if (auto s = InRange("filter.lost_after_updates", v, 1, 1000000); !s.ok()) return s;
   filter.lost_after_updates = static_cast<int>(v);

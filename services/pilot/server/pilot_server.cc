@@ -137,6 +137,10 @@ absl::StatusOr<PilotServerConfig> PilotServerConfigFrom(const Config& c) {
 absl::StatusOr<std::unique_ptr<PilotServer>> PilotServer::Start(const PilotServerConfig& config) {
   std::unique_ptr<PilotServer> s(new PilotServer());
   std::shared_ptr<map::client::EvidenceSpool> evidence;
+  if (config.evidence.map_address == "auto") {
+    return absl::InvalidArgumentError(
+        "audit.map: auto names the map service of the stack the pilot runs in (altpilot up); give HOST:PORT");
+  }
   if (!config.evidence.map_address.empty()) {
     auto spool = map::client::EvidenceSpool::Open(config.evidence);
     if (!spool.ok()) return spool.status();
