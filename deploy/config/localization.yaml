@@ -62,6 +62,6 @@ audit:
   detection_min_similarity: 0.40    # an unexplained detection counts from this score
   expected_range_m: 25.0            # a landmark in the camera's view this close is expected
   frame_detection_probability: 0.5  # a frame's detection chance at the camera (0 at expected_range_m)
-  max_position_variance_m2: 4.0     # evidence only while LOCALIZED with the spread below this
+  max_position_variance_m2: 9.0     # evidence only while LOCALIZED with the spread below this
   vocabulary: [bench, street lamp, stop sign, traffic signals, bus stop, fountain, mailbox, fire hydrant,
                trash can, atm, information board, bicycle parking, telephone booth]

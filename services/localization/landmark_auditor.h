@@ -33,8 +33,9 @@ struct AuditorOptions {
   // to 0 at this range.
   double expected_range_m = 25.0;
   double frame_detection_probability = 0.5;
-  // Consistent: LOCALIZED, not recovering, position variance at most this (m²).
-  double max_position_variance_m2 = 4.0;
+  // Consistent: LOCALIZED, not recovering, position variance at most this (m²): a spread inside the
+  // gate (σ ≈ 2 m a side).
+  double max_position_variance_m2 = 9.0;
   // A pass or a track ends once it has had no frame for this many filter updates.
   int end_after_updates = 15;
   // Detections of one tag within this distance (m) of a track's mean extend it; a track becomes
