@@ -102,6 +102,8 @@ absl::Status EvidenceSpool::SendSome() {
   v1::ReportLandmarkEvidenceRequest req;
   std::vector<std::string> unreadable;
   for (const std::string& p : paths) {
+    std::error_code gone;
+    if (!fs::exists(p, gone)) continue;  // dropped meanwhile (max_batches), and counted there
     std::ifstream in(p, std::ios::binary);
     std::stringstream bytes;
     bytes << in.rdbuf();
