@@ -43,7 +43,7 @@ absl::StatusOr<FleetOutcome> RunFleet(const RunSpec& world, const std::vector<Sc
                                       const OpenLoopOptions& options, const map::AuditOptions& audit = {});
 
 // The scoring alone, given the simulator's world and the fleet's truth trajectories (given map
-// frame): what RunFleet does after the drives. `given_ids`: GivenLandmarkId order.
+// frame): what RunFleet does after the drives. Findings name given landmarks by GivenLandmarkId.
 FleetOutcome ScoreFindings(const v1::ResetResponse& world, const std::vector<map::Finding>& findings,
                            const std::vector<std::pair<double, double>>& driven, const geo::MapProjection& frame);
 

@@ -203,7 +203,7 @@ bool LandmarkAudit::Add(const EvidenceBatch& batch, uint64_t store_revision) {
   return true;
 }
 
-std::vector<const LandmarkPass*> LandmarkAudit::Counted(const Landmark& lm) const {
+std::vector<const LandmarkPass*> LandmarkAudit::Counted(const Landmark& lm, std::set<std::string>* drives) const {
   std::vector<const LandmarkPass*> out;
   const auto it = passes_.find(lm.id);
   if (it == passes_.end()) return out;
@@ -211,6 +211,7 @@ std::vector<const LandmarkPass*> LandmarkAudit::Counted(const Landmark& lm) cons
     // Evidence about the landmark before its last change was about another position or tag.
     if (r.revision < lm.revision || r.pass.detection_probability < options_.min_pass_detection) continue;
     out.push_back(&r.pass);
+    if (drives != nullptr) drives->insert(r.drive);
   }
   return out;
 }
@@ -280,17 +281,12 @@ std::vector<Finding> LandmarkAudit::Findings(const std::vector<Landmark>& landma
     ++mapped_of_tag[lm.tag];
     State st;
     st.landmark = &lm;
-    const std::vector<const LandmarkPass*> counted = Counted(lm);
+    const std::vector<const LandmarkPass*> counted = Counted(lm, &st.drives);
     st.counted = static_cast<int>(counted.size());
     for (const LandmarkPass* p : counted) {
       if (p->matched_frames == 0) continue;
       ++st.seen;
       st.offsets.emplace_back(p->offset_east_m, p->offset_north_m);
-    }
-    if (const auto it = passes_.find(lm.id); it != passes_.end()) {
-      for (const PassRecord& r : it->second) {
-        if (r.revision >= lm.revision && r.pass.detection_probability >= o.min_pass_detection) st.drives.insert(r.drive);
-      }
     }
     st.p_wrong = Sigmoid(Logit(calibration.prior_wrong) + LogRatio(counted, calibration));
     if (frame_) st.local = Local(lm.position);

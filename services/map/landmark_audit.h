@@ -172,8 +172,9 @@ class LandmarkAudit {
   const AuditOptions& options() const { return options_; }
 
  private:
-  // The passes of `lm` that count: after its last change, with enough detection probability.
-  std::vector<const LandmarkPass*> Counted(const Landmark& lm) const;
+  // The passes of `lm` that count: after its last change, with enough detection probability;
+  // `drives` (when given) receives the drives they came from.
+  std::vector<const LandmarkPass*> Counted(const Landmark& lm, std::set<std::string>* drives = nullptr) const;
   // log P(passes | wrong) − log P(passes | there) under a calibration.
   static double LogRatio(const std::vector<const LandmarkPass*>& passes, const Calibration& c);
 

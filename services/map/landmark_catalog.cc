@@ -44,10 +44,20 @@ absl::StatusOr<std::unique_ptr<LandmarkCatalog>> LandmarkCatalog::Create(
   auto decisions = c->store_->ListDecisions();
   if (!decisions.ok()) return decisions.status();
   absl::MutexLock audit_lock(&c->audit_mu_);
+  int unreadable = 0;
   for (const auto& [body, revision] : *evidence) {
     auto batch = EvidenceFromJson(body);
-    if (!batch.ok()) return batch.status();
+    if (!batch.ok()) {
+      // A damaged row costs its own evidence, not the landmark service.
+      if (unreadable++ == 0) {
+        ALTPILOT_LOG(WARNING) << "landmark audit: skipping stored evidence: " << batch.status();
+      }
+      continue;
+    }
     c->audit_.Add(*batch, revision);
+  }
+  if (unreadable > 1) {
+    ALTPILOT_LOG(WARNING) << "landmark audit: " << unreadable << " stored batches skipped in all";
   }
   c->counts_.batches = evidence->size();
   for (FindingDecision& d : *decisions) c->decisions_[d.finding_id] = std::move(d);

@@ -26,6 +26,32 @@ Landmark Make(const std::string& tag, double dlat = 0) {
   return lm;
 }
 
+// The audit's state is its stored log replayed; a damaged row costs its own evidence only.
+TEST(LandmarkCatalog, AuditEvidenceIsReplayedAtStartAndADamagedRowSkipped) {
+  auto store = SqliteLandmarkStore::Open(":memory:");
+  ASSERT_TRUE(store.ok());
+  auto lm = (*store)->Create(Make("bench"));
+  ASSERT_TRUE(lm.ok());
+  for (int d = 0; d < 4; ++d) {
+    EvidenceBatch b;
+    b.vehicle_id = "car-1";
+    b.drive_id = "d" + std::to_string(d);
+    b.sequence = 1;
+    b.passes.push_back({lm->landmark.id, "bench", 10, 0.9, 0, 0, 0, 6});
+    ASSERT_TRUE(*(*store)->PutEvidence(b.Key(), EvidenceToJson(b), lm->revision));
+  }
+  ASSERT_TRUE(*(*store)->PutEvidence("car-1/bad/1", "{not json", lm->revision));
+  text::TextEncoderOptions o;
+  o.kind = "hashing";
+  auto c = LandmarkCatalog::Create(std::move(*store), std::shared_ptr<const text::TextEncoder>(*text::MakeTextEncoder(o)));
+  ASSERT_TRUE(c.ok()) << c.status();
+  const std::vector<Finding> findings = (*c)->Findings(std::nullopt, {}, false);
+  ASSERT_EQ(findings.size(), 1u);
+  EXPECT_EQ(findings[0].id, "likely_missing:" + lm->landmark.id);
+  EXPECT_EQ(findings[0].passes, 4);
+  EXPECT_EQ((*c)->audit_counts().batches, 5u);  // stored, the damaged one included
+}
+
 TEST(LandmarkCatalog, SemanticSearchRanksByMeaning) {
   auto c = MakeCatalog("wordnet");
   for (const char* tag : {"fountain", "bench", "atm", "traffic signals", "street lamp", "cafe"}) {
