@@ -441,6 +441,22 @@ std::string FleetMarkdown(const std::vector<RunRecord>& records, const FleetRepo
     }
     out += absl::StrCat("| ", absl::StrReplaceAll(line, {{",", " | "}}), " |\n");
   }
+  // Over every map: the counts behind the ratios (recall's denominator: errors a drive passed).
+  out += "\nOver every map:\n\n| kind | proposed | correct | precision | errors passed | found | recall |\n"
+         "|---|---|---|---|---|---|---|\n";
+  std::map<map::FindingKind, FindingScore> all;
+  for (const auto& [name, scores] : fleet.by_map) {
+    for (const auto& [kind, sc] : scores) {
+      FindingScore& t = all[kind];
+      t.proposed += sc.proposed, t.correct += sc.correct, t.relevant += sc.relevant, t.recalled += sc.recalled;
+    }
+  }
+  const auto ratio = [](int a, int b) { return b > 0 ? absl::StrFormat("%.3f", static_cast<double>(a) / b) : ""; };
+  for (const auto& [kind, t] : all) {
+    out += absl::StrCat("| ", std::string(map::FindingKindName(kind)), " | ", t.proposed, " | ", t.correct, " | ",
+                        ratio(t.correct, t.proposed), " | ", t.relevant, " | ", t.recalled, " | ",
+                        ratio(t.recalled, t.relevant), " |\n");
+  }
   for (const std::string& e : fleet.errors) out += absl::StrCat("\nfleet phase failed: ", e, "\n");
   return out;
 }

@@ -179,7 +179,11 @@ TEST(Eval, AFleetPhaseHealsTheMapBeforeTheHealedRuns) {
   const std::string header = results.substr(0, results.find('\n'));
   EXPECT_TRUE(absl::EndsWith(header, ",phase")) << header;
   EXPECT_NE(results.find(",healed\n"), std::string::npos);
-  EXPECT_NE(FleetMarkdown(records, fleet).find("| before | healed | clean |"), std::string::npos);
+  const std::string summary = FleetMarkdown(records, fleet);
+  EXPECT_NE(summary.find("| before | healed | clean |"), std::string::npos);
+  EXPECT_NE(summary.find("| kind | proposed | correct | precision | errors passed | found | recall |"),
+            std::string::npos)
+      << summary;
   // --combine takes one value per sweep.
   EvalOptions two = o;
   two.fp_pct = {20, 40};
