@@ -17,5 +17,5 @@ altpilot_library(altpilot_eval
   PRIVATE_DEPS altpilot_map_client altpilot_atomic_file altpilot_stack altpilot_planner altpilot_sim_server altpilot_perception_server
        altpilot_localization_server altpilot_localization absl::strings absl::str_format)
 
-altpilot_test(eval_metrics_test SRCS metrics_test.cc scenarios_test.cc DEPS altpilot_eval altpilot_town
-  altpilot_map_test_fixtures)
+altpilot_test(eval_metrics_test SRCS metrics_test.cc scenarios_test.cc fleet_audit_test.cc
+  DEPS altpilot_eval altpilot_town altpilot_map_test_fixtures)

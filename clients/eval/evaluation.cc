@@ -431,7 +431,8 @@ std::string FleetMarkdown(const std::vector<RunRecord>& records, const FleetRepo
     }
     out += " |\n";
   }
-  out += "\nFindings (findings.csv):\n\n| map | kind | proposed | correct | precision | recall |\n|---|---|---|---|---|---|\n";
+  out += "\nFindings (findings.csv):\n\n| map | kind | proposed | correct | precision | recall |\n"
+         "|---|---|---|---|---|---|\n";
   const std::string csv = FindingsCsv(fleet.by_map);
   bool header = true;
   for (const std::string& line : std::vector<std::string>(absl::StrSplit(csv, '\n', absl::SkipEmpty()))) {

@@ -62,7 +62,10 @@ FleetOutcome ScoreFindings(const v1::ResetResponse& world, const std::vector<map
     return -1;
   };
   // What the fleet could have found.
-  std::vector<char> relevant_given(n_given, 0), relevant_world(n_world, 0);
+  // The kind of error each given landmark is (0: none the fleet passed), and the world's objects
+  // the map lacks that a drive passed.
+  std::vector<int> relevant_given(n_given, 0);
+  std::vector<char> relevant_world(n_world, 0);
   for (int i = 0; i < n_given; ++i) {
     const auto& g = world.given_landmarks(i);
     const Eigen::Vector2d p = Xy(g.position());
@@ -70,13 +73,13 @@ FleetOutcome ScoreFindings(const v1::ResetResponse& world, const std::vector<map
     const int w = g.world_landmark();
     if (g.relabeled()) {
       ++out.scores[map::FindingKind::kMislabeled].relevant;
-      relevant_given[i] = 1;
+      relevant_given[i] = static_cast<int>(map::FindingKind::kMislabeled);
     } else if (w >= 0 && w < n_world && (Xy(world.world_landmarks(w).position()) - p).norm() > kDisplacedM) {
       ++out.scores[map::FindingKind::kMisplaced].relevant;
-      relevant_given[i] = 1;
+      relevant_given[i] = static_cast<int>(map::FindingKind::kMisplaced);
     } else if (world_has_tag_near(g.tag(), p, kWrongM, false) < 0) {
       ++out.scores[map::FindingKind::kMissing].relevant;
-      relevant_given[i] = 1;
+      relevant_given[i] = static_cast<int>(map::FindingKind::kMissing);
     }
   }
   for (int k = 0; k < n_world; ++k) {
@@ -120,7 +123,7 @@ FleetOutcome ScoreFindings(const v1::ResetResponse& world, const std::vector<map
     }
     if (!correct) continue;
     ++s.correct;
-    if (relevant_given[i]) ++s.recalled;
+    if (relevant_given[i] == static_cast<int>(f.kind)) ++s.recalled;  // found as the error it is
   }
   return out;
 }
@@ -198,8 +201,8 @@ absl::StatusOr<FleetOutcome> RunFleet(const RunSpec& world_spec, const std::vect
             const double dd = (Xy(w.position()) - x).norm();
             if (dd < best) best = dd, best_tag = w.tag();
           }
-          std::fprintf(stderr, "det %s k=%d frames=%d sim=%.2f nearest_world=%.1f (%s)\n", det.tag.c_str(), k, det.frames,
-                       det.similarity, best, best_tag.c_str());
+          std::fprintf(stderr, "det %s k=%d frames=%d sim=%.2f nearest_world=%.1f (%s)\n", det.tag.c_str(), k,
+                       det.frames, det.similarity, best, best_tag.c_str());
         }
       }
     }

@@ -15,7 +15,9 @@ namespace {
 bool Finite(double v) { return std::isfinite(v); }
 
 absl::Status ValidateId(std::string_view id, std::string_view what) {
-  if (id.empty() || id.size() > 64) return absl::InvalidArgumentError(absl::StrCat(std::string(what), " must be 1-64 characters"));
+  if (id.empty() || id.size() > 64) {
+    return absl::InvalidArgumentError(absl::StrCat(std::string(what), " must be 1-64 characters"));
+  }
   for (char c : id) {
     if (c <= ' ' || c > '~' || c == '/') {
       return absl::InvalidArgumentError(
@@ -125,7 +127,8 @@ absl::StatusOr<FindingKind> ParseFindingKind(std::string_view name) {
     if (name == FindingKindName(k)) return k;
   }
   return absl::InvalidArgumentError(absl::StrCat(
-      "finding kind '", std::string(name), "' is not one of likely_missing, likely_misplaced, likely_mislabeled, candidate_new"));
+      "finding kind '", std::string(name),
+      "' is not one of likely_missing, likely_misplaced, likely_mislabeled, candidate_new"));
 }
 
 std::string_view FindingStatusName(FindingStatus status) {
@@ -157,7 +160,8 @@ absl::Status ValidateAuditOptions(const AuditOptions& o) {
   }
   if (!in(o.misplaced_min_m, 0, 100) || !in(o.cluster_radius_m, 0.5, 100) || !in(o.relabel_radius_m, 0, 100) ||
       !in(o.move_radius_m, 0, 500) || !(o.candidate_ratio > 0)) {
-    return absl::InvalidArgumentError("audit: radii must be in [0, 100] m (cluster ≥ 0.5 m, move ≤ 500 m), candidate_ratio > 0");
+    return absl::InvalidArgumentError(
+        "audit: radii must be in [0, 100] m (cluster ≥ 0.5 m, move ≤ 500 m), candidate_ratio > 0");
   }
   return absl::OkStatus();
 }

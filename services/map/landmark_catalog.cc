@@ -138,7 +138,8 @@ absl::StatusOr<Finding> LandmarkCatalog::ResolveFinding(const std::string& id, b
   if (!found) return absl::NotFoundError(absl::StrCat("no finding '", id, "'"));
   if (found->status != FindingStatus::kOpen) {
     return absl::FailedPreconditionError(
-        absl::StrCat("finding '", id, "' was ", std::string(FindingStatusName(found->status)), " by ", found->resolved_by));
+        absl::StrCat("finding '", id, "' was ", std::string(FindingStatusName(found->status)), " by ",
+                     found->resolved_by));
   }
   FindingDecision d;
   d.finding_id = id;

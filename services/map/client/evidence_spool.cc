@@ -24,7 +24,10 @@ absl::StatusOr<std::unique_ptr<EvidenceSpool>> EvidenceSpool::Open(EvidenceSpool
   }
   std::error_code ec;
   fs::create_directories(options.dir, ec);
-  if (ec) return absl::PermissionDeniedError(absl::StrCat("cannot create spool directory '", options.dir, "': ", ec.message()));
+  if (ec) {
+    return absl::PermissionDeniedError(
+        absl::StrCat("cannot create spool directory '", options.dir, "': ", ec.message()));
+  }
   std::unique_ptr<EvidenceSpool> spool(new EvidenceSpool(options));
   // What an earlier run left: the batch files, in the order they were written (names sort so).
   std::vector<std::string> found;
@@ -34,7 +37,9 @@ absl::StatusOr<std::unique_ptr<EvidenceSpool>> EvidenceSpool::Open(EvidenceSpool
       found.push_back(entry.path().string());
     }
   }
-  if (ec) return absl::PermissionDeniedError(absl::StrCat("cannot read spool directory '", options.dir, "': ", ec.message()));
+  if (ec) {
+    return absl::PermissionDeniedError(absl::StrCat("cannot read spool directory '", options.dir, "': ", ec.message()));
+  }
   std::sort(found.begin(), found.end());
   for (const std::string& f : found) spool->files_.push_back(f);
   if (!found.empty()) {
