@@ -57,7 +57,8 @@ void SeedAuditEvidence(const std::string& map_address) {
   v1::ListLandmarksResponse all;
   {
     auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(10000));
-    ASSERT_TRUE(stub->ListLandmarks(ctx.get(), v1::ListLandmarksRequest(), &all).ok());
+    const v1::ListLandmarksRequest everything;  // no box, no limit: the town's landmarks
+    ASSERT_TRUE(stub->ListLandmarks(ctx.get(), everything, &all).ok());
   }
   ASSERT_GE(all.landmarks_size(), 3);
   const auto moved = [](const v1::LatLon& p, double east_m, double north_m) {
@@ -98,8 +99,8 @@ void SeedAuditEvidence(const std::string& map_address) {
   }
   v1::ReportLandmarkEvidenceResponse resp;
   auto ctx = rpc::MakeClientContext(std::chrono::milliseconds(10000));
-  const grpc::Status st = stub->ReportLandmarkEvidence(ctx.get(), req, &resp);
-  ASSERT_TRUE(st.ok()) << st.error_message();
+  const grpc::Status reported = stub->ReportLandmarkEvidence(ctx.get(), req, &resp);
+  ASSERT_TRUE(reported.ok()) << reported.error_message();
   ASSERT_EQ(resp.accepted(), 4u);
 }
 
