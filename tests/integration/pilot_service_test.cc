@@ -127,6 +127,9 @@ TEST_F(PilotServiceTest, AnAuditedMissionSendsItsEvidenceToTheMapService) {
   auto r = cli::RunMission(Spec(150), **s, log);
   ASSERT_TRUE(r.ok()) << r.status() << "\n" << log.str();
   EXPECT_EQ(r->state, "ARRIVED") << r->reason;
+  // The mission's thread spools the passes still open after its last status: wait for it to end.
+  ASSERT_NE((*s)->pilot_instance(), nullptr);
+  ASSERT_TRUE((*s)->pilot_instance()->Wait(milliseconds(30000)).ok());
   // Delivered by the sender thread: the spool empties, and the map service's store has the batches
   // under this vehicle's id.
   for (int i = 0; i < 100 && !std::filesystem::is_empty(spool); ++i) std::this_thread::sleep_for(milliseconds(100));

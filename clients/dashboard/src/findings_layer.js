@@ -45,15 +45,17 @@ export class FindingsLayer {
   }
 
   // Draws `findings` (read by readFinding); popup(finding) -> HTMLElement, built when a marker
-  // opens. A finding drawn before and unchanged keeps its marker (and an open popup). Returns the
-  // number drawn.
+  // opens. A finding drawn before keeps its marker: unchanged, as it is; changed (its evidence
+  // grew, its position moved), updated in place, so a popup an operator has open stays open (the
+  // next opening shows the new evidence). Returns the number drawn.
   setFindings(findings, popup) {
     const wanted = new Map(findings.filter((f) => f.positionMap).map((f) => [f.id, f]));
-    for (const id of [...this.entries.keys()]) {
+    for (const id of [...this.entries.keys()]) if (!wanted.has(id)) this.remove(id);
+    for (const [id, f] of wanted) {
       const entry = this.entries.get(id);
-      if (!wanted.has(id) || entry.key !== JSON.stringify(wanted.get(id))) this.remove(id);
+      if (!entry) this.add(f, popup);
+      else if (entry.key !== JSON.stringify(f)) this.update(entry, f);
     }
-    for (const [id, f] of wanted) if (!this.entries.has(id)) this.add(f, popup);
     return this.entries.size;
   }
 
@@ -61,7 +63,8 @@ export class FindingsLayer {
     const info = kindInfo(f.kind);
     const marker = L.marker(toLatLng(f.positionMap), { icon: icon(f.kind), riseOnHover: true, zIndexOffset: 500 });
     marker.bindTooltip(tooltipContent(f), { direction: 'top', offset: [0, -12], className: 'finding-tooltip' });
-    marker.bindPopup(() => popup(f), { minWidth: 250, className: 'finding-popup-wrap' });
+    const entry = { key: JSON.stringify(f), finding: f, marker, arrow: null };
+    marker.bindPopup(() => popup(entry.finding), { minWidth: 250, className: 'finding-popup-wrap' });
     // Leaflet makes a new element each time the marker is added: mark it then.
     marker.on('add', () => {
       const node = marker.getElement();
@@ -69,23 +72,43 @@ export class FindingsLayer {
       node.setAttribute('data-testid', 'finding-marker');
       node.setAttribute('data-id', f.id);
       node.setAttribute('data-kind', f.kind);
-      node.setAttribute('aria-label', `${info.label}: ${findingTag(f) || 'no tag'}`);
+      node.setAttribute('aria-label', `${info.label}: ${findingTag(entry.finding) || 'no tag'}`);
     });
-    let arrow = null;
-    if (f.kind === 'LIKELY_MISPLACED' && f.proposedPositionMap) {
-      const quiet = { interactive: false, renderer: this.view.svg, color: info.color };
-      const line = L.polyline([toLatLng(f.positionMap), toLatLng(f.proposedPositionMap)],
-                              { ...quiet, className: 'finding-move', weight: 2.5, dashArray: '6 4' });
-      const head = L.polygon([], { ...quiet, className: 'finding-move-head', weight: 1, fillOpacity: 0.9 });
-      const target = L.circleMarker(toLatLng(f.proposedPositionMap),
-                                    { ...quiet, className: 'finding-proposed', radius: 6, weight: 2, fill: false });
-      line.on('add', () => line.getElement()?.setAttribute('data-id', f.id));
-      arrow = { line, head, target, from: f.positionMap, to: f.proposedPositionMap };
-      for (const layer of [line, head, target]) layer.addTo(this.group);
-      this.drawHead(arrow);
-    }
+    entry.arrow = this.addArrow(f);
     marker.addTo(this.group);
-    this.entries.set(f.id, { key: JSON.stringify(f), finding: f, marker, arrow });
+    this.entries.set(f.id, entry);
+  }
+
+  // The same finding (same id, so the same kind and landmark) with new evidence or positions.
+  update(entry, f) {
+    entry.key = JSON.stringify(f);
+    entry.finding = f;
+    entry.marker.setLatLng(toLatLng(f.positionMap));
+    entry.marker.setTooltipContent(tooltipContent(f));
+    entry.marker.getElement()?.setAttribute('aria-label', `${kindInfo(f.kind).label}: ${findingTag(f) || 'no tag'}`);
+    this.removeArrow(entry);
+    entry.arrow = this.addArrow(f);
+  }
+
+  // A misplaced landmark's dashed arrow to its proposed position (null for the other kinds).
+  addArrow(f) {
+    if (f.kind !== 'LIKELY_MISPLACED' || !f.proposedPositionMap) return null;
+    const quiet = { interactive: false, renderer: this.view.svg, color: kindInfo(f.kind).color };
+    const line = L.polyline([toLatLng(f.positionMap), toLatLng(f.proposedPositionMap)],
+                            { ...quiet, className: 'finding-move', weight: 2.5, dashArray: '6 4' });
+    const head = L.polygon([], { ...quiet, className: 'finding-move-head', weight: 1, fillOpacity: 0.9 });
+    const target = L.circleMarker(toLatLng(f.proposedPositionMap),
+                                  { ...quiet, className: 'finding-proposed', radius: 6, weight: 2, fill: false });
+    line.on('add', () => line.getElement()?.setAttribute('data-id', f.id));
+    const arrow = { line, head, target, from: f.positionMap, to: f.proposedPositionMap };
+    for (const layer of [line, head, target]) layer.addTo(this.group);
+    this.drawHead(arrow);
+    return arrow;
+  }
+
+  removeArrow(entry) {
+    if (entry.arrow) for (const layer of [entry.arrow.line, entry.arrow.head, entry.arrow.target]) this.group.removeLayer(layer);
+    entry.arrow = null;
   }
 
   drawHead(arrow) {
@@ -103,7 +126,7 @@ export class FindingsLayer {
     if (!entry) return;
     entry.marker.closePopup();
     this.group.removeLayer(entry.marker);
-    if (entry.arrow) for (const layer of [entry.arrow.line, entry.arrow.head, entry.arrow.target]) this.group.removeLayer(layer);
+    this.removeArrow(entry);
     this.entries.delete(id);
   }
 

@@ -56,9 +56,15 @@ async function hover(page, f) {
   return shown.tip.text.replace(/\s+/g, ' ').trim();
 }
 
+// A click on the marker of an open popup closes it (Leaflet toggles), and the closing popup stays in
+// the page for its 0.2 s fade: an open one is left as it is.
 async function openPopup(page, f) {
-  await center(page, f.id);
-  await markerOf(page, f.id).dispatchEvent('click');
+  const open = await page.evaluate((fid) => window.__dashboard.audit.layer.entries.get(fid)?.marker.isPopupOpen()
+                                    ?? false, f.id);
+  if (!open) {
+    await center(page, f.id);
+    await markerOf(page, f.id).dispatchEvent('click');
+  }
   const popup = page.locator(`[data-testid="finding-popup"][data-id="${f.id}"]`);
   await popup.waitFor({ state: 'visible', timeout: 10000 });
   return popup;
