@@ -10,6 +10,7 @@
 #include "absl/strings/str_cat.h"
 #include "clients/eval/metrics.h"
 #include "clients/eval/tick_sample.h"
+#include "common/geo/se2.h"
 
 namespace altpilot::eval {
 
@@ -66,6 +67,39 @@ v1::InitializeRequest MakeInitialize(const RunSpec& spec, const v1::ResetRespons
   return req;
 }
 
+// ALTPILOT_MATCH_TRACE=1: per confident match (cosine ≥ 0.35), where perception put the point
+// against the nearest world object of the query's tag within 8 m of it, seen from the truth: the
+// object's range, the point's range and bearing error (for measuring perception's range bias).
+void TraceMatches(const RunSpec& spec, const v1::ResetResponse& world, const v1::ProcessRequest& perceive,
+                  const v1::PerceptionResult& perception, const v1::Pose2& truth) {
+  const geo::Pose2 g(truth.x(), truth.y(), truth.theta());
+  for (const v1::LandmarkMatch& m : perception.matches()) {
+    if (!m.found() || m.cosine() < 0.35) continue;
+    std::string tag;
+    for (const v1::LandmarkQuery& q : perceive.landmarks()) {
+      if (q.id() == m.id()) tag = q.tag();
+    }
+    const Eigen::Vector2d local(m.position().x(), m.position().y());
+    const Eigen::Vector2d at = g * local;
+    double best = 8.0;
+    Eigen::Vector2d object;
+    for (const v1::WorldLandmark& w : world.world_landmarks()) {
+      const Eigen::Vector2d o(w.position().x(), w.position().y());
+      if (w.tag() == tag && (o - at).norm() < best) best = (o - at).norm(), object = o;
+    }
+    if (best >= 8.0) {
+      std::fprintf(stderr, "match %s s=%d tag=%s cos=%.3f range=%.2f none\n", spec.map.c_str(), spec.scenario,
+                   tag.c_str(), m.cosine(), local.norm());
+      continue;
+    }
+    const Eigen::Vector2d to = g.inverse() * object;
+    std::fprintf(stderr, "match %s s=%d tag=%s cos=%.3f range=%.2f true_range=%.2f dr=%.2f dbearing=%.4f\n",
+                 spec.map.c_str(), spec.scenario, tag.c_str(), m.cosine(), local.norm(), to.norm(),
+                 local.norm() - to.norm(), std::remainder(std::atan2(local.y(), local.x()) - std::atan2(to.y(), to.x()),
+                                                          2 * M_PI));
+  }
+}
+
 }  // namespace
 
 absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scenario, RunBackend& backend,
@@ -104,6 +138,7 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
   // truth_pct, the share of particles it outscores, and truth_gap, how far the best particle
   // outscores it, in process only), for reading why a run failed.
   const bool trace = std::getenv("ALTPILOT_EVAL_TRACE") != nullptr;
+  const bool match_trace = std::getenv("ALTPILOT_MATCH_TRACE") != nullptr;
   RouteFollower follower(scenario.route, options.follower);
   const int max_ticks =
       options.max_ticks > 0
@@ -168,6 +203,7 @@ absl::StatusOr<RunRecord> RunOpenLoop(const RunSpec& spec, const Scenario& scena
                    e.dot(along), e.dot(across), std::sqrt(std::max(0.0, along.dot(cov * along))),
                    std::sqrt(std::max(0.0, across.dot(cov * across))));
     }
+    if (match_trace) TraceMatches(spec, world, perceive, update.perception(), truth.pose_given());
   }
   if (extras.audit) {
     // The drive is over: its open passes are evidence too.

@@ -47,6 +47,8 @@ filter:                             # services/localization/particle_filter.h
   innovation_chance: 0.005          # P(... explained | wrong pose); 0.05 near-oracle
   lost_log_odds: 4.6                # LOST when the log-odds of "wrong" reach this
   innovation_memory_m: 30           # an object counts once while seen within this much driving
+  object_evidence: false            # landmark evidence weighted per object seen, not per frame
+  object_correlation: 0.93          # ... the persistent share of a match's error variance (n frames count n/(1+(n-1)ρ))
   recovery_global_after_m: 30       # while LOST, re-spread around the set for this far, then inject globally
   recovery_local_sd_m: 5            # sd of the re-spread (m) ...
   recovery_local_growth: 0.3        # ... growing by this per meter driven while LOST

@@ -21,6 +21,7 @@ using internal::ParticleFrame;
 // c: the similarity (Algorithm 1) or π(c) (the mixture); s2: σ² at the match's range (mixture).
 struct FlatLandmark {
   double kx, ky, lx, ly, c, s2;
+  double w = 1.0;  // LandmarkObservation::evidence_weight
 };
 
 // What a match contributes for the model's landmark term: (c or π(c), σ²); nullopt when it cannot
@@ -140,12 +141,16 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
     }
     if (options_.negative_information && options_.miss_penalty > 0.0 &&
         !(l.matched && l.similarity >= options_.agreement_min_similarity)) {
-      missed.push_back({l.map_position.x(), l.map_position.y(), 0.0, 0.0, 0.0, 0.0});
+      missed.push_back({l.map_position.x(), l.map_position.y(), 0.0, 0.0, 0.0, 0.0, 1.0});
+    }
+    if (!(l.evidence_weight >= 0.0 && l.evidence_weight <= 1.0)) {
+      return absl::InvalidArgumentError("landmark observation's evidence weight is not in [0, 1]");
     }
     const auto weight = MatchWeight(l, observation.camera, options_);
     if (!weight.has_value()) continue;
+    if (observation.weighted_by_object && l.evidence_weight == 0.0) continue;
     lms.push_back({l.map_position.x(), l.map_position.y(), l.matched_point.x(), l.matched_point.y(), weight->first,
-                   weight->second});
+                   weight->second, l.evidence_weight});
   }
   const double area_over_2pi = ViewAreaOver2Pi(observation.camera);
   const double kappa = internal::EvidenceFactor(observation.displacement_m, options_);
@@ -169,11 +174,15 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
     const ParticleFrame pf(placed, /*scaled=*/true);
     const ParticleFrame road(particles[i], /*scaled=*/false);
     const ParticleFrame& view = options_.scale_free_visibility ? road : pf;
-    const double w_lm = grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
+    const auto term = [&](const FlatLandmark& l) {
       return options_.mixture_landmarks
                  ? internal::MixtureLandmarkTerm(pf, view, cam, l.kx, l.ky, l.lx, l.ly, l.c, area_over_2pi, l.s2)
                  : internal::LandmarkTerm(pf, view, cam, l.kx, l.ky, l.lx, l.ly, l.c, options_);
-    });
+    };
+    const double w_lm =
+        observation.weighted_by_object
+            ? grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) { return l.w * term(l); })
+            : grid.SumNear(particles[i].x, particles[i].y, term);
     const double w_miss = miss_grid.SumNear(particles[i].x, particles[i].y, [&](const FlatLandmark& l) {
       return internal::ExpectedInView(view, cam, l.kx, l.ky, miss_range_sq) ? 1.0 : 0.0;
     });
@@ -198,7 +207,10 @@ absl::Status AltPilotModel::LogWeights(const std::vector<Particle>& particles, c
         }
       }
     }
-    (*log_weights)[i] = kappa * Combine(w_lm, w_miss, w_yaw, options_);
+    // Per object, the landmark terms carry their own weights; the frame's factor weighs the rest.
+    (*log_weights)[i] = observation.weighted_by_object
+                            ? Combine(w_lm, 0.0, 0.0, options_) + kappa * Combine(0.0, w_miss, w_yaw, options_)
+                            : kappa * Combine(w_lm, w_miss, w_yaw, options_);
   }
   if (edges_ != nullptr && !(observation.road_points.empty() && observation.offroad_points.empty())) {
     std::vector<double> edge;

@@ -39,6 +39,9 @@ struct LandmarkObservation {
   Eigen::Vector2f matched_point = Eigen::Vector2f::Zero(); // l̃_j, vehicle frame (x, y)
   bool matched = false;                                    // false: perception found no point
   int detection = -1;  // index into Observation::detections of the query it came from (-1: none)
+  // The share of this match that is new evidence (FilterOptions::object_evidence): its landmark
+  // term is multiplied by it. 1 when objects are not tracked.
+  double evidence_weight = 1.0;
 };
 
 // One query's answer (landmarks sharing a feature share it): the frame's best-matching point.
@@ -70,6 +73,9 @@ struct Observation {
   // Odometry distance (m) since the previous observation update; NaN when unknown (the models
   // then count the frame as wholly new evidence).
   double displacement_m = std::nan("");
+  // The landmark terms are weighted per object (LandmarkObservation::evidence_weight) instead of by
+  // the frame's displacement factor, which then applies to the other terms only.
+  bool weighted_by_object = false;
 };
 
 }  // namespace altpilot::localization

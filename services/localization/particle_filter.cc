@@ -112,6 +112,11 @@ absl::Status ValidateFilterOptions(const FilterOptions& o) {
       return OutOfRange("innovation_chance", o.innovation_chance, "in (0, innovation_precision), precision < 1");
     }
     if (!(o.lost_log_odds > 0 && o.lost_log_odds <= 1000)) return OutOfRange("lost_log_odds", o.lost_log_odds, "in (0, 1000]");
+  }
+  if (!(o.object_correlation >= 0 && o.object_correlation <= 1)) {
+    return OutOfRange("object_correlation", o.object_correlation, "in [0, 1]");
+  }
+  if (o.sequential_innovation || o.object_evidence) {  // both count objects
     if (!(o.innovation_memory_m >= 0 && o.innovation_memory_m <= 100000)) {
       return OutOfRange("innovation_memory_m", o.innovation_memory_m, "in [0, 100000] m");
     }
@@ -177,6 +182,8 @@ void ParticleFilter::ResetAfterInit() {
   lost_log_odds_ = 0;
   driven_m_ = 0;
   seen_objects_.clear();
+  odometry_pose_ = geo::Pose2();
+  evidence_objects_.clear();
   recovering_ = motion_only_ = false;
   confirmed_ = true;  // InitializeAround: the caller's pose is the confirmation; Global clears it
   tight_confirmable_ = false;
@@ -245,6 +252,7 @@ absl::Status ParticleFilter::Predict(const geo::Pose2& odometry_delta) {
   since_explained_m_ += odometry_delta.translation().norm();
   if (health_ == Health::kLost) lost_m_ += odometry_delta.translation().norm();
   driven_m_ += odometry_delta.translation().norm();
+  odometry_pose_ = odometry_pose_ * odometry_delta;
   const bool scale_frozen = options_.scale_after_confirmation && Unconfirmed();
   for (Particle& p : particles_) {
     const geo::Pose2 q =
@@ -266,6 +274,8 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
     UpdateHealth();
     return absl::OkStatus();
   }
+  Observation weighted;
+  if (options_.object_evidence) observation = WeighByObject(*observation, &weighted);
   log_likelihood_.clear();
   if (absl::Status s = model_->LogWeights(particles_, *observation, &log_likelihood_); !s.ok()) return s;
   if (log_likelihood_.size() != particles_.size()) {
@@ -401,6 +411,51 @@ absl::Status ParticleFilter::Update(const Observation* observation) {
   }
   UpdateHealth();
   return absl::OkStatus();
+}
+
+const Observation* ParticleFilter::WeighByObject(const Observation& observation, Observation* weighted) {
+  evidence_objects_.erase(std::remove_if(evidence_objects_.begin(), evidence_objects_.end(),
+                                         [&](const EvidenceObject& o) {
+                                           return driven_m_ - o.driven_m > options_.innovation_memory_m;
+                                         }),
+                          evidence_objects_.end());
+  const double rho = options_.object_correlation;
+  const auto information = [rho](int n) { return n <= 0 ? 0.0 : n / (1.0 + (n - 1) * rho); };
+  // Per detection: the weight of its frame of the object it sees. Objects seen by several
+  // detections of this frame (two queries on one point) count the frame once.
+  std::vector<double> weight(observation.detections.size(), 1.0);
+  std::vector<int> counted;
+  for (size_t d = 0; d < observation.detections.size(); ++d) {
+    const Detection& det = observation.detections[d];
+    if (!det.found || !det.point.allFinite()) continue;
+    const Eigen::Vector2d at = odometry_pose_ * det.point.cast<double>();
+    int best = -1;
+    double best_d = options_.innovation_object_radius_m;
+    for (size_t k = 0; k < evidence_objects_.size(); ++k) {
+      const double dist = (evidence_objects_[k].position - at).norm();
+      if (dist <= best_d) best = static_cast<int>(k), best_d = dist;
+    }
+    if (best < 0) {
+      evidence_objects_.push_back({at, 0, driven_m_});
+      best = static_cast<int>(evidence_objects_.size()) - 1;
+    }
+    EvidenceObject& o = evidence_objects_[best];
+    const bool first_this_frame = std::find(counted.begin(), counted.end(), best) == counted.end();
+    const int before = first_this_frame ? o.frames : o.frames - 1;
+    weight[d] = information(before + 1) - information(before);
+    if (first_this_frame) {
+      ++o.frames;
+      counted.push_back(best);
+    }
+    o.position = at;  // it is where it was last seen (the odometry drifts slowly)
+    o.driven_m = driven_m_;
+  }
+  *weighted = observation;
+  weighted->weighted_by_object = true;
+  for (LandmarkObservation& l : weighted->landmarks) {
+    if (l.detection >= 0 && l.detection < static_cast<int>(weight.size())) l.evidence_weight = weight[l.detection];
+  }
+  return weighted;
 }
 
 void ParticleFilter::NoteExplained(const std::vector<Eigen::Vector2d>& landmarks) {

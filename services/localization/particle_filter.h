@@ -153,6 +153,23 @@ struct FilterOptions {
   double lost_log_odds = 4.6;
   double innovation_memory_m = 30.0;
   double innovation_object_radius_m = 5.0;
+  // Evidence counted once per object, not once per frame (landmark terms only). A match's error
+  // has a part that persists while the car sees the same object (the map's click error for its
+  // landmark; a wrong object of a similar look stays wrong) and a part new in every frame (where
+  // perception's point falls on it). With the persistent share ρ of the error's variance, n frames
+  // of one object carry the information of N(n) = n / (1 + (n − 1)ρ) independent ones (the
+  // variance of a mean of equicorrelated errors), so the k-th frame of an object weighs its
+  // landmark terms by N(k) − N(k − 1): 1 for the first, → 0 after (an object counts at most 1/ρ
+  // times however long it stays in view). Objects are the frame's detections placed in the
+  // odometry frame (no estimate needed: a global start's set has no single pose), the same object
+  // within innovation_object_radius_m and innovation_memory_m of driving. The frame's
+  // displacement factor (ObservationOptions::evidence_length_m) then applies to the road and miss
+  // terms only. Before, a landmark in view over 30 m counted 15 times with one click error, and a
+  // set whose along-track error a single misplaced landmark explained stayed tight on it.
+  // ρ from the measured errors: landmark click σ 3 m (the map) against perception's per-frame
+  // scatter of about 0.8 m (docs/localization.md): 9 / (9 + 0.64) ≈ 0.93. ρ in [0, 1].
+  bool object_evidence = false;
+  double object_correlation = 0.93;
   double alpha_slow = 0.001;  // α_slow of Table 8.3: w_slow += α_slow (w_avg − w_slow)
   double alpha_fast = 0.1;    // α_fast of Table 8.3 (0 < α_slow < α_fast ≤ 1)
   // While LOST, each update replaces max(recovery_fraction, 1 − w_fast/w_slow) of the set (at most
@@ -296,6 +313,17 @@ class ParticleFilter {
     double driven_m;
   };
   std::vector<SeenObject> seen_objects_;  // counted by the sequential test within its memory
+  // object_evidence: the odometry's own pose (the deltas composed since initialization) and the
+  // objects seen in that frame, with the frames each was seen in.
+  geo::Pose2 odometry_pose_;
+  struct EvidenceObject {
+    Eigen::Vector2d position;  // odometry frame
+    int frames;
+    double driven_m;
+  };
+  std::vector<EvidenceObject> evidence_objects_;
+  // Sets each landmark observation's evidence_weight from the objects; the weighted copy's owner.
+  const Observation* WeighByObject(const Observation& observation, Observation* weighted);
   std::optional<Particle> probe_;
   std::optional<ProbeScore> last_probe_;
 };

@@ -710,6 +710,88 @@ TEST(ParticleFilter, SameSeedSameParticles) {
   EXPECT_NE(a[0].x, c[0].x);
 }
 
+// Records the evidence weights the filter gives each landmark observation.
+class WeightRecorder : public ObservationModel {
+ public:
+  explicit WeightRecorder(std::shared_ptr<std::vector<std::vector<double>>> seen) : seen_(std::move(seen)) {}
+  std::string name() const override { return "test-weights"; }
+  bool uses_observations() const override { return true; }
+  absl::Status LogWeights(const std::vector<Particle>& particles, const Observation& observation,
+                          std::vector<double>* out) const override {
+    std::vector<double> w;
+    for (const LandmarkObservation& l : observation.landmarks) w.push_back(l.evidence_weight);
+    EXPECT_TRUE(observation.weighted_by_object);
+    seen_->push_back(std::move(w));
+    out->assign(particles.size(), 0.0);
+    return absl::OkStatus();
+  }
+
+ private:
+  std::shared_ptr<std::vector<std::vector<double>>> seen_;
+};
+
+// A static object in view for many frames counts N(n) = n / (1 + (n − 1)ρ) frames' worth in all: its
+// first frame weighs 1, the later ones what a persistent error leaves them; two queries landing on
+// one object share its frames; an object not seen for innovation_memory_m is new again.
+TEST(ParticleFilter, EvidenceCountsOncePerObject) {
+  auto seen = std::make_shared<std::vector<std::vector<double>>>();
+  FilterOptions o;
+  o.particles = 50;
+  o.object_evidence = true;
+  o.object_correlation = 0.8;
+  o.innovation_memory_m = 30;
+  auto f = ParticleFilter::Create(o, std::make_unique<WeightRecorder>(seen), Ladder());
+  ASSERT_TRUE(f.ok()) << f.status();
+  ASSERT_TRUE((*f)->InitializeAround(geo::Pose2(0, 0, 0), 0.01 * Eigen::Matrix3d::Identity()).ok());
+  // The car drives 1 m per frame along x; the object stands at x = 25, 3 m left; a second query
+  // matches the same point; a third detection is a different object that appears at frame 5.
+  const auto frame = [](int t) {
+    Observation obs;
+    const Eigen::Vector2f object(25.0f - t, 3.0f);
+    obs.detections = {{0.5f, object, true}, {0.4f, object + Eigen::Vector2f(0.3f, 0.0f), true},
+                      {0.5f, Eigen::Vector2f(40.0f - t, -4.0f), t >= 5}};
+    for (int d = 0; d < 3; ++d) {
+      LandmarkObservation l;
+      l.matched = obs.detections[d].found;
+      l.matched_point = obs.detections[d].point;
+      l.similarity = obs.detections[d].similarity;
+      l.detection = d;
+      obs.landmarks.push_back(l);
+    }
+    return obs;
+  };
+  double total = 0;
+  for (int t = 1; t <= 20; ++t) {
+    ASSERT_TRUE((*f)->Predict(geo::Pose2(1, 0, 0)).ok());
+    const Observation obs = frame(t);
+    ASSERT_TRUE((*f)->Update(&obs).ok());
+    const std::vector<double>& w = seen->back();
+    ASSERT_EQ(w.size(), 3u);
+    EXPECT_DOUBLE_EQ(w[0], w[1]) << "one object, one count per frame (frame " << t << ")";
+    total += w[0];
+    if (t == 5) {
+      EXPECT_DOUBLE_EQ(w[2], 1.0) << "a new object's first frame counts whole";
+    }
+  }
+  EXPECT_DOUBLE_EQ(seen->front()[0], 1.0);
+  EXPECT_NEAR(total, 20.0 / (1.0 + 19.0 * 0.8), 1e-9);
+  EXPECT_LT(total, 1.0 / 0.8);
+
+  // Driven past and out of memory (30 m without it): seen again, it is new.
+  for (int t = 0; t < 40; ++t) ASSERT_TRUE((*f)->Predict(geo::Pose2(1, 0, 0)).ok());
+  Observation again;
+  again.detections = {{0.5f, Eigen::Vector2f(-35.0f, 3.0f), true}};
+  LandmarkObservation l;
+  l.matched = true, l.matched_point = again.detections[0].point, l.similarity = 0.5f, l.detection = 0;
+  again.landmarks.push_back(l);
+  ASSERT_TRUE((*f)->Update(&again).ok());
+  EXPECT_DOUBLE_EQ(seen->back()[0], 1.0);
+
+  o.object_correlation = 1.5;
+  EXPECT_EQ(ParticleFilter::Create(o, std::make_unique<WeightRecorder>(seen), Ladder()).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
 TEST(ParticleFilter, TimingPredictUpdate10k) {
   Drive drive(Ladder(), {100, 0});
   FilterOptions o;

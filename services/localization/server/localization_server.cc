@@ -80,6 +80,7 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
            {"filter.lost_log_odds", &filter.lost_log_odds},
            {"filter.innovation_memory_m", &filter.innovation_memory_m},
            {"filter.innovation_object_radius_m", &filter.innovation_object_radius_m},
+           {"filter.object_correlation", &filter.object_correlation},
            {"observation.lambda", &obs.lambda},
            {"observation.esdf_clamp_m", &obs.esdf_clamp_m},
            {"observation.esdf_road_cap_m", &obs.esdf_road_cap_m},
@@ -116,6 +117,7 @@ absl::StatusOr<LocalizationServerConfig> LocalizationServerConfigFrom(const Conf
                             c.GetBool("filter.adaptive_global_count", filter.adaptive_global_count));
   ALTPILOT_ASSIGN_OR_RETURN(filter.scale_after_confirmation,
                             c.GetBool("filter.scale_after_confirmation", filter.scale_after_confirmation));
+  ALTPILOT_ASSIGN_OR_RETURN(filter.object_evidence, c.GetBool("filter.object_evidence", filter.object_evidence));
   ALTPILOT_ASSIGN_OR_RETURN(v, c.GetInt("filter.global_particles", filter.global_particles));
   if (auto s = InRange("filter.global_particles", v, 0, 1000000); !s.ok()) return s;
   filter.global_particles = static_cast<int>(v);

@@ -116,6 +116,9 @@ absl::StatusOr<LocalizerOptions> FromProto(const v1::SessionConfig& c, const Loc
       [](double v) { return v <= 1e6; }, &fo.global_particles));
   if (f.has_adaptive_global_count()) fo.adaptive_global_count = f.adaptive_global_count();
   if (f.has_scale_after_confirmation()) fo.scale_after_confirmation = f.scale_after_confirmation();
+  if (f.has_object_evidence()) fo.object_evidence = f.object_evidence();
+  chain(Set(f.has_object_correlation(), f.object_correlation(), "filter.object_correlation", "[0, 1]", kFraction,
+            &fo.object_correlation));
   MotionOptions& m = fo.motion;
   chain(Set(f.has_motion_alpha1(), f.motion_alpha1(), "filter.motion_alpha1", ">= 0", kNonNegative, &m.alpha1));
   chain(Set(f.has_motion_alpha2(), f.motion_alpha2(), "filter.motion_alpha2", ">= 0", kNonNegative, &m.alpha2));
