@@ -587,6 +587,10 @@ components:
       additionalProperties: false
       description: protobuf message altpilot.v1.MissionStatus (JSON mapping)
       properties:
+        collisions:
+          format: uint32
+          minimum: 0
+          type: integer
         command:
           $ref: "#/components/schemas/ControlCommand"
         distanceM:

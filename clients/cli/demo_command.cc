@@ -261,7 +261,8 @@ absl::Status RunDemo(const DemoFlags& f) {
   std::cout << "result   " << r->state << (r->reached ? ", reached" : ", NOT reached") << ": stopped "
             << r->final_goal_error_m << " m from the goal (truth) after " << r->distance_m << " m on a "
             << r->route_length_m << " m route; converged after " << r->converged_after_m << " m"
-            << (f.known_start ? "" : " from a global start") << "; mean position error " << r->ape_mean_m << " m\n";
+            << (f.known_start ? "" : " from a global start") << "; mean position error " << r->ape_mean_m << " m; "
+            << r->collisions << " collisions\n";
   std::cout << "speed    " << r->ticks << " ticks, " << r->sim_s << " s simulated in " << r->wall_s << " s ("
             << (r->wall_s > 0 ? r->sim_s / r->wall_s : 0) << "x real time); tick p50 "
             << r->latency.value("tick", nlohmann::json::object()).value("p50", 0.0) << " ms\n";

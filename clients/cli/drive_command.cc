@@ -81,7 +81,7 @@ absl::Status Run(const DriveFlags& f) {
   log << "result   " << r->state << (r->reached ? " (reached)" : " (not reached)") << ": " << r->final_goal_error_m
       << " m from the goal (truth), mean position error " << r->ape_mean_m << " m over " << r->distance_m
       << " m driven, " << r->ticks << " ticks, " << r->sim_s << " s simulated in " << r->wall_s << " s ("
-      << (r->wall_s > 0 ? r->sim_s / r->wall_s : 0) << "x real time)\n";
+      << (r->wall_s > 0 ? r->sim_s / r->wall_s : 0) << "x real time), " << r->collisions << " collisions\n";
   if (f.json) std::cout << r->ToJson().dump() << std::endl;
   if (r->state != "ARRIVED") return absl::AbortedError(absl::StrCat("mission ended ", r->state, ": ", r->reason));
   return absl::OkStatus();

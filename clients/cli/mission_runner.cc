@@ -120,6 +120,7 @@ nlohmann::json MissionResult::ToJson() const {
   j["route_length_m"] = route_length_m;
   j["converged_after_m"] = converged_after_m < 0 ? nlohmann::json(nullptr) : nlohmann::json(converged_after_m);
   j["ticks"] = ticks;
+  j["collisions"] = collisions;
   j["sim_s"] = sim_s;
   j["wall_s"] = wall_s;
   j["sim_to_wall"] = wall_s > 0 ? sim_s / wall_s : 0.0;
@@ -407,6 +408,7 @@ absl::StatusOr<MissionResult> RunMission(const MissionSpec& spec, Stack& stack, 
   r.state = StateName(st.state());
   r.reason = st.reason();
   r.ticks = st.tick();
+  r.collisions = st.collisions();
   r.sim_s = st.time_s();
   r.distance_m = st.truth_distance_m();
   r.route_length_m = st.route_length_m();

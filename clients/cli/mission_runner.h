@@ -72,6 +72,7 @@ struct MissionResult {
   double final_goal_error_m = 0, ape_mean_m = 0, distance_m = 0, route_length_m = 0;
   double converged_after_m = -1;  // driven (truth) until median-free convergence test first passed
   uint64_t ticks = 0;
+  uint32_t collisions = 0;  // the vehicle's collision sensor (MissionStatus.collisions)
   double sim_s = 0, wall_s = 0;
   geo::Pose2 start;
   Eigen::Vector2d goal = Eigen::Vector2d::Zero();

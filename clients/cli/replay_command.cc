@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -25,6 +26,8 @@ namespace {
 struct ReplayFlags {
   std::string file, method;
   bool json = false;
+  bool trace = false;
+  std::vector<std::string> overrides;  // localization config on top of the recorded drive's
 };
 
 // The first pass: the drive's settings, its map and the channels' topics.
@@ -103,6 +106,14 @@ absl::Status Run(const ReplayFlags& f) {
   if (auto it = rec->settings.find("localization_overrides"); it != rec->settings.end() && !it->second.empty()) {
     overrides = absl::StrSplit(it->second, '\n');
   }
+  for (const std::string& o : f.overrides) {
+    if (o.rfind("localization.", 0) != 0) {
+      return absl::InvalidArgumentError(absl::StrCat("replay --set ", o, ": replay re-runs localization only; "
+                                                     "its keys start with localization."));
+    }
+  }
+  for (const std::string& o : LocalizationOverrides(f.overrides)) overrides.push_back(o);
+  if (auto s = eval::ValidateLocalizationOverrides(overrides); !s.ok()) return s;
   auto backend = eval::MakeInProcessBackend(overrides);
   if (!backend.ok()) return backend.status();
   // The car's map, as the drive's services loaded it: from a file.
@@ -191,6 +202,15 @@ absl::Status Run(const ReplayFlags& f) {
       if (st.tick() > 0 && st.has_truth()) {
         score.Add(estimate, st.truth_pose(), st.truth_distance_m());
         distance_m = st.truth_distance_m();
+        if (f.trace) {
+          const auto& e = estimate.pose().pose();
+          const auto& g = st.truth_pose();
+          std::fprintf(stderr, "trace tick=%llu d=%.1f err=%.2f var=%.2f scale=%.3f health=%s rec=%d n=%u\n",
+                       static_cast<unsigned long long>(st.tick()), st.truth_distance_m(),
+                       std::hypot(e.x() - g.x(), e.y() - g.y()), estimate.position_variance_m2(),
+                       estimate.odometry_scale(), v1::LocalizationHealth_Name(estimate.health()).c_str(),
+                       estimate.recovering() ? 1 : 0, estimate.particle_count());
+        }
       }
     }
     return absl::OkStatus();
@@ -233,6 +253,12 @@ void RegisterReplayCommand(CLI::App& app) {
   cmd->add_flag("--json", f->json,
                 "Print one JSON object (the last line): ape_mean_m, distance_m, converged_after_m, "
                 "ticks, wall_s, max_estimate_difference_m");
+  cmd->add_option("--set", f->overrides,
+                  "Localization config override key.path=value on top of the recorded drive's (repeatable), "
+                  "e.g. --set localization.filter.motion_scale_walk_sd=0.005: the same frames under other settings");
+  cmd->add_flag("--trace", f->trace,
+                "One stderr line per tick: distance driven, error against the truth, spread, odometry scale, "
+                "health, recovering, particles");
   cmd->callback([f] { Exit(Run(*f)); });
 }
 

@@ -53,6 +53,7 @@ absl::StatusOr<RunRecord> RunClosedLoop(const RunSpec& spec, const Scenario& sce
   record.trace.clear();  // the figures plot open-loop runs only
   record.distance_m = r->distance_m;
   record.reach_m = r->final_goal_error_m;
+  record.collisions = r->collisions;
   record.state = r->state;
   record.reason = r->reason;
   record.wall_s = r->wall_s;

@@ -78,6 +78,7 @@ struct RunRecord {
   std::optional<bool> converged;
   std::optional<double> converge_m;
   std::optional<double> reach_m;               // closed loop: final truth position → goal
+  std::optional<double> collisions;            // closed loop: the vehicle's collision sensor's count
   std::string state;                           // closed loop: ARRIVED / FAILED / ...
   std::string reason;                          // closed loop: why the mission ended (the pilot's words)
   std::string error;                           // the run could not be carried out (why)

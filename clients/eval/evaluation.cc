@@ -371,7 +371,7 @@ std::string ResultsCsv(const std::vector<RunRecord>& records) {
   out << "map,method,mode,noise_pct,warp_m,fp_pct,fn_pct,landmark_noise_m,seed,scenario,goal_category,"
          "route_length_m,distance_m,ape_m,ape_median_m,max_error_m,recall_at_1,recall_at_3,recall_at_5,dclr_5_m,"
          "dclr_10_m,dclr_20_m,truth_dclr_10_m,variance_m2,inside_95_pct,confident_wrong_ticks,lost,converged,"
-         "converge_m,reach_m,state,reason,error,wall_s"
+         "converge_m,reach_m,collisions,state,reason,error,wall_s"
       << (phased ? ",phase\n" : "\n");
   for (const RunRecord& r : records) {
     const RunSpec& s = r.spec;
@@ -387,7 +387,7 @@ std::string ResultsCsv(const std::vector<RunRecord>& records) {
         << (r.confident_wrong_ticks ? absl::StrCat(static_cast<int64_t>(*r.confident_wrong_ticks)) : "") << ','
         << (measured ? (r.went_lost ? "1" : "0") : "") << ','
         << (r.converged ? (*r.converged ? "1" : "0") : "") << ',' << Cell(r.converge_m) << ',' << Cell(r.reach_m)
-        << ',' << CsvText(r.state) << ',' << CsvText(r.reason) << ',' << CsvText(r.error) << ','
+        << ',' << (r.collisions ? absl::StrCat(static_cast<int64_t>(*r.collisions)) : "") << ',' << CsvText(r.state) << ',' << CsvText(r.reason) << ',' << CsvText(r.error) << ','
         << absl::StrFormat("%.1f", r.wall_s);
     if (phased) out << ',' << s.phase;
     out << '\n';

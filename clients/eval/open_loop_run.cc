@@ -93,8 +93,8 @@ void TraceMatches(const RunSpec& spec, const v1::ResetResponse& world, const v1:
       continue;
     }
     const Eigen::Vector2d to = g.inverse() * object;
-    std::fprintf(stderr, "match %s s=%d tag=%s cos=%.3f range=%.2f true_range=%.2f dr=%.2f dbearing=%.4f\n",
-                 spec.map.c_str(), spec.scenario, tag.c_str(), m.cosine(), local.norm(), to.norm(),
+    std::fprintf(stderr, "match %s s=%d tag=%s cos=%.3f range=%.2f z=%.2f true_range=%.2f dr=%.2f dbearing=%.4f\n",
+                 spec.map.c_str(), spec.scenario, tag.c_str(), m.cosine(), local.norm(), m.position().z(), to.norm(),
                  local.norm() - to.norm(), std::remainder(std::atan2(local.y(), local.x()) - std::atan2(to.y(), to.x()),
                                                           2 * M_PI));
   }

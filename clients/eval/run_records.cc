@@ -48,6 +48,7 @@ constexpr NamedMetric kMetrics[] = {
     {"variance_m2", &RunRecord::variance_m2},
     {"converge_m", &RunRecord::converge_m},
     {"reach_m", &RunRecord::reach_m},
+    {"collisions", &RunRecord::collisions},
 };
 
 json ToJson(const RunRecord& r) {

@@ -28,3 +28,4 @@ mission:
   max_localizing_m: 400             # FAILED when (re)localizing has not succeeded within this much driving
   max_outage_s: 60                  # FAILED after this long stopped without a service's answer (it resumes before)
   max_blocked_s: 30                 # standing this long with no feasible trajectory: drop the route, relocalize
+  end_on_collision: false           # a collision (the vehicle's collision sensor) fails the mission (false: counted in the status)

@@ -74,6 +74,14 @@ TickDecision MissionMachine::Step(const TickInput& in) {
     d.drive = DriveMode::kStop;
     return d;
   }
+  if (config_.end_on_collision && !in.collision.empty()) {
+    state_ = MissionState::kFailed;
+    d.state = state_;
+    d.drive = DriveMode::kStop;
+    d.safe_stop = true;
+    d.reason = absl::StrCat("the car collided with ", in.collision, " after ", in.distance_m, " m");
+    return d;
+  }
   if (in.have_route) planned_ = true;
   std::string replan_note;
   if (!in.route_error.empty()) {
@@ -105,7 +113,7 @@ TickDecision MissionMachine::Step(const TickInput& in) {
     if (in.time_s - outage_since_s_ > config_.max_outage_s) {
       state_ = MissionState::kFailed;
       d.state = state_;
-      d.reason = absl::StrCat("stopped for ", config_.max_outage_s, " s without a service's answer: ", d.reason);
+      d.reason = absl::StrCat("stopped for ", config_.max_outage_s, " s without every service's answer: ", d.reason);
     }
     return d;
   }

@@ -62,6 +62,11 @@ struct MissionConfig {
   // candidate leave the perceived road), so the route is dropped and the car relocalizes by
   // creeping (perception alone), then plans again — instead of standing until max_sim_s.
   double max_blocked_s = 30.0;
+  // A collision (the vehicle's collision sensor) ends the mission FAILED. Off by default: the
+  // planner keeps the body clear of what perception's ESDF sees, not yet of every object (a sign
+  // pole at the curb, a parked car beside a drifted estimate), and the simulator has no contact
+  // physics; the mission's `collisions` count shows how often.
+  bool end_on_collision = false;
 };
 
 absl::Status ValidateMissionConfig(const MissionConfig& config);
@@ -73,6 +78,9 @@ struct TickInput {
   double distance_m = 0;  // driven since the mission started (odometry)
   // A service that did not answer this tick (empty: all answered), with the error.
   std::string service_failure;
+  // The vehicle's collision sensor: what the body touches (empty: nothing). Ends the mission with
+  // MissionConfig::end_on_collision.
+  std::string collision;
   bool have_estimate = false;
   localization::Health health = localization::Health::kLocalizing;
   Eigen::Vector2d estimate = Eigen::Vector2d::Zero();

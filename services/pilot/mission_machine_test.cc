@@ -60,6 +60,27 @@ TEST(MissionMachine, LocalizesThenPlansThenDrivesThenArrivesOnTheEstimate) {
   EXPECT_EQ(m.Step(in).state, MissionState::kArrived) << "terminal states stay";
 }
 
+TEST(MissionMachine, ACollisionEndsTheMissionWhateverElseHappenedWhenConfiguredTo) {
+  MissionMachine counting({});
+  TickInput in = StartDriving(counting);
+  ASSERT_EQ(counting.Step(in).state, MissionState::kDriving);
+  in.collision = "bench";
+  EXPECT_EQ(counting.Step(in).state, MissionState::kDriving) << "by default a collision is counted, not an end";
+
+  MissionConfig c;
+  c.end_on_collision = true;
+  MissionMachine m(c);
+  in = StartDriving(m);
+  ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
+  in.distance_m = 120;
+  in.collision = "a building";
+  in.service_failure = "perception at 127.0.0.1:1 refused the request: the frame's LiDAR scan is empty";
+  const TickDecision d = m.Step(in);
+  EXPECT_EQ(d.state, MissionState::kFailed);
+  EXPECT_EQ(d.drive, DriveMode::kStop);
+  EXPECT_EQ(d.reason, "the car collided with a building after 120 m") << "the collision, not what followed from it";
+}
+
 TEST(MissionMachine, FailSafeStopsAndResumes) {
   MissionMachine m({});
   TickInput in = StartDriving(m);
@@ -219,7 +240,7 @@ TEST(MissionMachine, AnOutageThatDoesNotClearEndsTheMission) {
   MissionMachine m(c);
   TickInput in = StartDriving(m);
   ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
-  in.service_failure = "perception at 127.0.0.1:1 did not answer: LiDAR scan is empty (error)";
+  in.service_failure = "perception at 127.0.0.1:1 refused the request: the frame's LiDAR scan is empty (INVALID_ARGUMENT)";
   for (double t = 1; t <= 9; t += 1) {  // a stop, then a wait
     in.time_s = t;
     const TickDecision d = m.Step(in);
@@ -235,7 +256,7 @@ TEST(MissionMachine, AnOutageThatDoesNotClearEndsTheMission) {
   in.time_s = 25.1;
   const TickDecision d = m.Step(in);
   EXPECT_EQ(d.state, MissionState::kFailed);
-  EXPECT_NE(d.reason.find("stopped for 10 s without a service's answer: perception: again"), std::string::npos)
+  EXPECT_NE(d.reason.find("stopped for 10 s without every service's answer: perception: again"), std::string::npos)
       << d.reason;
 }
 

@@ -117,6 +117,9 @@ absl::StatusOr<SensorFrame> Simulator::Step(const ControlCommand& command, doubl
   state_ = StepVehicle(state_, command, dt, scenario_.vehicle);
   distance_m_ += (state_.pose.translation() - before.translation()).norm();
   time_s_ += dt;
+  std::optional<Collision> now = FindCollision(*world_, state_.pose, scenario_.vehicle);
+  if (now && (!collision_ || collision_->object != now->object || collision_->what != now->what)) ++collisions_;
+  collision_ = std::move(now);
   return Sense();
 }
 
@@ -127,6 +130,7 @@ absl::Status Simulator::Teleport(const geo::Pose2& pose) {
   if (auto st = CheckOnRoad(world_->map(), pose, scenario_.max_start_off_road_m); !st.ok()) return st;
   state_.pose = pose;
   state_.speed_m_s = 0.0;
+  collision_ = FindCollision(*world_, state_.pose, scenario_.vehicle);  // a contact there is not a new one
   last_sensed_pose_ = pose;
   last_sensed_time_s_ = time_s_;
   return absl::OkStatus();
@@ -137,6 +141,8 @@ SensorFrame Simulator::Sense() {
   f.sequence = sequence_++;
   f.time_s = time_s_;
   f.speed_m_s = odometry_->CorruptSpeed(state_.speed_m_s);
+  if (collision_) f.collision = collision_->what;
+  f.collisions = collisions_;
   const double dt = time_s_ - last_sensed_time_s_;
   f.odometry_delta = odometry_->Corrupt(geo::Between(last_sensed_pose_, state_.pose), dt > 0 ? dt : 0.1);
   last_sensed_pose_ = state_.pose;

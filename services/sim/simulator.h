@@ -12,6 +12,7 @@
 #include "absl/status/statusor.h"
 #include "common/geo/geodesy.h"
 #include "common/text/text_encoder.h"
+#include "services/sim/collision.h"
 #include "services/sim/given_map.h"
 #include "services/sim/map_corruption.h"
 #include "services/sim/odometry_model.h"
@@ -57,6 +58,10 @@ struct SensorFrame {
   QuantizedFeatureImage features;  // what the camera's vision-language model delivers
   geo::Pose2 odometry_delta;
   double speed_m_s = 0.0;
+  // The collision sensor: what the body touches now (empty: nothing), and how many collisions
+  // the run has had (a step that touches an object the step before did not).
+  std::string collision;
+  uint32_t collisions = 0;
 };
 
 // An object of a landmark kind in the world (distractors excluded), for evaluation.
@@ -86,7 +91,9 @@ class Simulator {
   // off-road start, NOT_FOUND / INVALID_ARGUMENT for map files as RoadMap::Load.
   static absl::StatusOr<std::unique_ptr<Simulator>> Create(const Scenario& scenario);
 
-  // Advances by dt (> 0, <= 1 s) under `command`, then senses.
+  // Advances by dt (> 0, <= 1 s) under `command`, then senses. The body's contacts with objects
+  // and buildings (FindCollision) are sensed and counted; the vehicle has no contact physics (it
+  // drives through, as CARLA's leaderboard counts an infraction and the run goes on).
   absl::StatusOr<SensorFrame> Step(const ControlCommand& command, double dt);
   // Senses at the current state without moving (the first frame of a run).
   SensorFrame Sense();
@@ -96,6 +103,9 @@ class Simulator {
   absl::Status Teleport(const geo::Pose2& pose);
 
   Truth truth() const;
+  // What the body touches now, and the collisions so far.
+  const std::optional<Collision>& collision() const { return collision_; }
+  uint32_t collisions() const { return collisions_; }
   const World& world() const { return *world_; }
   // The transform that moves the truth onto the given map (scale, warp, frame shift).
   const CorruptionTransform& corruption() const { return transform_; }
@@ -128,6 +138,8 @@ class Simulator {
   double time_s_ = 0.0;
   double distance_m_ = 0.0;
   std::vector<SurfaceClass> last_point_class_;
+  std::optional<Collision> collision_;
+  uint32_t collisions_ = 0;
   std::vector<int> last_point_object_;
   double build_ms_ = 0.0;
 };

@@ -79,7 +79,16 @@ absl::Status ValidateVehicleOptions(const VehicleOptions& options) {
   if (auto s = CheckOption("max_accel_m_s2", options.max_accel_m_s2, true); !s.ok()) return s;
   if (auto s = CheckOption("max_brake_m_s2", options.max_brake_m_s2, false); !s.ok()) return s;
   if (auto s = CheckOption("max_speed_m_s", options.max_speed_m_s, false); !s.ok()) return s;
-  return CheckOption("drag_per_s", options.drag_per_s, true);
+  if (auto s = CheckOption("drag_per_s", options.drag_per_s, true); !s.ok()) return s;
+  if (auto s = CheckOption("length_m", options.length_m, false); !s.ok()) return s;
+  if (auto s = CheckOption("width_m", options.width_m, false); !s.ok()) return s;
+  if (auto s = CheckOption("rear_overhang_m", options.rear_overhang_m, true); !s.ok()) return s;
+  if (options.length_m > 30 || options.width_m > 5 || options.rear_overhang_m >= options.length_m) {
+    return absl::InvalidArgumentError(absl::StrCat("vehicle footprint ", options.length_m, " x ", options.width_m,
+                                                   " m with rear overhang ", options.rear_overhang_m,
+                                                   " m: need length <= 30 m, width <= 5 m, overhang < length"));
+  }
+  return absl::OkStatus();
 }
 
 // Per sub-step of length h (n = ceil(dt / 10 ms) equal sub-steps):

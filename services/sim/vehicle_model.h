@@ -25,6 +25,11 @@ struct VehicleOptions {
   double max_brake_m_s2 = 6.0;        // at brake = 1
   double max_speed_m_s = 15.0;
   double drag_per_s = 0.02;           // rolling resistance + drag as a fraction of speed per second
+  // The body's footprint, for collisions (services/sim/collision.h): a box of length × width whose
+  // rear end is rear_overhang_m behind the rear axle (a compact car's).
+  double length_m = 4.6;
+  double width_m = 1.85;
+  double rear_overhang_m = 0.95;
 };
 
 absl::Status ValidateVehicleOptions(const VehicleOptions& options);

@@ -92,9 +92,19 @@ v1::InitializeRequest Resume(const v1::InitializeRequest& first, const v1::PoseE
   return init;
 }
 
+// A service's failure this tick. "did not answer" is reserved for the transport's failures (the
+// link down, a deadline, the service gone); a service that answered with an error refused the
+// request, which a link cannot explain.
 std::string Failure(const char* service, const std::string& address, const grpc::Status& st) {
+  const absl::StatusCode code = rpc::FromGrpcStatus(st).code();
+  const bool no_answer = code == absl::StatusCode::kUnavailable || code == absl::StatusCode::kDeadlineExceeded ||
+                         code == absl::StatusCode::kCancelled || code == absl::StatusCode::kUnknown;
+  if (!no_answer) {
+    return absl::StrCat(service, " at ", address, " refused the request: ", st.error_message(), " (",
+                        absl::StatusCodeToString(code), ")");
+  }
   return absl::StrCat(service, " at ", address, " did not answer: ", st.error_message(), " (",
-                      rpc::FromGrpcStatus(st).code() == absl::StatusCode::kDeadlineExceeded ? "deadline" : "error", ")");
+                      code == absl::StatusCode::kDeadlineExceeded ? "deadline" : "error", ")");
 }
 
 // The mission's options with defaults filled in; INVALID_ARGUMENT naming the field.
@@ -253,6 +263,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     absl::MutexLock lock(&mu_);
     status = current_;
   }
+  status.set_collisions(0);
   const auto finish = [&](MissionState state, const std::string& reason) {
     status.set_state(ToProto(state));
     status.set_reason(reason);
@@ -312,6 +323,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   double remaining_m = -1;  // the planner's last remaining distance on the current route
   v1::Point2 goal_on_road;
   double distance = 0, t0 = -1;
+  uint32_t collisions0 = 0;  // the vehicle's collision count when the mission started
   int vehicle_failures = 0;
   bool vehicle_gone = false;  // the mission failed because the vehicle stopped answering
   bool first_plan = true;
@@ -349,7 +361,15 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       }
       vehicle_failures = 0;
     }
-    if (t0 < 0) t0 = frame.time_s();
+    if (t0 < 0) {
+      t0 = frame.time_s();
+      collisions0 = frame.collisions();
+    }
+    if (frame.collisions() - collisions0 > status.collisions()) {
+      ALTPILOT_LOG(WARNING) << "pilot: " << id << ": collision with " << frame.collision() << " after " << distance
+                            << " m (" << frame.collisions() - collisions0 << " in this mission)";
+      status.set_collisions(frame.collisions() - collisions0);
+    }
     distance += std::hypot(frame.odometry_delta().x(), frame.odometry_delta().y());
     if (o.report_truth()) {
       v1::Truth truth;
@@ -377,7 +397,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       have_perception = st.ok();
       if (!st.ok()) failure = Failure("perception", config_.perception, st);
     }
-    // 3. Localization: motion-only when perception did not answer.
+    // 3. Localization: motion-only without perception's result.
     v1::UpdateRequest up;
     up.set_session_id(id);
     missed_odometry = Compose(missed_odometry, frame.odometry_delta());
@@ -429,6 +449,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     in.speed_m_s = frame.speed_m_s();
     in.distance_m = distance;
     in.service_failure = failure;
+    in.collision = frame.collision();
     in.have_estimate = have_estimate;
     in.health = FromProto(estimate.health());
     in.estimate = {estimate.pose().pose().x(), estimate.pose().pose().y()};

@@ -128,6 +128,7 @@ absl::StatusOr<PilotServerConfig> PilotServerConfigFrom(const Config& c) {
   ALTPILOT_ASSIGN_OR_RETURN(m.max_localizing_m, c.GetDouble("mission.max_localizing_m", m.max_localizing_m));
   ALTPILOT_ASSIGN_OR_RETURN(m.max_outage_s, c.GetDouble("mission.max_outage_s", m.max_outage_s));
   ALTPILOT_ASSIGN_OR_RETURN(m.max_blocked_s, c.GetDouble("mission.max_blocked_s", m.max_blocked_s));
+  ALTPILOT_ASSIGN_OR_RETURN(m.end_on_collision, c.GetBool("mission.end_on_collision", m.end_on_collision));
   if (auto s = ValidateMissionConfig(m); !s.ok()) {
     return absl::InvalidArgumentError(absl::StrCat("mission: ", s.message()));
   }

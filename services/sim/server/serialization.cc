@@ -41,6 +41,8 @@ v1::SensorFrame ToProto(const SensorFrame& f, const Scenario& scenario) {
       static_cast<int64_t>(std::llround(f.time_s * 1e9)));
   out.set_time_s(f.time_s);
   out.set_speed_m_s(f.speed_m_s);
+  out.set_collision(f.collision);
+  out.set_collisions(f.collisions);
   *out.mutable_odometry_delta() = PoseToProto(f.odometry_delta);
   if (scenario.lidar_enabled) {
     auto* l = out.mutable_lidar();
