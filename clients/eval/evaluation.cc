@@ -387,7 +387,8 @@ std::string ResultsCsv(const std::vector<RunRecord>& records) {
         << (r.confident_wrong_ticks ? absl::StrCat(static_cast<int64_t>(*r.confident_wrong_ticks)) : "") << ','
         << (measured ? (r.went_lost ? "1" : "0") : "") << ','
         << (r.converged ? (*r.converged ? "1" : "0") : "") << ',' << Cell(r.converge_m) << ',' << Cell(r.reach_m)
-        << ',' << (r.collisions ? absl::StrCat(static_cast<int64_t>(*r.collisions)) : "") << ',' << CsvText(r.state) << ',' << CsvText(r.reason) << ',' << CsvText(r.error) << ','
+        << ',' << (r.collisions ? absl::StrCat(static_cast<int64_t>(*r.collisions)) : "") << ','
+        << CsvText(r.state) << ',' << CsvText(r.reason) << ',' << CsvText(r.error) << ','
         << absl::StrFormat("%.1f", r.wall_s);
     if (phased) out << ',' << s.phase;
     out << '\n';

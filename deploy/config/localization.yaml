@@ -40,7 +40,7 @@ filter:                             # services/localization/particle_filter.h
   confirm_tight_m: 50               # a hypothesis tight over this far of driving is confirmed without a landmark (0: landmarks only)
   confirm_mode_mass: 0.99           # ... when it holds at least this share of the posterior
   motion_scale_sd: 0.1              # prior sd of each particle's odometry-to-map scale ([0, 0.3]; covers ±30 %)
-  motion_scale_walk_sd: 0.002       # its random walk per √m driven
+  motion_scale_walk_sd: 0.005       # its random walk per √m driven
   scale_after_confirmation: true    # after a global start the scale enters the state when a pose is confirmed (false: from the start)
   sequential_innovation: true       # LOST by a sequential test over distinct objects (false: frames in a row)
   innovation_precision: 0.05        # P(a confident detection is explained | right pose); 0.9 near-oracle

@@ -38,8 +38,11 @@ struct MotionOptions {
   // meter: a bias no zero-mean α3 noise can follow between landmarks (the set drifts off, goes
   // LOST); with the scale in the state the landmarks select it. 0.1 covers ±30 %; 0 = odometry
   // is at map scale. Only models that observe the scale use it (ObservationModel::observes_scale).
+  // The walk is the scale's own variation along a drive (speed-dependent slip alone moves it by
+  // 0.2 % per m/s, i.e. about 2 % between a crawl and 10 m/s over tens of meters) and keeps the
+  // set's scales diverse enough to leave a wrong value (docs/localization.md, "The scale's walk").
   double scale_sd = 0.1;
-  double scale_walk_sd = 0.002;  // per √m
+  double scale_walk_sd = 0.005;  // per √m
 };
 
 // A scale drawn from the prior N(1, scale_sd), clamped to ±3 sd (two raw draws).

@@ -240,7 +240,8 @@ TEST(MissionMachine, AnOutageThatDoesNotClearEndsTheMission) {
   MissionMachine m(c);
   TickInput in = StartDriving(m);
   ASSERT_EQ(m.Step(in).state, MissionState::kDriving);
-  in.service_failure = "perception at 127.0.0.1:1 refused the request: the frame's LiDAR scan is empty (INVALID_ARGUMENT)";
+  in.service_failure =
+      "perception at 127.0.0.1:1 refused the request: the frame's LiDAR scan is empty (INVALID_ARGUMENT)";
   for (double t = 1; t <= 9; t += 1) {  // a stop, then a wait
     in.time_s = t;
     const TickDecision d = m.Step(in);
