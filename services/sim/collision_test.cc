@@ -119,6 +119,14 @@ TEST(Collision, TheSimulatorSensesAndCountsContacts) {
   ASSERT_TRUE(frame.ok());
   EXPECT_TRUE(frame->collision.empty());
   EXPECT_EQ(frame->collisions, 1u);
+  // A second run at the wall from the road, more than 5 m away: a second collision.
+  ASSERT_TRUE((*sim)->Teleport(geo::Pose2(20, 0, M_PI / 2)).ok());
+  for (int i = 0; i < 100 && frame->collision.empty(); ++i) {
+    frame = (*sim)->Step(go, 0.1);
+    ASSERT_TRUE(frame.ok());
+  }
+  EXPECT_EQ(frame->collision, "a building");
+  EXPECT_EQ(frame->collisions, 2u);
 }
 
 TEST(Collision, TheFootprintIsValidated) {

@@ -117,9 +117,16 @@ absl::StatusOr<SensorFrame> Simulator::Step(const ControlCommand& command, doubl
   state_ = StepVehicle(state_, command, dt, scenario_.vehicle);
   distance_m_ += (state_.pose.translation() - before.translation()).norm();
   time_s_ += dt;
-  std::optional<Collision> now = FindCollision(*world_, state_.pose, scenario_.vehicle);
-  if (now && (!collision_ || collision_->object != now->object || collision_->what != now->what)) ++collisions_;
-  collision_ = std::move(now);
+  collision_ = FindCollision(*world_, state_.pose, scenario_.vehicle);
+  if (collision_) {
+    // A contact with the object last touched, resumed within kSameContactM of driving, is the same
+    // collision (the probes leave gaps a pole can fall into for a frame).
+    const bool same = last_contact_m_ >= 0 && collision_->object == last_contact_object_ &&
+                      distance_m_ - last_contact_m_ <= kSameContactM;
+    if (!same) ++collisions_;
+    last_contact_object_ = collision_->object;
+    last_contact_m_ = distance_m_;
+  }
   return Sense();
 }
 
@@ -131,6 +138,10 @@ absl::Status Simulator::Teleport(const geo::Pose2& pose) {
   state_.pose = pose;
   state_.speed_m_s = 0.0;
   collision_ = FindCollision(*world_, state_.pose, scenario_.vehicle);  // a contact there is not a new one
+  if (collision_) {
+    last_contact_object_ = collision_->object;
+    last_contact_m_ = distance_m_;
+  }
   last_sensed_pose_ = pose;
   last_sensed_time_s_ = time_s_;
   return absl::OkStatus();

@@ -59,7 +59,8 @@ struct SensorFrame {
   geo::Pose2 odometry_delta;
   double speed_m_s = 0.0;
   // The collision sensor: what the body touches now (empty: nothing), and how many collisions
-  // the run has had (a step that touches an object the step before did not).
+  // the run has had (a contact with another object than the last one, or with the same one after
+  // more than 5 m clear of it).
   std::string collision;
   uint32_t collisions = 0;
 };
@@ -140,6 +141,9 @@ class Simulator {
   std::vector<SurfaceClass> last_point_class_;
   std::optional<Collision> collision_;
   uint32_t collisions_ = 0;
+  static constexpr double kSameContactM = 5.0;
+  int last_contact_object_ = -1;  // Collision::object of the last contact
+  double last_contact_m_ = -1;    // distance_m_ at it (-1: none yet)
   std::vector<int> last_point_object_;
   double build_ms_ = 0.0;
 };
