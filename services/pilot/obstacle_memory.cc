@@ -62,8 +62,10 @@ void ObstacleMemory::Forget(double now_s) {
   for (size_t i = 0; i < excess; ++i) cells_.erase(by_age[i].second);
 }
 
-perception::Grid ObstacleMemory::Apply(const perception::Grid& esdf) const {
-  if (esdf.rows <= 0 || esdf.cols <= 0 || esdf.data.size() != static_cast<size_t>(esdf.rows) * esdf.cols) return esdf;
+std::optional<perception::Grid> ObstacleMemory::Apply(const perception::Grid& esdf) const {
+  if (esdf.rows <= 0 || esdf.cols <= 0 || esdf.data.size() != static_cast<size_t>(esdf.rows) * esdf.cols) {
+    return std::nullopt;
+  }
   perception::Grid mask = esdf;
   for (float& v : mask.data) v = v > 0 ? 1.0f : 0.0f;
   const geo::Pose2 to_vehicle = pose_.inverse();
@@ -76,7 +78,8 @@ perception::Grid ObstacleMemory::Apply(const perception::Grid& esdf) const {
     changed = changed || m > 0;
     m = 0.0f;
   }
-  return changed ? perception::ComputeEsdf(mask) : esdf;
+  if (!changed) return std::nullopt;
+  return perception::ComputeEsdf(mask);
 }
 
 }  // namespace altpilot::pilot

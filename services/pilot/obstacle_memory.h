@@ -2,6 +2,7 @@
 #define ALTPILOT_SERVICES_PILOT_OBSTACLE_MEMORY_H_
 
 #include <cstdint>
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -42,8 +43,8 @@ class ObstacleMemory {
   void Clear();
 
   // The ESDF of `esdf`'s road (cells > 0) less the cells of remembered points within
-  // apply_range_m of the LiDAR: `esdf` itself when none falls on its road.
-  perception::Grid Apply(const perception::Grid& esdf) const;
+  // apply_range_m of the LiDAR; none when no such point falls on its road (`esdf` stands).
+  std::optional<perception::Grid> Apply(const perception::Grid& esdf) const;
 
   size_t size() const { return cells_.size(); }
 

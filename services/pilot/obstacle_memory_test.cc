@@ -39,13 +39,13 @@ TEST(ObstacleMemory, WhatWasSeenAheadIsBesideTheCarAfterItDroveOn) {
     memory.Move(geo::Pose2(1.0, 0.0, 0.0));
     memory.Add({}, 0.1 * (i + 1));
   }
-  const perception::Grid fused = memory.Apply(road);
+  const perception::Grid fused = memory.Apply(road).value();
   EXPECT_LE(At(fused, 1.0, -1.5), 0.15f) << "the car's side is where it was seen";
   EXPECT_NEAR(At(fused, 1.0, -0.5), 1.0, 0.1) << "a meter from it";
   EXPECT_GT(At(fused, 1.0, 2.0), 3.0f) << "the other side stays open";
   // Turned 90° left in place: the car is now to the right behind.
   memory.Move(geo::Pose2(0.0, 0.0, M_PI / 2));
-  const perception::Grid turned = memory.Apply(road);
+  const perception::Grid turned = memory.Apply(road).value();
   EXPECT_LE(At(turned, -1.5, -1.0), 0.15f);
 }
 
@@ -55,13 +55,13 @@ TEST(ObstacleMemory, OldFarAndBrokenMemoriesAreForgotten) {
   ObstacleMemory memory(o);
   const perception::Grid road = OpenRoad();
   memory.Add({{5.0f, 1.0f}}, 0.0);
-  EXPECT_LT(At(memory.Apply(road), 5.0, 1.0), 0.05f);
+  EXPECT_LT(At(memory.Apply(road).value(), 5.0, 1.0), 0.05f);
   memory.Add({}, 6.0);
   EXPECT_EQ(memory.size(), 0u) << "not seen again for longer than max_age_s";
   // Beyond apply_range_m it stays remembered but is not put into the frame (the frame sees it).
   memory.Add({{15.0f, 0.0f}}, 7.0);
   EXPECT_EQ(memory.size(), 1u);
-  EXPECT_GT(At(memory.Apply(road), 15.0, 0.0), 1.0f);
+  EXPECT_FALSE(memory.Apply(road));
   // Driven 40 m away from it: forgotten.
   memory.Move(geo::Pose2(-40.0, 0.0, 0.0));
   memory.Add({}, 8.0);
@@ -89,8 +89,7 @@ TEST(ObstacleMemory, BoundedAndUnchangedGridsPassThrough) {
   perception::Grid road = OpenRoad();
   ObstacleMemory off;
   off.Add({{-9.95f, 0.0f}}, 0.0);  // in the edge row
-  const perception::Grid same = off.Apply(road);
-  EXPECT_EQ(same.data, road.data);
+  EXPECT_FALSE(off.Apply(road)) << "the frame's grid stands";
   o.cell_m = 0;
   EXPECT_FALSE(ValidateObstacleMemoryOptions(o).ok());
 }

@@ -406,8 +406,10 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       if (!st.ok()) failure = Failure("perception", config_.perception, st);
     }
     obstacles.Move(geo::Pose2(frame.odometry_delta().x(), frame.odometry_delta().y(), frame.odometry_delta().theta()));
-    // The ESDF the car is driven by: the frame's, with the remembered obstacles put in.
+    // The ESDF the car is driven by: the frame's, with the remembered obstacles put in (`fused`
+    // when they changed it: only then is it sent to the planner in place of perception's).
     std::optional<perception::Grid> driving_grid;
+    bool fused = false;
     if (have_perception) {
       std::vector<Eigen::Vector2f> seen;
       for (int i = 0; i + 1 < perception.obstacle_samples_xy_size(); i += 2) {
@@ -416,7 +418,11 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       obstacles.Add(seen, frame.time_s());
       if (perception.has_esdf()) {
         auto grid = localization::server::GridFromProto(perception.esdf());
-        if (grid.ok()) driving_grid = obstacles.Apply(*grid);
+        if (grid.ok()) {
+          driving_grid = obstacles.Apply(*grid);
+          fused = driving_grid.has_value();
+          if (!fused) driving_grid = std::move(*grid);
+        }
       }
     }
     // 3. Localization: motion-only without perception's result.
@@ -537,7 +543,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       plan.set_route_id(route_id);
       *plan.mutable_pose() = estimate.pose();
       plan.set_speed_m_s(frame.speed_m_s());
-      if (driving_grid) {
+      if (fused) {
         *plan.mutable_esdf() = perception::server::ToProto(*driving_grid, perception::server::kEsdfQuantumM);
       } else if (have_perception) {
         *plan.mutable_esdf() = perception.esdf();
