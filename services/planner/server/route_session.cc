@@ -13,22 +13,30 @@ namespace {
 constexpr double kStartAccelLimitMS2 = 1.0;
 constexpr double kFallbackSpeedMS = 1.5;     // creep speed when Frenet finds nothing
 constexpr double kFallbackMaxStartMS = 3.0;  // only at low speed (faster: brake first)
-constexpr double kFallbackTargetM = 6.0;     // the route's centerline this far ahead is aimed at
+constexpr double kFallbackTargetM = 6.0;     // the route this far ahead gives the aim's direction
+constexpr double kFallbackPullM = 1.0;       // ... and the aim is at most this far nearer its centerline
 constexpr double kFallbackDecelMS2 = 1.0;
 constexpr double kFallbackStopShortM = 0.5;  // the creep stops this far short of what blocks its arc
 
 // The way on when no Frenet candidate is feasible at low speed (a tight corner entered off-center,
 // a heading error after a stop, a pose a few meters off beside a parked car): the free arc
-// (free_arcs.h) that comes nearest the route's centerline ahead, driven slowly and braked into
-// the route's end. None (an emergency stop) where every arc is blocked.
+// (free_arcs.h) that comes nearest a point 6 m on in the route's direction, pulled at most 1 m
+// toward its centerline, driven slowly and braked into the route's end. None (an emergency stop)
+// where every arc is blocked.
 std::optional<Trajectory> FallbackCreep(const RouteTracker& tracker, const geo::Pose2& pose, double station_m,
                                         const ClearanceFn& clearance, const VehicleLimits& limits) {
   const std::vector<Eigen::Vector2d> w = tracker.Waypoints(station_m, kFallbackTargetM, 0.5);
-  if (w.empty()) return std::nullopt;
+  if (w.size() < 2) return std::nullopt;
+  // The route's direction, and at most kFallbackPullM toward its centerline: with the pose a few
+  // meters off, the centerline itself lies beside the road, and aiming at it drives into the edge.
+  const Eigen::Vector2d car = pose.translation();
+  Eigen::Vector2d pull = w.front() - car;
+  if (pull.norm() > kFallbackPullM) pull *= kFallbackPullM / pull.norm();
+  const Eigen::Vector2d target = car + (w.back() - w.front()) + pull;
   ArcOptions o;
   o.width_m = limits.width_m;
   o.max_curvature_1_m = limits.MaxCurvature();
-  const auto arc = ChooseArc(pose, clearance, w.back(), o);
+  const auto arc = ChooseArc(pose, clearance, target, o);
   if (!arc) return std::nullopt;
   const double remaining = tracker.route().length_m - station_m;
   return ArcTrajectory(pose, *arc, kFallbackSpeedMS, kFallbackDecelMS2, remaining, kFallbackStopShortM, o);
