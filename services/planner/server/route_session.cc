@@ -2,44 +2,51 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <utility>
-
-#include "services/planner/free_arcs.h"
 
 namespace altpilot::planner::server {
 namespace {
 
 constexpr double kStartAccelLimitMS2 = 1.0;
-constexpr double kFallbackSpeedMS = 1.5;     // creep speed when Frenet finds nothing
+constexpr double kFallbackSpeedMS = 1.5;     // creep speed along the route when Frenet finds nothing
 constexpr double kFallbackMaxStartMS = 3.0;  // only at low speed (faster: brake first)
-constexpr double kFallbackTargetM = 6.0;     // the route this far ahead gives the aim's direction
-constexpr double kFallbackPullM = 1.0;       // ... and the aim is at most this far nearer its centerline
+constexpr double kFallbackLookaheadM = 12.0;
 constexpr double kFallbackDecelMS2 = 1.0;
-constexpr double kFallbackStopShortM = 0.5;  // the creep stops this far short of what blocks its arc
+constexpr double kFallbackMinSpeedMS = 0.3;
+constexpr double kFallbackEndM = 0.1;  // the creep's stop short of the route end
 
-// The way on when no Frenet candidate is feasible at low speed (a tight corner entered off-center,
-// a heading error after a stop, a pose a few meters off beside a parked car): the free arc
-// (free_arcs.h) that comes nearest a point 6 m on in the route's direction, pulled at most 1 m
-// toward its centerline, driven slowly and braked into the route's end. None (an emergency stop)
-// where every arc is blocked.
-std::optional<Trajectory> FallbackCreep(const RouteTracker& tracker, const geo::Pose2& pose, double station_m,
-                                        const ClearanceFn& clearance, const VehicleLimits& limits) {
-  const std::vector<Eigen::Vector2d> w = tracker.Waypoints(station_m, kFallbackTargetM, 0.5);
-  if (w.size() < 2) return std::nullopt;
-  // The route's direction, and at most kFallbackPullM toward its centerline: with the pose a few
-  // meters off, the centerline itself lies beside the road, and aiming at it drives into the edge.
-  const Eigen::Vector2d car = pose.translation();
-  Eigen::Vector2d pull = w.front() - car;
-  if (pull.norm() > kFallbackPullM) pull *= kFallbackPullM / pull.norm();
-  const Eigen::Vector2d target = car + (w.back() - w.front()) + pull;
-  ArcOptions o;
-  o.width_m = limits.width_m;
-  o.max_curvature_1_m = limits.MaxCurvature();
-  const auto arc = ChooseArc(pose, clearance, target, o);
-  if (!arc) return std::nullopt;
-  const double remaining = tracker.route().length_m - station_m;
-  return ArcTrajectory(pose, *arc, kFallbackSpeedMS, kFallbackDecelMS2, remaining, kFallbackStopShortM, o);
+// The route's own centerline ahead, driven slowly: the way out when no Frenet candidate is
+// feasible at low speed (a tight corner entered off-center, a heading error after a stop). The
+// centerline is the road by construction; it is refused (empty) where the ESDF sees no road on it.
+Trajectory CenterlineCreep(const RouteTracker& tracker, double station_m, const ClearanceFn& clearance,
+                           double min_clearance_m) {
+  Trajectory t;
+  const std::vector<Eigen::Vector2d> w = tracker.Waypoints(station_m, kFallbackLookaheadM, 0.5);
+  if (w.size() < 2) return t;
+  double s = 0, time = 0;
+  for (size_t i = 0; i < w.size(); ++i) {
+    const double ds = i > 0 ? (w[i] - w[i - 1]).norm() : 0.0;
+    s += ds;
+    const Eigen::Vector2d dir = i + 1 < w.size() ? w[i + 1] - w[i] : w[i] - w[i - 1];
+    if (clearance) {
+      const double c = clearance(w[i]);
+      if (std::isfinite(c) && c < min_clearance_m) return Trajectory{};
+    }
+    TrajectoryPoint p;
+    p.position = w[i];
+    p.yaw_rad = std::atan2(dir.y(), dir.x());
+    p.s_m = s;
+    // Braking gently into the route's end, but never so slow short of it that the car stalls
+    // there (the time axis must reach the end for the controller's look-ahead).
+    const double remaining = tracker.route().length_m - (station_m + s);
+    p.speed_m_s = remaining <= kFallbackEndM
+                      ? 0.0
+                      : std::clamp(std::sqrt(2.0 * kFallbackDecelMS2 * remaining), kFallbackMinSpeedMS, kFallbackSpeedMS);
+    if (i > 0) time += ds / std::max(kFallbackMinSpeedMS, 0.5 * (p.speed_m_s + t.points.back().speed_m_s));
+    p.t_s = time;
+    t.points.push_back(p);
+  }
+  return t;
 }
 
 }  // namespace
@@ -76,10 +83,11 @@ absl::StatusOr<v1::PlanResponse> RouteSession::Plan(const PlanTick& tick, const 
   if (!plan.ok()) return plan.status();
   bool creeping = false;
   if (plan->emergency_stop && tick.speed_m_s < kFallbackMaxStartMS) {
-    std::optional<Trajectory> creep =
-        FallbackCreep(tracker_, tick.pose, progress->station_m, clearance, frenet.options().limits);
-    if (creep && creep->points.size() >= 2) {
-      plan->trajectory = std::move(*creep);
+    // Not gated by the ESDF: at the tight corners where Frenet fails, the perceived road ends short
+    // of the corner's centerline (the grid's side edges), and the centerline is the road.
+    Trajectory creep = CenterlineCreep(tracker_, progress->station_m, nullptr, 0.0);
+    if (!creep.points.empty()) {
+      plan->trajectory = std::move(creep);
       plan->emergency_stop = false;
       creeping = true;
     }
