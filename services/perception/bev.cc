@@ -8,7 +8,10 @@
 // return, bounded by max_edge_extension_m); sectors without road add no vertex and their
 // neighbours are joined by a chord (a straight road edge through the blind circle), or through
 // the star origin when the angular gap is too wide. Road points are then drawn in and the mask is
-// closed morphologically (OpenCV) to bridge what sector boundaries miss.
+// closed morphologically (OpenCV) to bridge what sector boundaries miss. Last, with
+// blind_obstacle_depth_m (off by default), a sector whose first return is an obstacle (no road
+// before it: in the blind circle) is cleared from that return to that far beyond, so the chord
+// cannot draw road through a parked car beside the car.
 //
 // ESDF: E = D(x) − D(1 − x) (docs/perception.md), D being OpenCV's exact Euclidean distance transform
 // (DIST_L2, DIST_MASK_PRECISE) to the nearest zero cell, scaled to meters.
@@ -16,6 +19,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -58,6 +63,10 @@ absl::Status ValidateBevOptions(const BevOptions& o) {
   if (!(o.max_chord_gap_deg > 0 && o.max_chord_gap_deg < 360)) {
     return absl::InvalidArgumentError(absl::StrCat("bev options: max_chord_gap_deg = ", o.max_chord_gap_deg, " must be in (0, 360)"));
   }
+  if (!(std::isfinite(o.blind_obstacle_depth_m) && o.blind_obstacle_depth_m >= 0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("bev options: blind_obstacle_depth_m = ", o.blind_obstacle_depth_m, " must be >= 0"));
+  }
   if (!(std::isfinite(o.closing_diameter_m) && o.closing_diameter_m >= 0)) {
     return absl::InvalidArgumentError(absl::StrCat("bev options: closing_diameter_m = ", o.closing_diameter_m, " must be >= 0"));
   }
@@ -93,6 +102,8 @@ absl::StatusOr<Grid> BuildRoadMask(const std::vector<ScanPoint>& scan, const std
     double angle, x, y;
   };
   std::vector<Vertex> vertices;
+  // Sectors whose first return is an obstacle, with no road return before it: (sector, range).
+  std::vector<std::pair<int, double>> shadows;
   for (int s = 0; s < star.sectors; ++s) {
     const std::span<const int> sector = star.Sector(s);
     int last_road = -1;
@@ -101,6 +112,7 @@ absl::StatusOr<Grid> BuildRoadMask(const std::vector<ScanPoint>& scan, const std
       if (labels[i] == PointLabel::kUnknown) continue;
       if (labels[i] != PointLabel::kRoad) {
         if (last_road >= 0) boundary += std::min(options.max_edge_extension_m, 0.5 * (range[i] - range[last_road]));
+        if (last_road < 0 && labels[i] == PointLabel::kObstacle) shadows.emplace_back(s, range[i]);
         break;
       }
       last_road = i;
@@ -140,6 +152,18 @@ absl::StatusOr<Grid> BuildRoadMask(const std::vector<ScanPoint>& scan, const std
   const int k = static_cast<int>(std::lround(options.closing_diameter_m / options.resolution_m)) | 1;
   if (k >= 3) {
     cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(k, k)));
+  }
+  // An obstacle in the blind circle (a parked car beside the car, a pole at the corner) has no
+  // road return before it, so its sector adds no vertex and the chord of its neighbours would
+  // draw road through it: from its nearest return to blind_obstacle_depth_m beyond, not road.
+  const double width = 2 * std::numbers::pi / star.sectors;
+  for (const auto& [s, r] : options.blind_obstacle_depth_m > 0 ? shadows : decltype(shadows){}) {
+    const double a0 = -std::numbers::pi + s * width, a1 = a0 + width, far = r + options.blind_obstacle_depth_m;
+    const cv::Point wedge[] = {to_pixel(ox + r * std::cos(a0), oy + r * std::sin(a0)),
+                               to_pixel(ox + far * std::cos(a0), oy + far * std::sin(a0)),
+                               to_pixel(ox + far * std::cos(a1), oy + far * std::sin(a1)),
+                               to_pixel(ox + r * std::cos(a1), oy + r * std::sin(a1))};
+    cv::fillConvexPoly(mask, wedge, 4, cv::Scalar(0), cv::LINE_8, kShiftBits);
   }
   g.data.resize(static_cast<size_t>(g.rows) * g.cols);
   for (int r = 0; r < g.rows; ++r) {

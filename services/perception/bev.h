@@ -29,6 +29,14 @@ struct BevOptions {
   double max_chord_gap_deg = 170.0;
   // Morphological closing of the mask with an elliptic kernel of this diameter (meters; 0 = none).
   double closing_diameter_m = 0.5;
+  // A sector whose first return is an obstacle, with no road return before it (an obstacle in
+  // the blind circle: a parked car beside the car), is not road from that return to this far
+  // beyond it (meters; 0 = off): the obstacle's body. What it hides farther out is left to the
+  // neighbouring sectors (a whole shadow would draw a pole's as a thin wall across the road).
+  // Off: this grid is localization's road geometry, and at 1 m the kidnapped-car test went LOST
+  // 270 m after the kidnap instead of 98 m; the car drives by the pilot's obstacle memory instead
+  // (services/pilot/obstacle_memory.h), which keeps the obstacles out of this grid.
+  double blind_obstacle_depth_m = 0.0;
 };
 
 absl::Status ValidateBevOptions(const BevOptions& options);

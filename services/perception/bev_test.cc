@@ -93,6 +93,43 @@ TEST(BuildRoadMaskTest, GridGeometry) {
   EXPECT_EQ(std::count(m->data.begin(), m->data.end(), 1.0f), 0);
 }
 
+TEST(BuildRoadMaskTest, AnObstacleInTheBlindCircleIsNotRoad) {
+  // Road returns on a circle of 8 m around the star origin (the first ring beyond the blind
+  // circle), and a parked car's side 2 m right of the car from x = 0 to 4.5 m, seen by no ring
+  // below it: its sectors hold no road return before it. With blind_obstacle_depth_m its body is
+  // not road.
+  const BevOptions o;
+  std::vector<ScanPoint> scan;
+  std::vector<PointLabel> labels;
+  for (int k = 0; k < 1440; ++k) {
+    const double a = 2 * M_PI * k / 1440;
+    ScanPoint p;
+    p.xyz = Eigen::Vector3f(o.star_origin_x_m + 8 * std::cos(a), o.star_origin_y_m + 8 * std::sin(a), 0.0f);
+    scan.push_back(p);
+    labels.push_back(PointLabel::kRoad);
+  }
+  const auto open = BuildRoadMask(scan, labels, o);
+  ASSERT_TRUE(open.ok()) << open.status();
+  const auto at = [](const Grid& g, double x, double y) { return g.at(g.Row(x), g.Col(y)); };
+  EXPECT_EQ(at(*open, 2.0, -2.5), 1.0f) << "without the car, the blind circle is road";
+  for (double x = 0.0; x <= 4.5; x += 0.05) {
+    ScanPoint p;
+    p.xyz = Eigen::Vector3f(x, -2.0f, 1.2f);
+    scan.push_back(p);
+    labels.push_back(PointLabel::kObstacle);
+  }
+  EXPECT_EQ(at(*BuildRoadMask(scan, labels, o), 2.0, -2.5), 1.0f) << "off by default: the chord";
+  BevOptions body = o;
+  body.blind_obstacle_depth_m = 1.0;
+  const auto parked = BuildRoadMask(scan, labels, body);
+  ASSERT_TRUE(parked.ok()) << parked.status();
+  EXPECT_EQ(at(*parked, 2.0, -1.0), 1.0f) << "road up to the car's side";
+  EXPECT_EQ(at(*parked, 2.0, -2.5), 0.0f) << "not in it";
+  EXPECT_EQ(at(*parked, 2.0, -2.8), 0.0f) << "nor in its body";
+  EXPECT_EQ(at(*parked, 3.0, -5.0), 1.0f) << "what it hides is the neighbours' (no shadow wall)";
+  EXPECT_EQ(at(*parked, 2.0, 3.0), 1.0f) << "the other side is untouched";
+}
+
 struct Scores {
   internal::MaskCounts mask;
   internal::SignCounts sign;

@@ -1,6 +1,8 @@
 #include "services/perception/perception.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "absl/strings/str_cat.h"
 
@@ -103,6 +105,28 @@ absl::StatusOr<std::vector<LandmarkMatch>> Perception::Match(const FrameInput& f
   auto cosines = encoder_->Similarities(*frame.image, pixels, landmark_features, frame.frame_seed);
   if (!cosines.ok()) return cosines.status();
   return MatchLandmarksFromCosines(output.feature_points, *cosines);
+}
+
+std::vector<Eigen::Vector2f> SampleObstaclePoints(const std::vector<ScanPoint>& scan,
+                                                  const std::vector<PointLabel>& labels, double ox, double oy,
+                                                  double range_m, double max_height_m, double cell_m) {
+  std::vector<Eigen::Vector2f> out;
+  if (!(range_m > 0) || !(cell_m > 0) || labels.size() != scan.size()) return out;
+  const int half = static_cast<int>(std::ceil(range_m / cell_m));
+  const int side = 2 * half + 1;
+  std::vector<bool> taken(static_cast<size_t>(side) * side, false);
+  for (size_t i = 0; i < scan.size(); ++i) {
+    if (labels[i] != PointLabel::kObstacle || scan[i].xyz.z() > max_height_m) continue;
+    const double dx = scan[i].xyz.x() - ox, dy = scan[i].xyz.y() - oy;
+    if (dx * dx + dy * dy > range_m * range_m) continue;
+    const int cx = std::clamp(static_cast<int>(std::floor(dx / cell_m)) + half, 0, side - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor(dy / cell_m)) + half, 0, side - 1);
+    const size_t cell = static_cast<size_t>(cy) * side + cx;
+    if (taken[cell]) continue;
+    taken[cell] = true;
+    out.push_back(scan[i].xyz.head<2>());
+  }
+  return out;
 }
 
 GroundSamples SampleGroundPoints(const std::vector<ScanPoint>& scan, const std::vector<PointLabel>& labels,

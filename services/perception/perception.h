@@ -63,6 +63,13 @@ struct GroundSamples {
 GroundSamples SampleGroundPoints(const std::vector<ScanPoint>& scan, const std::vector<PointLabel>& labels,
                                  int max_per_class);
 
+// Obstacle points (PointLabel::kObstacle, at most max_height_m above the vehicle frame's ground:
+// what the car cannot pass under) within range_m horizontally of (ox, oy), one per cell_m × cell_m
+// cell (the first in scan order), vehicle frame (x, y). Empty for range_m <= 0 or mismatched labels.
+std::vector<Eigen::Vector2f> SampleObstaclePoints(const std::vector<ScanPoint>& scan,
+                                                  const std::vector<PointLabel>& labels, double ox, double oy,
+                                                  double range_m, double max_height_m, double cell_m);
+
 // The perception pipeline: road segmentation → BEV road mask → ESDF, and the feature points L
 // with their vision-language features. Stateless between frames; thread-safe (const methods).
 class Perception {

@@ -1,6 +1,6 @@
-# The pilot: the mission state machine and the perception-only creep controller (no gRPC), and
-# in server/ the executive that runs the tick loop against the services.
-altpilot_library(altpilot_pilot SRCS mission_machine.cc creep_controller.cc
+# The pilot: the mission state machine, the perception-only creep controller and the obstacle
+# memory (no gRPC), and in server/ the executive that runs the tick loop against the services.
+altpilot_library(altpilot_pilot SRCS mission_machine.cc creep_controller.cc obstacle_memory.cc
   DEPS altpilot_localization altpilot_planner altpilot_perception Eigen3::Eigen absl::status PRIVATE_DEPS absl::strings)
 
 file(GLOB PILOT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)

@@ -7,11 +7,27 @@
 namespace altpilot::pilot {
 namespace {
 
-planner::Command Toward(double x, double y, double speed_now, double speed, const CreepOptions& o) {
-  const double ld2 = x * x + y * y;
+// Along the free arc (planner/free_arcs.h) nearest the point (x, y) ahead: the pure-pursuit aim,
+// kept clear of what the grid sees; none clear: a stop.
+planner::Command Toward(const perception::Grid& esdf, double x, double y, double speed_now, double speed,
+                        const CreepOptions& o) {
+  planner::ArcOptions arcs = o.arcs;
+  arcs.max_curvature_1_m = std::tan(o.max_steer_rad) / o.wheelbase_m;
+  // Looked up cell by cell: a point that crosses into the next cell is not coming closer.
+  arcs.start_tolerance_m = std::max(arcs.start_tolerance_m, 1.5 * esdf.resolution_m);
+  const planner::ClearanceFn clearance = [&esdf](const Eigen::Vector2d& p) -> double {
+    if (!esdf.Contains(p.x(), p.y())) return NAN;
+    return esdf.at(esdf.Row(p.x()), esdf.Col(p.y()));
+  };
+  const auto arc = planner::ChooseArc(geo::Pose2(), clearance, {x, y}, arcs);
   planner::Command c;
-  c.steer = std::clamp(std::atan(2.0 * o.wheelbase_m * y / std::max(ld2, 1.0)), -o.max_steer_rad, o.max_steer_rad);
-  const double dv = speed - speed_now;
+  if (!arc) {
+    c.brake = 0.6;
+    return c;
+  }
+  c.steer = std::clamp(std::atan(arc->curvature_1_m * o.wheelbase_m), -o.max_steer_rad, o.max_steer_rad);
+  const double target = planner::ArcSpeed(*arc, speed, o.decel_m_s2, o.stop_short_m, arcs);
+  const double dv = target - speed_now;
   c.throttle = std::clamp(o.speed_gain * dv, 0.0, 1.0);
   c.brake = std::clamp(-o.speed_gain * dv, 0.0, 1.0);
   return c;
@@ -58,8 +74,15 @@ planner::Command CreepCommand(const perception::Grid* esdf, double speed_m_s, co
       best_offset = y;
     }
   }
-  if (best >= 0 && best_value >= o.clearance_m) {
-    return Toward(esdf->CellCenter(row, best).x(), best_offset, speed_m_s, o.speed_m_s, o);
+  // The road must also go on past the aim, far enough to turn off it where it ends: a car that
+  // drives up to a T-junction's far side cannot turn out of it any more.
+  bool goes_on = !esdf->Contains(o.end_lookahead_m, 0.0);
+  if (!goes_on) {
+    const int far_row = esdf->Row(o.end_lookahead_m);
+    for (int c = 0; c < esdf->cols && !goes_on; ++c) goes_on = esdf->at(far_row, c) >= o.clearance_m;
+  }
+  if (best >= 0 && best_value >= o.clearance_m && goes_on) {
+    return Toward(*esdf, esdf->CellCenter(row, best).x(), best_offset, speed_m_s, o.speed_m_s, o);
   }
   // The road ends ahead: the open ray nearest straight ahead (left first on a tie), else the
   // longest one that is long enough.
@@ -77,7 +100,7 @@ planner::Command CreepCommand(const perception::Grid* esdf, double speed_m_s, co
   if (!chosen) return stop;
   const double ld = std::min(o.lookahead_m, chosen->free_m);
   const double speed = o.speed_m_s * std::max(0.4, std::cos(chosen->angle));
-  return Toward(ld * std::cos(chosen->angle), ld * std::sin(chosen->angle), speed_m_s, speed, o);
+  return Toward(*esdf, ld * std::cos(chosen->angle), ld * std::sin(chosen->angle), speed_m_s, speed, o);
 }
 
 }  // namespace altpilot::pilot

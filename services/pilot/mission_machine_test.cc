@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "services/perception/bev.h"
 #include "services/pilot/creep_controller.h"
 
 namespace altpilot::pilot {
@@ -369,23 +370,53 @@ TEST(CreepController, SteersTowardTheRoadMiddleAndStopsWithoutRoad) {
 
 TEST(CreepController, TurnsWhereTheRoadGoesOnAndStopsAtADeadEnd) {
   CreepOptions o;
-  // A T-junction: the car (at the origin) has reached the end of its street (5 m ahead), where a
-  // street runs off to the left only (x -2..5).
-  const perception::Grid t = Roads({{-10, 5, -3.5, 3.5}, {-2, 5, -3.5, 7.5}});
+  // A T-junction: the car (at the origin) nears the end of its street (9 m ahead), where a 7 m
+  // street runs off to the left only (x 2..9). (Nearer the end than this a car with a 5 m turning
+  // radius would touch the far side: it stops instead, see DoesNotAimThroughAGapNarrowerThanTheCar.)
+  const perception::Grid t = Roads({{-10, 9, -3.5, 3.5}, {2, 9, -3.5, 7.5}});
   planner::Command c = CreepCommand(&t, 1.0, o);
   EXPECT_GT(c.steer, 0.1) << "turns left into the side street";
   EXPECT_GT(c.throttle, 0.0);
   // The same to the right.
-  const perception::Grid right = Roads({{-10, 5, -3.5, 3.5}, {-2, 5, -7.5, 3.5}});
+  const perception::Grid right = Roads({{-10, 9, -3.5, 3.5}, {2, 9, -7.5, 3.5}});
   EXPECT_LT(CreepCommand(&right, 1.0, o).steer, -0.1);
   // A straight street still goes straight.
   const perception::Grid straight = Roads({{-10, 20, -3.5, 3.5}});
-  EXPECT_NEAR(CreepCommand(&straight, 1.0, o).steer, 0.0, 0.02);
+  EXPECT_NEAR(CreepCommand(&straight, 1.0, o).steer, 0.0, 0.05);
   // A dead end 3 m ahead: no way on, a stop.
   const perception::Grid dead_end = Roads({{-10, 3, -3.5, 3.5}});
   const planner::Command stop = CreepCommand(&dead_end, 1.0, o);
   EXPECT_GT(stop.brake, 0.0);
   EXPECT_EQ(stop.throttle, 0.0);
+}
+
+TEST(CreepController, DoesNotAimThroughAGapNarrowerThanTheCar) {
+  // A 7 m road with a wall across it 4 m ahead, open beyond, a 1.4 m gap in its middle: the road's
+  // middle 6 m ahead is open and straight ahead, but the car does not fit through.
+  perception::Grid mask = Roads({{-10, 20, -3.5, 3.5}});
+  for (int r = 0; r < mask.rows; ++r) {
+    for (int col = 0; col < mask.cols; ++col) {
+      const Eigen::Vector2d p = mask.CellCenter(r, col);
+      const bool wall = p.x() > 4.0 && p.x() < 4.5 && std::abs(p.y()) > 0.7;
+      mask.at(r, col) = mask.at(r, col) > 0 && !wall ? 1.0f : 0.0f;
+    }
+  }
+  const perception::Grid esdf = perception::ComputeEsdf(mask);
+  CreepOptions o;
+  const planner::Command c = CreepCommand(&esdf, 1.0, o);
+  EXPECT_GT(c.brake, 0.0);
+  EXPECT_EQ(c.throttle, 0.0);
+  // With a 3 m gap the car drives through it.
+  for (int r = 0; r < mask.rows; ++r) {
+    for (int col = 0; col < mask.cols; ++col) {
+      const Eigen::Vector2d p = mask.CellCenter(r, col);
+      if (p.x() > 4.0 && p.x() < 4.5 && std::abs(p.y()) <= 1.5) mask.at(r, col) = 1.0f;
+    }
+  }
+  const perception::Grid wide = perception::ComputeEsdf(mask);
+  const planner::Command go = CreepCommand(&wide, 1.0, o);
+  EXPECT_GT(go.throttle, 0.0);
+  EXPECT_NEAR(go.steer, 0.0, 0.05);
 }
 
 TEST(MissionMachine, ACreepThatStandsTooLongFails) {

@@ -14,6 +14,10 @@ namespace altpilot::sim {
 namespace {
 
 constexpr double kMinCarRoadWidthM = 6.0;
+// What parked cars leave free of the road's width: one lane's width, so every street stays passable
+// (a 6 m street with cars on both sides would leave 2.1 m, narrower than a car with any margin).
+constexpr double kThroughLaneM = 3.0;
+constexpr double kMaxBendRad = 0.1;  // the road's turn under a car (chord against the edge there)
 constexpr double kCarSlotM = 6.5;
 constexpr double kJunctionClearM = 12.0;
 constexpr double kCarHalfLengthM = 2.25, kCarHalfWidthM = 0.9, kCarHeightM = 1.5;
@@ -80,17 +84,25 @@ void AddParkedCars(const map::RoadMap& map, const WorldOptions& options, std::ve
   for (int k = 0; k < static_cast<int>(edges.size()); ++k) {
     const map::RoadEdge& e = edges[k];
     if (!(e.width_m >= kMinCarRoadWidthM)) continue;
+    // Both sides where two rows of cars leave a through lane; else one side, drawn per street.
+    const bool both = e.width_m >= 2 * (2 * kCarHalfWidthM + kCurbGapM) + kThroughLaneM;
+    const double only = random::Uniform01(rng) < 0.5 ? 1.0 : -1.0;
     for (double side : {1.0, -1.0}) {
+      if (!both && side != only) continue;
       for (double s = kJunctionClearM + kCarSlotM / 2; s + kCarSlotM / 2 <= e.length_m - kJunctionClearM;
            s += kCarSlotM) {
         const double u_park = random::Uniform01(rng), u_jitter = random::Uniform01(rng);
         if (u_park >= options.parked_car_share) continue;
-        // The heading of the road over the car's length (a polyline's short kinks do not turn it).
+        // The heading of the road over the car's length.
         const double station = s + (u_jitter - 0.5);
-        const Eigen::Vector2d c = map::PointAtStation(e, station);
-        const Eigen::Vector2d chord =
-            map::PointAtStation(e, station + kCarHalfLengthM) - map::PointAtStation(e, station - kCarHalfLengthM);
+        double local = 0.0, back = 0.0, front = 0.0;
+        const Eigen::Vector2d c = map::PointAtStation(e, station, &local);
+        const Eigen::Vector2d chord = map::PointAtStation(e, station + kCarHalfLengthM, &front) -
+                                      map::PointAtStation(e, station - kCarHalfLengthM, &back);
         const double heading = std::atan2(chord.y(), chord.x());
+        // No car at a bend: along a chord the car would stand up to a meter into the road.
+        const auto bend = [heading](double h) { return std::abs(std::remainder(h - heading, 2 * kPi)); };
+        if (std::max({bend(local), bend(back), bend(front)}) > kMaxBendRad) continue;
         const Eigen::Vector2d left(-std::sin(heading), std::cos(heading));
         LandmarkObject car;
         car.tag = "car";

@@ -97,6 +97,25 @@ TEST_F(WorldRealismTest, DistractorsStandInTheWorldAndInNoMap) {
     EXPECT_LT(rp->distance_m, half - 0.9 + 0.3);
     EXPECT_GT(rp->distance_m, half - 0.9 - 1.0) << "car at " << o.position.transpose();
   }
+  // Every street stays passable: cars face each other across a street only where 3 m stay free
+  // between them, and some street narrower than that has cars on one side.
+  int one_sided = 0;
+  for (const LandmarkObject& a : w.objects()) {
+    if (a.tag != "car") continue;
+    const auto ra = w.map().index().Nearest(a.position);
+    const double width = w.map().graph().edges[ra->edge].width_m;
+    for (const LandmarkObject& b : w.objects()) {
+      if (b.tag != "car" || &a == &b) continue;
+      const auto rb = w.map().index().Nearest(b.position);
+      if (rb->edge != ra->edge || std::abs(rb->station_m - ra->station_m) > 4.5) continue;
+      if ((ra->lateral_offset_m > 0) == (rb->lateral_offset_m > 0)) continue;
+      EXPECT_GE(std::abs(ra->lateral_offset_m - rb->lateral_offset_m) - 1.8, 3.0)
+          << "cars at " << a.position.transpose() << " and " << b.position.transpose() << " on a " << width
+          << " m street";
+    }
+    if (width < 6.9) ++one_sided;
+  }
+  EXPECT_GT(one_sided, 0);
   // Half of the landmark-kind objects are mapped.
   int mapped = 0;
   for (const auto& l : sim->world_landmarks()) mapped += l.mapped;

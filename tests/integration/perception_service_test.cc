@@ -104,6 +104,28 @@ TEST_F(PerceptionServiceTest, ProcessGivesEsdfAndMatches) {
   std::printf("perception response: %zu bytes (ESDF %zu)\n", res.ByteSizeLong(), res.esdf().ByteSizeLong());
 }
 
+TEST_F(PerceptionServiceTest, ObstacleSamplesOnRequestWithinTheirRange) {
+  v1::ProcessRequest req;
+  *req.mutable_frame() = *frame_;
+  v1::PerceptionResult res;
+  ASSERT_TRUE(Process(req, &res).ok());
+  EXPECT_EQ(res.obstacle_samples_xy_size(), 0) << "none unless asked";
+  req.set_obstacle_range_m(12.0f);
+  ASSERT_TRUE(Process(req, &res).ok());
+  ASSERT_GT(res.obstacle_samples_xy_size(), 0) << "the town has buildings and objects within 12 m";
+  ASSERT_EQ(res.obstacle_samples_xy_size() % 2, 0);
+  for (int i = 0; i < res.obstacle_samples_xy_size(); i += 2) {
+    // From the LiDAR (1.2 m ahead of the rear axle).
+    EXPECT_LE(std::hypot(res.obstacle_samples_xy(i) - 1.2, res.obstacle_samples_xy(i + 1)), 12.0 + 1e-3);
+  }
+  for (float bad : {-1.0f, 31.0f, std::nanf("")}) {
+    req.set_obstacle_range_m(bad);
+    const grpc::Status st = Process(req, &res);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << bad;
+    EXPECT_NE(st.error_message().find("obstacle_range_m"), std::string::npos) << st.error_message();
+  }
+}
+
 TEST_F(PerceptionServiceTest, BadFramesGetClearStatuses) {
   v1::PerceptionResult res;
   v1::ProcessRequest empty;

@@ -39,6 +39,19 @@ absl::Status ProcessRequest(const Perception& perception, const text::TextEncode
       resp->add_offroad_samples_xy(p.y());
     }
   }
+  if (req.obstacle_range_m() != 0) {
+    if (!(req.obstacle_range_m() > 0 && req.obstacle_range_m() <= kMaxObstacleRangeM)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("obstacle_range_m ", req.obstacle_range_m(), " must be in (0, ", kMaxObstacleRangeM, "] (0 = none)"));
+    }
+    const auto& seg = perception.options().segmentation;
+    for (const Eigen::Vector2f& p :
+         SampleObstaclePoints(input->scan, out->labels, seg.star_origin_x_m, seg.star_origin_y_m,
+                              req.obstacle_range_m(), seg.overhang_clearance_m, kObstacleCellM)) {
+      resp->add_obstacle_samples_xy(p.x());
+      resp->add_obstacle_samples_xy(p.y());
+    }
+  }
   resp->set_feature_points(static_cast<uint32_t>(out->feature_points.size()));
 
   double matching_ms = 0;

@@ -10,6 +10,9 @@ namespace altpilot::perception::server {
 
 inline constexpr int kMaxLandmarkQueries = 1000;
 inline constexpr uint32_t kMaxGroundSamples = 5000;
+// ProcessRequest.obstacle_range_m's bound (m) and the cell of one obstacle sample (m).
+inline constexpr double kMaxObstacleRangeM = 30.0;
+inline constexpr double kObstacleCellM = 0.2;
 
 // One ProcessRequest answered: validation, the pipeline, landmark matching (queries given as tags
 // are encoded with `text_encoder`, which must be the map's encoder so the features share one space),

@@ -12,13 +12,19 @@
 #include "common/rpc/client.h"
 #include "common/rpc/status.h"
 #include "services/localization/server/serialization.h"
+#include "services/perception/server/serialization.h"
 #include "services/pilot/creep_controller.h"
 #include "services/pilot/mission_machine.h"
+#include "services/pilot/obstacle_memory.h"
 
 namespace altpilot::pilot::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Perception's obstacle samples are asked for this far from the LiDAR (m): a parked car's side is
+// seen from behind it, before the car is beside it.
+constexpr float kObstacleRangeM = 12.0f;
 
 double MsSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
@@ -328,6 +334,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
   bool vehicle_gone = false;  // the mission failed because the vehicle stopped answering
   bool first_plan = true;
   bool planner_blocked = false;  // the planner's last answer was an emergency stop
+  ObstacleMemory obstacles;      // what the LiDAR saw around the car, for the blind circle
   auto next_tick = Clock::now();
   while (true) {
     {
@@ -387,6 +394,7 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
     *preq.mutable_frame() = frame;
     *preq.mutable_landmarks() = estimate.landmark_queries();
     preq.set_ground_samples(estimate.ground_samples());
+    preq.set_obstacle_range_m(kObstacleRangeM);
     v1::PerceptionResult perception;
     bool have_perception = false;
     {
@@ -396,6 +404,26 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       latency.set_perception_ms(MsSince(t));
       have_perception = st.ok();
       if (!st.ok()) failure = Failure("perception", config_.perception, st);
+    }
+    obstacles.Move(geo::Pose2(frame.odometry_delta().x(), frame.odometry_delta().y(), frame.odometry_delta().theta()));
+    // The ESDF the car is driven by: the frame's, with the remembered obstacles put in (`fused`
+    // when they changed it: only then is it sent to the planner in place of perception's).
+    std::optional<perception::Grid> driving_grid;
+    bool fused = false;
+    if (have_perception) {
+      std::vector<Eigen::Vector2f> seen;
+      for (int i = 0; i + 1 < perception.obstacle_samples_xy_size(); i += 2) {
+        seen.emplace_back(perception.obstacle_samples_xy(i), perception.obstacle_samples_xy(i + 1));
+      }
+      obstacles.Add(seen, frame.time_s());
+      if (perception.has_esdf()) {
+        auto grid = localization::server::GridFromProto(perception.esdf());
+        if (grid.ok()) {
+          driving_grid = obstacles.Apply(*grid);
+          fused = driving_grid.has_value();
+          if (!fused) driving_grid = std::move(*grid);
+        }
+      }
     }
     // 3. Localization: motion-only without perception's result.
     v1::UpdateRequest up;
@@ -515,7 +543,11 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       plan.set_route_id(route_id);
       *plan.mutable_pose() = estimate.pose();
       plan.set_speed_m_s(frame.speed_m_s());
-      if (have_perception) *plan.mutable_esdf() = perception.esdf();
+      if (fused) {
+        *plan.mutable_esdf() = perception::server::ToProto(*driving_grid, perception::server::kEsdfQuantumM);
+      } else if (have_perception) {
+        *plan.mutable_esdf() = perception.esdf();
+      }
       plan.set_dt_s(first_plan ? 0.0 : o.dt_s());
       plan.set_max_speed_m_s(d.max_speed_m_s);
       v1::PlanResponse planned;
@@ -555,11 +587,9 @@ void Pilot::Run(v1::StartMissionRequest req, std::string id) {
       }
     } else if (d.drive == DriveMode::kCreep && have_perception) {
       // Only the ESDF is needed here (the matches went to localization).
-      auto esdf = perception.has_esdf() ? localization::server::GridFromProto(perception.esdf())
-                                        : absl::StatusOr<perception::Grid>(absl::NotFoundError("no ESDF"));
       CreepOptions co;
       co.speed_m_s = mc.creep_speed_m_s;
-      const planner::Command c = CreepCommand(esdf.ok() ? &*esdf : nullptr, frame.speed_m_s(), co);
+      const planner::Command c = CreepCommand(driving_grid ? &*driving_grid : nullptr, frame.speed_m_s(), co);
       next.set_steer(c.steer);
       next.set_throttle(c.throttle);
       next.set_brake(c.brake);
