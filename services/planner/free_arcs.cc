@@ -114,30 +114,4 @@ double ArcSpeed(const Arc& arc, double speed_m_s, double decel_m_s2, double stop
   return std::min(speed_m_s, std::sqrt(2.0 * decel_m_s2 * room));
 }
 
-Trajectory ArcTrajectory(const geo::Pose2& pose, const Arc& arc, double speed_m_s, double decel_m_s2, double end_m,
-                         double stop_short_m, const ArcOptions& o) {
-  Trajectory t;
-  const double stop_at = std::min(arc.free_m >= o.length_m ? std::numeric_limits<double>::infinity()
-                                                            : arc.free_m - stop_short_m,
-                                  end_m);
-  double time = 0.0;
-  for (double s = 0.0; s <= arc.free_m + 1e-9; s += o.step_m) {
-    const geo::Pose2 p = Along(pose, arc.curvature_1_m, s);
-    TrajectoryPoint q;
-    q.position = p.translation();
-    q.yaw_rad = p.theta();
-    q.curvature_1_m = arc.curvature_1_m;
-    q.s_m = s;
-    q.speed_m_s = std::min(speed_m_s, std::sqrt(2.0 * decel_m_s2 * std::max(0.0, stop_at - s)));
-    if (!t.points.empty()) {
-      const double mean = 0.5 * (q.speed_m_s + t.points.back().speed_m_s);
-      time += o.step_m / std::max(mean, 0.3);
-    }
-    q.t_s = time;
-    q.s_d = q.speed_m_s;
-    t.points.push_back(q);
-  }
-  return t;
-}
-
 }  // namespace altpilot::planner

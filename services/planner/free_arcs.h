@@ -59,12 +59,6 @@ struct Arc {
 std::optional<Arc> ChooseArc(const geo::Pose2& pose, const ClearanceFn& clearance, const Eigen::Vector2d& target,
                              const ArcOptions& options);
 
-// The arc from `pose` as a trajectory: points every step_m up to its free length, at `speed_m_s`
-// braked at decel_m_s2 to stop `stop_short_m` before the arc's free end or `end_m` along it,
-// whichever comes first (0 speed where that leaves no room).
-Trajectory ArcTrajectory(const geo::Pose2& pose, const Arc& arc, double speed_m_s, double decel_m_s2,
-                         double end_m, double stop_short_m, const ArcOptions& options);
-
 // The speed the arc allows: `speed_m_s`, braked at decel_m_s2 to stop stop_short_m before its
 // free end (an arc clear all the way: no braking).
 double ArcSpeed(const Arc& arc, double speed_m_s, double decel_m_s2, double stop_short_m, const ArcOptions& options);

@@ -30,9 +30,10 @@ ClearanceFn Road(double half_width, std::vector<Box> boxes = {}) {
 // The least clearance of the body's rectangle swept along the arc (sampled on its outline).
 double SweptClearance(const geo::Pose2& pose, const Arc& arc, const ClearanceFn& clearance, const ArcOptions& o) {
   double worst = 1e9;
-  const Trajectory t = ArcTrajectory(pose, arc, 1.0, 1.0, 1e9, 0.0, o);
-  for (const TrajectoryPoint& p : t.points) {
-    const geo::Pose2 at(p.position, p.yaw_rad);
+  const double k = arc.curvature_1_m;
+  for (double s = 0.0; s <= arc.free_m + 1e-9; s += o.step_m) {
+    const geo::Pose2 at = std::abs(k) < 1e-9 ? pose * geo::Pose2(s, 0.0, 0.0)
+                                             : pose * geo::Pose2(std::sin(k * s) / k, (1.0 - std::cos(k * s)) / k, k * s);
     for (double x = -o.rear_m; x <= o.front_m + 1e-9; x += 0.1) {
       for (double y : {-o.width_m / 2, o.width_m / 2}) worst = std::min(worst, clearance(at * Eigen::Vector2d(x, y)));
     }
@@ -76,7 +77,7 @@ TEST(FreeArcs, AParkedCarOnTheTargetsLineIsPassedNotHit) {
   EXPECT_LT(blocked->free_m, 6.0 - o.front_m);
 }
 
-TEST(FreeArcs, NoArcThroughAGapNarrowerThanTheCarAndTheTrajectoryStopsShort) {
+TEST(FreeArcs, NoArcThroughAGapNarrowerThanTheCarAndTheCreepBrakesShortOfABlock) {
   const ArcOptions o;
   // A wall across the road 3 m ahead of the front bumper: every arc ends there.
   EXPECT_FALSE(ChooseArc(geo::Pose2(), Road(3.5, {{o.front_m + 1.0, 20, -3.5, 3.5}}), {8.0, 0.0}, o));
@@ -88,18 +89,15 @@ TEST(FreeArcs, NoArcThroughAGapNarrowerThanTheCarAndTheTrajectoryStopsShort) {
   ASSERT_TRUE(arc);
   EXPECT_LT(arc->free_m, 4.0);
   EXPECT_LT(ArcSpeed(*arc, 3.0, 1.0, 0.5, o), 3.0);
-  const Trajectory t = ArcTrajectory(geo::Pose2(), *arc, 3.0, 1.0, 1e9, 0.5, o);
-  ASSERT_GE(t.points.size(), 2u);
-  EXPECT_EQ(t.points.back().speed_m_s, 0.0);
-  EXPECT_LE(t.points.back().s_m, arc->free_m + 1e-9);
-  for (size_t i = 1; i < t.points.size(); ++i) EXPECT_GT(t.points[i].t_s, t.points[i - 1].t_s);
-  // The route's end comes first: stopped there.
-  const Trajectory end = ArcTrajectory(geo::Pose2(), *arc, 3.0, 1.0, 1.0, 0.5, o);
-  for (const TrajectoryPoint& p : end.points) {
-    if (p.s_m >= 1.0) {
-      EXPECT_EQ(p.speed_m_s, 0.0);
-    }
-  }
+  EXPECT_NEAR(ArcSpeed(*arc, 3.0, 1.0, 0.5, o), std::sqrt(2.0 * 1.0 * (arc->free_m - 0.5)), 1e-9);
+  // Where the arc is blocked no farther than stop_short_m: standing.
+  Arc close = *arc;
+  close.free_m = 0.4;
+  EXPECT_EQ(ArcSpeed(close, 3.0, 1.0, 0.5, o), 0.0);
+  // Clear all the way: not braked.
+  Arc open = *arc;
+  open.free_m = o.length_m;
+  EXPECT_EQ(ArcSpeed(open, 3.0, 1.0, 0.5, o), 3.0);
 }
 
 TEST(FreeArcs, ACarAlreadyTooCloseMayDriveAwayButNotCloser) {
